@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.25)
+project(foldhand VERSION 0.1.0 LANGUAGES C CXX)
+
+# C++20 throughout; Qhull is used through its reentrant C API (libqhull_r), so no C++17 island.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(FOLDHAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FOLDHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FOLDHAND_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(FOLDHAND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_library(QHULL_R_LIB qhull_r REQUIRED)
+find_path(QHULL_R_INCLUDE libqhull_r/libqhull_r.h REQUIRED)
+add_library(qhull_r_c INTERFACE)
+target_link_libraries(qhull_r_c INTERFACE ${QHULL_R_LIB})
+target_include_directories(qhull_r_c SYSTEM INTERFACE ${QHULL_R_INCLUDE})
+
+# Every number a command prints can be traced to the tool version recorded beside it.
+set(FOLDHAND_VERSION ${PROJECT_VERSION})
+
+# One library per pipeline stage; each folder globs its own sources so that adding a file needs no
+# edit here.
+function(foldhand_library name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX "/examples?/")
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+  else()
+    add_library(${name} INTERFACE)
+  endif()
+  get_target_property(type ${name} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    set(scope INTERFACE)
+  else()
+    set(scope PUBLIC)
+  endif()
+  target_include_directories(${name} ${scope} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} ${scope} FOLDHAND_VERSION="${FOLDHAND_VERSION}")
+  target_link_libraries(${name} ${scope} ${ARGN})
+endfunction()
+
+foldhand_library(foldhand_model model
+  Eigen3::Eigen Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Boost::headers
+  PkgConfig::IPOPT qhull_r_c Threads::Threads)
+foldhand_library(foldhand_calibrate calibrate foldhand_model)
+foldhand_library(foldhand_firmware_params firmware_params foldhand_model foldhand_calibrate)
+foldhand_library(foldhand_optimize optimize foldhand_model NLopt::nlopt)
+foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldhand_calibrate)
+
+# The command-line front end: one file per subcommand under cli/, registered at static-init time.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(foldhand ${cli_srcs})
+target_include_directories(foldhand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(foldhand PRIVATE CLI11::CLI11)
+target_link_libraries(foldhand PRIVATE foldhand_studies foldhand_firmware_params foldhand_optimize
+  foldhand_calibrate foldhand_model)
+
+if(FOLDHAND_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FOLDHAND_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+# One benchmark program per file under bench/.
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE foldhand_studies foldhand_firmware_params foldhand_optimize
+    foldhand_calibrate foldhand_model benchmark::benchmark)
+endforeach()

@@ -1,0 +1,53 @@
+// foldhand: design optimisation, geometry/spring tuning and sensor calibration for tendon-driven
+// hands with a folding palm. Each subcommand lives in its own file under cli/.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli/command.hpp"
+#include "model/io/atomic_file.hpp"
+#include "model/io/input_error.hpp"
+#include "model/io/version.hpp"
+
+namespace foldhand::cli {
+
+std::vector<CommandSpec>& registry() {
+  static std::vector<CommandSpec> r;
+  return r;
+}
+
+void emit(const std::string& text, const std::string& out_path) {
+  if (out_path.empty() || out_path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+  } else {
+    io::write_file_atomic(out_path, text);
+  }
+}
+
+}  // namespace foldhand::cli
+
+int main(int argc, char** argv) {
+  using namespace foldhand;
+  CLI::App app{"foldhand: design studies, spring/geometry tuning and sensor calibration for "
+               "tendon-driven hands with a folding palm"};
+  app.set_version_flag("--version", std::string("foldhand ") + kVersion);
+  app.require_subcommand(1);
+  auto& reg = cli::registry();
+  std::stable_sort(reg.begin(), reg.end(),
+                   [](const auto& a, const auto& b) { return a.order < b.order; });
+  for (auto& c : reg) c.setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const InputError& e) {
+    std::cerr << "foldhand: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "foldhand: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

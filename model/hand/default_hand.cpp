@@ -1,0 +1,210 @@
+// The built-in hand. Every number is either published in the paper (marked [P], with its place) or
+// an estimate (marked [E], with the reasoning). Estimates are chosen so the hand fits the published
+// 203 × 72 × 45 mm envelope (tests/model/default_hand_test.cpp checks it) and are named parameters
+// of the hand file, i.e. the optimiser's variables.
+#include "model/hand/default_hand.hpp"
+
+#include <cmath>
+
+#include "model/hand/spring_rate.hpp"
+
+namespace foldhand::model {
+namespace {
+
+constexpr double kMm = 1e-3;
+constexpr double kDeg = M_PI / 180.0;
+
+TorsionSpring torsion_from_geometry(double wire_mm, double od_mm, double coils, double free_deg,
+                                    double unloaded_angle_rad) {
+  TorsionSpringGeometry g;
+  g.wire_diameter_m = wire_mm * kMm;
+  g.outer_diameter_m = od_mm * kMm;
+  g.total_coils = coils;
+  g.free_leg_angle_rad = free_deg * kDeg;
+  g.material = WireMaterial::kMusicWire;  // [E] the paper does not name the wire
+  TorsionSpring s;
+  s.geometry = g;
+  s.rate_nm_per_rad = torsion_rate_nm_per_rad(g);
+  s.unloaded_angle_rad = unloaded_angle_rad;
+  return s;
+}
+
+// [E] Dorsal extension spring of Eq. 3: anchors 6 mm either side of the joint centre, α0 = 100°
+// between them, a 3 mm grooved bearing, so the spring starts to wrap at γ_c = 20° (derived);
+// 0.3 N/mm with a free length just under the unflexed anchor distance (small preload).
+DorsalSpring default_dorsal() {
+  DorsalSpring s;
+  s.anchor_proximal_m = 6 * kMm;
+  s.anchor_distal_m = 6 * kMm;
+  s.bearing_radius_m = 3 * kMm;
+  s.alpha0_rad = 100 * kDeg;
+  s.rate_n_per_m = 300;
+  s.free_length_m = 9.0 * kMm;
+  return s;
+}
+
+Phalanx phalanx(double length_mm, double thickness_mm, double width_mm, double max_deg,
+                double contact_at, double moment_arm_mm) {
+  Phalanx p;
+  p.length_m = length_mm * kMm;
+  p.thickness_m = thickness_mm * kMm;
+  p.width_m = width_mm * kMm;
+  p.joint_min_rad = 0;
+  p.joint_max_rad = max_deg * kDeg;
+  p.contact_at = contact_at;
+  p.tendon_moment_arm_m = moment_arm_mm * kMm;
+  p.dorsal = default_dorsal();
+  return p;
+}
+
+Finger finger(const std::string& name, const std::string& frame, Eigen::Vector3d pos_mm,
+              Eigen::Vector3d rpy_deg, std::vector<Phalanx> phalanges, const std::string& servo) {
+  Finger f;
+  f.name = name;
+  f.frame = frame;
+  f.mount.position_m = pos_mm * kMm;
+  f.mount.rpy_rad = rpy_deg * kDeg;
+  // [E] Compliant base axis: the finger base frame's z (the palm normal), i.e. passive
+  // abduction/adduction. The paper's passive MCP joints "perform abduction, adduction" and keep the
+  // fingertips in normal contact while the object turns about the palm normal (Sec. III.C).
+  f.base.axis = Eigen::Vector3d::UnitZ();
+  f.base.min_rad = -18 * kDeg;  // [P] Sec. II.C: rotating range ±18°
+  f.base.max_rad = 18 * kDeg;
+  // [P] base spring 0.4 × 5 × 3 × 60 (Sec. II.C); [E] unloaded with the finger centred.
+  f.base.spring = torsion_from_geometry(0.4, 5, 3, 60, 0.0);
+  f.phalanges = std::move(phalanges);
+  f.tendon_pulley_radius_m = 8 * kMm;  // [E] closes the finger within 180° of servo travel
+  f.servo = servo;
+  f.sensor = name + "_tip";
+  return f;
+}
+
+Servo servo(const std::string& name, const std::string& model, int channel, double torque_nm) {
+  // [E] No public data for HPS-0618SG / KST A13-610 (MODEL-NOTES §1): the common hobby
+  // convention 500–2500 µs at 50 Hz over 180°; stall torques are estimates of servos of that size.
+  Servo s;
+  s.name = name;
+  s.model = model;
+  s.channel = channel;
+  s.pulse_min_us = 500;
+  s.pulse_neutral_us = 1500;
+  s.pulse_max_us = 2500;
+  s.period_us = 20000;
+  s.travel_rad = 180 * kDeg;
+  s.direction = 1;
+  s.stall_torque_nm = torque_nm;
+  return s;
+}
+
+}  // namespace
+
+Hand default_hand() {
+  Hand h;
+  h.name = "Folding Hand (paper default)";
+
+  // ---- Palm (Sec. II.B, Fig. 2d, 4c) ----
+  Palm& p = h.palm;
+  p.hole_radius_l1_m = 20 * kMm;    // [E] l1, unpublished; fits a 72 mm wide palm
+  p.layer_offset_d_m = 5 * kMm;     // [E] d; five stacked frames within the 45 mm thickness
+  p.plate_thickness_b_m = 3 * kMm;  // [E] b; d > b so adjacent plates clear each other
+  p.pulley_radius_m = 8 * kMm;      // [E] the palm's full excursion fits in 180° of servo travel
+  p.servo = "palm_servo";
+  // [P] abduction from the middle finger: thumb 39°, index 37°, ring 46°, little 46° (Sec. II.C),
+  // read as each frame's absolute angle about the base axis (Eq. 9 uses φ1, φ2 that way).
+  // [E] Hole angles: Eq. 9 has the holes aligned at φ = 0, where the tendon is parallel to the
+  // axis and has no moment arm, so the servo could not hold the palm shut against the springs
+  // with finite tension. The default offsets each outer hole by 10° per layer towards its side;
+  // hole_angle_deg: 0 reproduces Eq. 9 exactly.
+  auto frame = [](const char* name, int side, int layer, double max_deg, double hole_deg) {
+    PalmFrame f;
+    f.name = name;
+    f.side = side;
+    f.layer = layer;
+    f.abduction_min_rad = 0;
+    f.abduction_max_rad = max_deg * kDeg;
+    f.hole_angle_rad = hole_deg * kDeg;
+    return f;
+  };
+  p.frames = {frame("thumb", +1, 2, 39, 20),  frame("index", +1, 1, 37, 10),
+              frame("middle", 0, 0, 0, 0),    frame("ring", -1, -1, 46, -10),
+              frame("little", -1, -2, 46, -20)};
+  // [P] palm springs 0.7 × 4 × 3 × 60 (Sec. II.C); [E] unloaded at 60° of relative opening, the
+  // spring's free leg angle, so they still push at full abduction and hold the frames on the stops.
+  auto palm_spring = [](const char* inner, const char* outer) {
+    PalmSpring s;
+    s.inner = inner;
+    s.outer = outer;
+    s.spring = torsion_from_geometry(0.7, 4, 3, 60, 60 * kDeg);
+    return s;
+  };
+  p.springs = {palm_spring("middle", "index"), palm_spring("index", "thumb"),
+               palm_spring("middle", "ring"), palm_spring("ring", "little")};
+  // [P] two tendons from the thumb and the little finger converge at the middle finger (Sec. II.B).
+  p.tendons = {{"thumb_side", {"middle", "index", "thumb"}},
+               {"little_side", {"middle", "ring", "little"}}};
+
+  // ---- Fingers ----
+  // [P] maximum flexion: thumb 116°, 111°, 106°; other fingers 116°, 104° (Sec. II.C).
+  // [E] lengths, thicknesses, widths and positions: anthropometric proportions scaled so the
+  // adducted, extended hand spans 203 mm (axis hub to middle tip) × 72 mm × 45 mm.
+  // [E] tendon moment arms 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7.
+  using V = Eigen::Vector3d;
+  h.fingers = {
+      finger("thumb", "thumb", V(22, 40, 14), V(0, -60, 0),
+             {phalanx(40, 18, 18, 116, 0.5, 6), phalanx(32, 16, 17, 111, 0.5, 5.5),
+              phalanx(28, 15, 16, 106, 0.7, 5)},
+             "thumb_servo"),
+      finger("index", "index", V(17, 86, 0), V(0, 0, 0),
+             {phalanx(46, 15, 16, 116, 0.5, 6), phalanx(42, 14, 15, 104, 0.7, 5)}, "index_servo"),
+      finger("middle", "middle", V(0, 88, 0), V(0, 0, 0),
+             {phalanx(48, 15, 16, 116, 0.5, 6), phalanx(44, 14, 15, 104, 0.7, 5)},
+             "middle_servo"),
+      finger("ring", "ring", V(-16, 85, 0), V(0, 0, 0),
+             {phalanx(46, 14, 15, 116, 0.5, 6), phalanx(42, 13, 14, 104, 0.7, 5)}, "ring_servo"),
+      finger("little", "little", V(-31, 78, 0), V(0, 0, 0),
+             {phalanx(38, 13, 14, 116, 0.5, 6), phalanx(34, 12, 13, 104, 0.7, 5)},
+             "little_servo"),
+  };
+
+  // ---- Servos [P] models (Sec. II.C); [E] their numbers ----
+  h.servos = {servo("thumb_servo", "HPS-0618SG", 0, 0.18), servo("index_servo", "HPS-0618SG", 1, 0.18),
+              servo("middle_servo", "HPS-0618SG", 2, 0.18), servo("ring_servo", "HPS-0618SG", 3, 0.18),
+              servo("little_servo", "HPS-0618SG", 4, 0.18), servo("palm_servo", "KST A13-610", 5, 0.6)};
+
+  // ---- Sensors [P] five FlexiForce A101 at the fingertips (Sec. II.C) ----
+  // [E] A101 standard range 10 lbf = 44.5 N; front end per Tekscan's recommended inverting
+  // amplifier with V_ref = −1 V, R_F = 10 kΩ, read by the STM32's 12-bit ADC at 3.3 V.
+  for (const auto& f : h.fingers) {
+    Sensor s;
+    s.name = f.sensor;
+    s.finger = f.name;
+    s.model = "FlexiForce A101";
+    s.full_scale_n = 44.48;
+    s.front_end.v_ref_v = -1.0;
+    s.front_end.feedback_resistance_ohm = 10e3;
+    s.front_end.adc_bits = 12;
+    s.front_end.adc_reference_v = 3.3;
+    h.sensors.push_back(s);
+  }
+
+  // [E] Silicone skin (Smooth-Sil 960, Shore 60A) on dry rigid objects: μ ≈ 0.8; published
+  // silicone-rubber coefficients lie around 0.6–1.2, the low end is the conservative choice.
+  h.contact.friction_mu = 0.8;
+
+  // [P] thumb force setpoint 200 g (Sec. IV.B); [E] gains, period, clamp and limits.
+  h.control.thumb_force_setpoint_n = 0.200 * 9.80665;
+  h.control.kp_deg_per_n = 1.5;
+  h.control.kd_deg_s_per_n = 0.05;
+  h.control.loop_period_s = 0.01;
+  h.control.output_clamp_deg = 3.0;
+  h.control.max_fingertip_force_n = 20.0;
+  h.control.max_tendon_tension_n = 30.0;
+
+  // [P] 203 × 72 × 45 mm (Sec. II.C).
+  h.envelope.length_m = 203 * kMm;
+  h.envelope.width_m = 72 * kMm;
+  h.envelope.thickness_m = 45 * kMm;
+  return h;
+}
+
+}  // namespace foldhand::model

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per pipeline area (tests/<area>/*.cpp); tests find the repository and the
+# built CLI through these definitions.
+file(GLOB areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area ${areas})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
+    file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+    if(srcs)
+      set(exe test_${area})
+      add_executable(${exe} ${srcs})
+      target_link_libraries(${exe} PRIVATE foldhand_studies foldhand_firmware_params
+        foldhand_optimize foldhand_calibrate foldhand_model GTest::gtest GTest::gtest_main GTest::gmock)
+      target_compile_definitions(${exe} PRIVATE
+        FOLDHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        FOLDHAND_CLI="$<TARGET_FILE:foldhand>")
+      add_dependencies(${exe} foldhand)
+      gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()

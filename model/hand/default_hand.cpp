@@ -126,8 +126,8 @@ Hand default_hand() {
     return f;
   };
   p.frames = {frame("thumb", +1, 2, 39, 20),  frame("index", +1, 1, 37, 10),
-              frame("middle", 0, 0, 0, 0),    frame("ring", -1, -1, 46, -10),
-              frame("little", -1, -2, 46, -20)};
+              frame("middle", 0, 0, 0, 0),    frame("ring", -1, -1, 46, 10),
+              frame("little", -1, -2, 46, 20)};
   // [P] palm springs 0.7 × 4 × 3 × 60 (Sec. II.C); [E] unloaded at 60° of relative opening, the
   // spring's free leg angle, so they still push at full abduction and hold the frames on the stops.
   auto palm_spring = [](const char* inner, const char* outer) {

@@ -6,8 +6,9 @@
 //  - Palm base frame b_h: origin on the fan's base axis, z along that axis (the palm normal,
 //    pointing palmar, i.e. the side the fingers flex towards), y distal along the middle finger,
 //    x radial (towards the thumb side). Right-handed.
-//  - A metacarpal frame rotates about z by side·φ, φ ≥ 0 its abduction from the adducted pose
-//    (side +1 thumb side, −1 little side, 0 the fixed middle frame).
+//  - A metacarpal frame rotates about z by −side·φ, φ ≥ 0 its abduction from the adducted pose
+//    (side +1 thumb side, −1 little side, 0 the fixed middle frame), so abduction always moves a
+//    frame away from the middle finger: thumb side towards +x, little side towards −x.
 //  - A finger's base frame b_f (pose `mount` in its metacarpal frame): the finger extends along
 //    +y, flexion joints turn about +x (flexing towards +z), the compliant base turns about `axis`.
 #include <Eigen/Core>
@@ -95,7 +96,9 @@ struct PalmFrame {
   int layer = 0;  // stacking layer; the frame's plate sits at z = layer · d
   double abduction_min_rad = 0;  // compression stop (adducted pose is 0)
   double abduction_max_rad = 0;  // abduction stop
-  double hole_angle_rad = 0;     // angular position of the tendon hole at φ = 0, from +y
+  // Angular position of the tendon hole at φ = 0, from +y, positive towards the frame's own side
+  // (towards +x for the side-0 frame). The hole sits at radius l1, height layer·d.
+  double hole_angle_rad = 0;
 };
 
 // Torsion spring between two adjacent frames; it opens (abducts) the outer frame relative to the

@@ -32,10 +32,25 @@ struct SensorCalibration {
   Eigen::MatrixXd covariance;  // of `parameters`, scaled by the residual variance
   int adc_min = 0;             // valid ADC range (counts) covered by the data
   int adc_max = 0;
-  int adc_saturation = 4095;   // at or above this code the reading is saturated
+  int adc_saturation = 4095;  // at or above this code the reading is saturated
   int adc_bits = 12;
-  double full_scale_n = 0;     // largest force of the calibration data
+  double full_scale_n = 0;  // largest force of the calibration data
   FitMetrics metrics;
+
+  // Added: the front end the fit was made for (model/hand/hand.hpp SensorFrontEnd); defaults are
+  // those of default_hand(). The curve is a function of conductance G = 1/R_S in µS, obtained from
+  // the code as G = code·adc_reference_v/((2^adc_bits − 1)·|v_ref_v|·feedback_resistance_ohm).
+  double v_ref_v = -1.0;
+  double feedback_resistance_ohm = 10e3;
+  double adc_reference_v = 3.3;
+  // Standard errors of `parameters` (square roots of the covariance diagonal).
+  std::vector<double> standard_errors;
+
+  // Conductance in µS for an ADC code (see above).
+  double conductance_us(double adc) const;
+  // Force on one branch (+1 loading, −1 unloading, 0 mean); equals force_n for models without
+  // hysteresis.
+  double force_branch_n(double adc, int branch) const;
 
   // Force in N for an ADC code, from the fitted curve (for "hysteresis": the mean of the loading
   // and unloading branches). Defined for any code; callers clamp to [adc_min, adc_max].
@@ -50,6 +65,19 @@ struct CalibrationSet {
   std::vector<std::string> input_files;
   std::vector<std::string> input_sha256;
   std::string options;  // the command line options, as text, for provenance
+
+  // Added provenance of the fit: random seed (cross-validation folds), folds and how they were
+  // formed ("cycle" or "shuffle"), robust loss and its scale.
+  unsigned long long seed = 0;
+  int cv_folds = 5;
+  std::string cv_fold_method = "cycle";
+  std::string loss = "none";  // "none" | "huber" | "cauchy"
+  double loss_scale_n = 0;    // scale of the robust loss (N); 0 for "none"
+  // Two-stream logs: controller clock − tester clock, by cross-correlation; sigma from block
+  // bootstrap. has_time_offset is false for single-file logs.
+  bool has_time_offset = false;
+  double time_offset_s = 0;
+  double time_offset_sigma_s = 0;
 
   const SensorCalibration* find(const std::string& sensor) const;
 };

@@ -32,4 +32,8 @@ std::string canonical_hand_sha256(const Hand& hand);
 // value (line 0: a Hand built in code has no line).
 void validate_hand(const Hand& hand, const std::string& source_name);
 
+// The same tree as hand_to_yaml as JSON (file units, comments dropped), plus "resolved" spring
+// rates and "hand_sha256". For `foldhand hand show --json`.
+std::string hand_to_json(const Hand& hand);
+
 }  // namespace foldhand::model

@@ -51,7 +51,8 @@ void for_grid(double lo, double hi, double step, F&& f) {
 template <typename P>
 auto rank_key(const P& p, double tol) {
   const double e = std::abs(p.rate_error);
-  const double band = tol > 0 ? std::floor(e / tol) : e;
+  // Rates equal to 1e-9 (e.g. the same d and D·N) count as equal, so the margin decides.
+  const double band = tol > 0 ? std::floor(e / tol) : std::round(e * 1e9);
   return std::make_tuple(band, -p.analysis.stress_margin, e, p.design.wire_diameter_m,
                          p.design.outer_diameter_m, p.design.body_coils);
 }

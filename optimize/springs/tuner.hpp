@@ -6,7 +6,8 @@
 //
 // Ranking: by |relative rate error|; when `rate_tolerance` > 0, errors are compared in bands of
 // that width (floor(|err|/tol)), so within a band the spring with the larger stress margin comes
-// first. With the default tolerance 0 the order is by rate error alone, margin breaking ties.
+// first. With the default tolerance 0 the order is by rate error alone (to 1e-9), margin breaking
+// ties.
 #include <cstddef>
 #include <optional>
 #include <vector>

@@ -113,8 +113,10 @@ Hand default_hand() {
   // read as each frame's absolute angle about the base axis (Eq. 9 uses φ1, φ2 that way).
   // [E] Hole angles: Eq. 9 has the holes aligned at φ = 0, where the tendon is parallel to the
   // axis and has no moment arm, so the servo could not hold the palm shut against the springs
-  // with finite tension. The default offsets each outer hole by 10° per layer towards its side;
-  // hole_angle_deg: 0 reproduces Eq. 9 exactly.
+  // with finite tension. The default offsets the holes towards each side, 15° on the inner frames
+  // and 20° on the outer ones: the inner hole must lead by more than the outer one trails it, or
+  // the two segments' pulls on the inner frame cancel (equal spacing) or open it. hole_angle_deg: 0
+  // reproduces Eq. 9 exactly.
   auto frame = [](const char* name, int side, int layer, double max_deg, double hole_deg) {
     PalmFrame f;
     f.name = name;
@@ -125,20 +127,26 @@ Hand default_hand() {
     f.hole_angle_rad = hole_deg * kDeg;
     return f;
   };
-  p.frames = {frame("thumb", +1, 2, 39, 20),  frame("index", +1, 1, 37, 10),
-              frame("middle", 0, 0, 0, 0),    frame("ring", -1, -1, 46, 10),
+  p.frames = {frame("thumb", +1, 2, 39, 20), frame("index", +1, 1, 37, 15),
+              frame("middle", 0, 0, 0, 0), frame("ring", -1, -1, 46, 15),
               frame("little", -1, -2, 46, 20)};
-  // [P] palm springs 0.7 × 4 × 3 × 60 (Sec. II.C); [E] unloaded at 60° of relative opening, the
-  // spring's free leg angle, so they still push at full abduction and hold the frames on the stops.
-  auto palm_spring = [](const char* inner, const char* outer) {
+  // [P] palm springs 0.7 × 4 × 3 × 60 (Sec. II.C). [E] Their installation (preload) is not
+  // published. The stops are absolute, so the published openings leave the outer frames only
+  // 2° (thumb past index) and 0° (little past ring) of their own; with equal springs an inner frame
+  // settles where its two springs balance, so the springs must differ in preload for every frame to
+  // reach its stop when the tendons are released. The estimate: the inner springs (middle–index,
+  // middle–ring) unloaded at 60°, their free leg angle; the outer ones unloaded 10° beyond the
+  // outer frame's published opening relative to its neighbour. Released, every frame then rests on
+  // its abduction stop (tests/model/palm_test.cpp).
+  auto palm_spring = [](const char* inner, const char* outer, double unloaded_deg) {
     PalmSpring s;
     s.inner = inner;
     s.outer = outer;
-    s.spring = torsion_from_geometry(0.7, 4, 3, 60, 60 * kDeg);
+    s.spring = torsion_from_geometry(0.7, 4, 3, 60, unloaded_deg * kDeg);
     return s;
   };
-  p.springs = {palm_spring("middle", "index"), palm_spring("index", "thumb"),
-               palm_spring("middle", "ring"), palm_spring("ring", "little")};
+  p.springs = {palm_spring("middle", "index", 60), palm_spring("index", "thumb", 39 - 37 + 10),
+               palm_spring("middle", "ring", 60), palm_spring("ring", "little", 46 - 46 + 10)};
   // [P] two tendons from the thumb and the little finger converge at the middle finger (Sec. II.B).
   p.tendons = {{"thumb_side", {"middle", "index", "thumb"}},
                {"little_side", {"middle", "ring", "little"}}};
@@ -157,19 +165,18 @@ Hand default_hand() {
       finger("index", "index", V(17, 86, 0), V(0, 0, 0),
              {phalanx(46, 15, 16, 116, 0.5, 6), phalanx(42, 14, 15, 104, 0.7, 5)}, "index_servo"),
       finger("middle", "middle", V(0, 88, 0), V(0, 0, 0),
-             {phalanx(48, 15, 16, 116, 0.5, 6), phalanx(44, 14, 15, 104, 0.7, 5)},
-             "middle_servo"),
+             {phalanx(48, 15, 16, 116, 0.5, 6), phalanx(44, 14, 15, 104, 0.7, 5)}, "middle_servo"),
       finger("ring", "ring", V(-16, 85, 0), V(0, 0, 0),
              {phalanx(46, 14, 15, 116, 0.5, 6), phalanx(42, 13, 14, 104, 0.7, 5)}, "ring_servo"),
       finger("little", "little", V(-31, 78, 0), V(0, 0, 0),
-             {phalanx(38, 13, 14, 116, 0.5, 6), phalanx(34, 12, 13, 104, 0.7, 5)},
-             "little_servo"),
+             {phalanx(38, 13, 14, 116, 0.5, 6), phalanx(34, 12, 13, 104, 0.7, 5)}, "little_servo"),
   };
 
   // ---- Servos [P] models (Sec. II.C); [E] their numbers ----
-  h.servos = {servo("thumb_servo", "HPS-0618SG", 0, 0.18), servo("index_servo", "HPS-0618SG", 1, 0.18),
-              servo("middle_servo", "HPS-0618SG", 2, 0.18), servo("ring_servo", "HPS-0618SG", 3, 0.18),
-              servo("little_servo", "HPS-0618SG", 4, 0.18), servo("palm_servo", "KST A13-610", 5, 0.6)};
+  h.servos = {
+      servo("thumb_servo", "HPS-0618SG", 0, 0.18),  servo("index_servo", "HPS-0618SG", 1, 0.18),
+      servo("middle_servo", "HPS-0618SG", 2, 0.18), servo("ring_servo", "HPS-0618SG", 3, 0.18),
+      servo("little_servo", "HPS-0618SG", 4, 0.18), servo("palm_servo", "KST A13-610", 5, 0.6)};
 
   // ---- Sensors [P] five FlexiForce A101 at the fingertips (Sec. II.C) ----
   // [E] A101 standard range 10 lbf = 44.5 N; front end per Tekscan's recommended inverting

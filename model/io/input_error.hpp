@@ -22,11 +22,12 @@ class InputError : public std::runtime_error {
  private:
   static std::string format(const std::string& file, int line, const std::string& key,
                             const std::string& message) {
+    // Built by append: GCC 12 warns falsely (-Wrestrict) on `"literal" + std::string`.
     std::string s = file.empty() ? std::string("<input>") : file;
-    if (line > 0) s += ":" + std::to_string(line);
-    s += ": ";
-    if (!key.empty()) s += "'" + key + "': ";
-    return s + message;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    s.append(": ");
+    if (!key.empty()) s.append("'").append(key).append("': ");
+    return s.append(message);
   }
   std::string file_;
   int line_;

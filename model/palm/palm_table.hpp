@@ -8,11 +8,11 @@
 namespace foldhand::model {
 
 struct PalmTableRow {
-  double servo_angle_rad = 0;      // 0 = tendons fully wound (palm adducted)
-  double tendon_release_m = 0;     // pulley radius × servo angle
+  double servo_angle_rad = 0;            // 0 = tendons fully wound (palm adducted)
+  double tendon_release_m = 0;           // pulley radius × servo angle
   std::vector<double> frame_angles_rad;  // φ per palm frame, in Hand::palm.frames order
   std::vector<double> tendon_tension_n;  // per palm tendon, in Hand::palm.tendons order
-  double servo_torque_nm = 0;      // pulley radius × Σ tensions
+  double servo_torque_nm = 0;            // pulley radius × Σ tensions
 };
 
 struct PalmTable {

@@ -1,0 +1,95 @@
+#pragma once
+// Forward kinematics of one finger chain on the fan palm (Eq. 1: T_{i,k} = ^{b_h}T · ^{k}T),
+// written once and templated on the scalar so it runs in double and in ceres::Jet.
+// Joint vector q = [φ, β, θ_1 … θ_n] (FingerChain::dofs()).
+#include <array>
+#include <cmath>
+
+#include "model/kinematics/finger_chain.hpp"
+#include "model/kinematics/rotation.hpp"
+
+namespace foldhand::model {
+
+// Everything a grasp analysis needs of one finger posture, in the palm base frame b_h.
+template <typename T>
+struct FingerPose {
+  int n = 0;
+  std::array<Vec3<T>, kMaxPhalanges> joint;  // origin of flexion joint k (proximal end)
+  std::array<Mat3<T>, kMaxPhalanges>
+      rotation;  // phalanx k: columns x (joint axis), y (along), z (palmar)
+  std::array<Vec3<T>, kMaxPhalanges> contact;         // contact candidate on the palmar face
+  std::array<Vec3<T>, kMaxPhalanges> contact_normal;  // unit outward palmar normal there
+  Vec3<T> tip;                                        // distal end of the last phalanx, on its axis
+};
+
+namespace detail {
+// Rotation by Rz(−side·φ) applied to a vector: abduction moves a frame away from the middle.
+template <typename T>
+Vec3<T> palm_rotate(int side, const T& phi, const Vec3<T>& v) {
+  using std::cos;
+  using std::sin;
+  if (side == 0) return v;
+  const T a = T(double(side)) * phi;
+  const T c = cos(a), s = sin(a);
+  return Vec3<T>(c * v.x() + s * v.y(), -s * v.x() + c * v.y(), v.z());
+}
+
+// Rodrigues on a vector: v cosβ + (k × v) sinβ + k (k·v)(1 − cosβ).
+template <typename T>
+Vec3<T> axis_rotate(const Eigen::Vector3d& k, const T& c, const T& s, const Vec3<T>& v) {
+  const Vec3<T> kt = k.cast<T>();
+  return v * c + kt.cross(v) * s + kt * (kt.dot(v) * (T(1) - c));
+}
+}  // namespace detail
+
+// Full pose: joint origins, phalanx orientations, contact candidates with normals, fingertip.
+template <typename T>
+FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
+  using std::cos;
+  using std::sin;
+  FingerPose<T> out;
+  out.n = chain.n;
+  const Mat3<T> palm = [&] {
+    if (chain.side == 0) return Mat3<T>(Mat3<T>::Identity());
+    return rot_z(T(-double(chain.side)) * q[0]);
+  }();
+  const Mat3<T> base = palm * chain.mount_rotation.cast<T>() * rot_axis(chain.base_axis, q[1]);
+  const Vec3<T> origin = palm * chain.mount_position.cast<T>();
+  Vec3<T> joint = origin;
+  T theta = T(0);
+  for (int k = 0; k < chain.n; ++k) {
+    theta = theta + q[2 + k];
+    const Mat3<T> r = base * rot_x(theta);
+    const Vec3<T> along = r.col(1);
+    const Vec3<T> palmar = r.col(2);
+    out.joint[k] = joint;
+    out.rotation[k] = r;
+    out.contact[k] = joint + along * T(chain.contact_at[k] * chain.length[k]) +
+                     palmar * T(0.5 * chain.thickness[k]);
+    out.contact_normal[k] = palmar;
+    joint = joint + along * T(chain.length[k]);
+  }
+  out.tip = joint;
+  return out;
+}
+
+// Fingertip only: the hot path of the Monte Carlo workspace. Flexion is planar in the finger base
+// frame, so the chain reduces to n cumulative-angle sin/cos pairs, one Rodrigues rotation and one
+// rotation about z.
+template <typename T>
+Vec3<T> fingertip_position(const FingerChain& chain, const T* q) {
+  using std::cos;
+  using std::sin;
+  T y = T(0), z = T(0), theta = T(0);
+  for (int k = 0; k < chain.n; ++k) {
+    theta = theta + q[2 + k];
+    y = y + T(chain.length[k]) * cos(theta);
+    z = z + T(chain.length[k]) * sin(theta);
+  }
+  const Vec3<T> pf(T(0), y, z);
+  const Vec3<T> pb = detail::axis_rotate(chain.base_axis, cos(q[1]), sin(q[1]), pf);
+  const Vec3<T> pm = chain.mount_position.cast<T>() + chain.mount_rotation.cast<T>() * pb;
+  return detail::palm_rotate(chain.side, q[0], pm);
+}
+
+}  // namespace foldhand::model

@@ -1,0 +1,154 @@
+#include "model/palm/palm_equilibrium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "model/solvers/jet_nlp.hpp"
+
+namespace foldhand::model {
+namespace {
+
+constexpr int kMaxMovingFrames = 8;
+
+// The NLP of the header comment over the moving frames' angles.
+struct PalmProblem {
+  const PalmGeometry& g;
+  std::vector<double> budget;  // L_t(closed) + s
+
+  int num_variables() const { return static_cast<int>(g.moving.size()); }
+  int num_constraints() const { return static_cast<int>(g.tendons.size()); }
+
+  template <typename T>
+  void evaluate(const T* x, T* f, T* c) const {
+    std::vector<T> phi(g.frames.size(), T(0));
+    for (size_t i = 0; i < g.moving.size(); ++i) phi[static_cast<size_t>(g.moving[i])] = x[i];
+    *f = palm_spring_energy(g, phi.data());
+    for (size_t t = 0; t < g.tendons.size(); ++t)
+      c[t] = tendon_length(g, static_cast<int>(t), phi.data()) - T(budget[t]);
+  }
+};
+
+// Tendon tensions from the stationarity conditions ∂E/∂φ_j + Σ_t T_t ∂L_t/∂φ_j = z_j (z_j the
+// stop reaction, zero on a free frame), with exact derivatives from Jets. On a tendon whose route
+// has a free frame, T is determined by it (and equals Ipopt's multiplier). When every frame of
+// the route rests on a stop (the closed palm) the split between tendon and stops is indeterminate
+// and Ipopt's multiplier is arbitrary there; we report the least tension that holds the frames on
+// their compression stops, max_j −(∂E/∂φ_j)/(∂L_t/∂φ_j): what the servo must at least provide.
+std::vector<double> tendon_tensions(const PalmGeometry& g, const PalmState& state,
+                                    const std::vector<double>& ipopt_lambda) {
+  using J = ceres::Jet<double, kMaxMovingFrames>;
+  std::vector<J> phi(g.frames.size());
+  std::vector<int> var(g.frames.size(), -1);
+  for (size_t i = 0; i < g.moving.size(); ++i)
+    var[static_cast<size_t>(g.moving[i])] = static_cast<int>(i);
+  for (size_t j = 0; j < g.frames.size(); ++j)
+    phi[j] = var[j] >= 0 ? J(state.frame_angles[j], var[j]) : J(state.frame_angles[j]);
+  const J energy = palm_spring_energy(g, phi.data());
+  constexpr double kOnStop = 1e-7;  // rad
+  std::vector<double> out;
+  for (size_t t = 0; t < g.tendons.size(); ++t) {
+    const J len = tendon_length(g, static_cast<int>(t), phi.data());
+    double free_sum = 0, hold = 0;
+    int free_count = 0;
+    for (int j : g.tendons[t].route) {
+      if (var[static_cast<size_t>(j)] < 0) continue;
+      const int i = var[static_cast<size_t>(j)];
+      const double de = energy.v[i], dl = len.v[i];
+      if (std::abs(dl) < 1e-12) continue;
+      const auto& f = g.frames[static_cast<size_t>(j)];
+      const double a = state.frame_angles[static_cast<size_t>(j)];
+      if (a > f.min + kOnStop && a < f.max - kOnStop) {
+        free_sum += -de / dl;
+        ++free_count;
+      } else if (a <= f.min + kOnStop && dl > 0) {
+        hold = std::max(hold, -de / dl);
+      }
+    }
+    double tension = free_count > 0 ? free_sum / free_count : hold;
+    if (free_count == 0 && ipopt_lambda[t] <= 0) tension = 0;  // slack tendon
+    out.push_back(std::max(0.0, tension));
+  }
+  return out;
+}
+
+}  // namespace
+
+PalmState closed_palm(const PalmGeometry& g) {
+  PalmState s;
+  for (const auto& f : g.frames) s.frame_angles.push_back(f.side == 0 ? 0.0 : f.min);
+  return s;
+}
+
+PalmState open_palm(const PalmGeometry& g) {
+  PalmState s;
+  for (const auto& f : g.frames) s.frame_angles.push_back(f.side == 0 ? 0.0 : f.max);
+  return s;
+}
+
+std::vector<double> closed_tendon_lengths(const PalmGeometry& g) {
+  const PalmState c = closed_palm(g);
+  std::vector<double> out;
+  for (size_t t = 0; t < g.tendons.size(); ++t)
+    out.push_back(tendon_length(g, static_cast<int>(t), c.frame_angles.data()));
+  return out;
+}
+
+double full_release(const PalmGeometry& g) {
+  const PalmState o = open_palm(g);
+  const auto closed = closed_tendon_lengths(g);
+  double s = 0;
+  for (size_t t = 0; t < g.tendons.size(); ++t)
+    s = std::max(s, tendon_length(g, static_cast<int>(t), o.frame_angles.data()) - closed[t]);
+  return s;
+}
+
+PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
+                                       const PalmState* start) {
+  if (g.moving.size() > static_cast<size_t>(kMaxMovingFrames)) {
+    throw std::runtime_error("palm equilibrium: at most " + std::to_string(kMaxMovingFrames) +
+                             " moving frames are supported");
+  }
+  PalmProblem problem{g, closed_tendon_lengths(g)};
+  for (double& b : problem.budget) b += release_m;
+
+  JetNlpBounds bounds;
+  std::vector<double> x0;
+  for (int j : g.moving) {
+    const auto& f = g.frames[static_cast<size_t>(j)];
+    bounds.x_lower.push_back(f.min);
+    bounds.x_upper.push_back(f.max);
+    // Start from the warm start, or mid-travel; Ipopt pushes it inside the bounds.
+    x0.push_back(start ? start->frame_angles[static_cast<size_t>(j)] : 0.5 * (f.min + f.max));
+  }
+  bounds.g_lower.assign(g.tendons.size(), -kNoBound);
+  bounds.g_upper.assign(g.tendons.size(), 0.0);
+
+  const JetNlpResult r = solve_jet_nlp<kMaxMovingFrames>(problem, bounds, x0);
+  if (!r.success) {
+    throw std::runtime_error("palm equilibrium did not converge at release " +
+                             std::to_string(release_m * 1e3) + " mm: " + r.status);
+  }
+  PalmEquilibrium eq;
+  eq.iterations = r.iterations;
+  eq.state.frame_angles.assign(g.frames.size(), 0.0);
+  for (size_t i = 0; i < g.moving.size(); ++i) {
+    // Ipopt stays within the bounds up to its tolerance; clamp the last ulps.
+    const auto& f = g.frames[static_cast<size_t>(g.moving[i])];
+    eq.state.frame_angles[static_cast<size_t>(g.moving[i])] = std::clamp(r.x[i], f.min, f.max);
+  }
+  eq.energy_j = palm_spring_energy(g, eq.state.frame_angles.data());
+  const std::vector<double> tensions = tendon_tensions(g, eq.state, r.lambda);
+  double total = 0;
+  for (size_t t = 0; t < g.tendons.size(); ++t) {
+    eq.tendon_tension_n.push_back(tensions[t]);
+    eq.tendon_slack_m.push_back(std::max(
+        0.0,
+        problem.budget[t] - tendon_length(g, static_cast<int>(t), eq.state.frame_angles.data())));
+    total += tensions[t];
+  }
+  eq.servo_torque_nm = g.pulley_radius * total;
+  return eq;
+}
+
+}  // namespace foldhand::model

@@ -15,6 +15,12 @@ option(FOLDHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOLDHAND_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports false positives inside Eigen/Ceres fixed-size Jet code (-Warray-bounds after
+# inlining) and std::string concatenation (-Wrestrict, GCC PR 105651). Real out-of-bounds accesses
+# are caught by the sanitizer build (FOLDHAND_SANITIZE) instead.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-array-bounds -Wno-restrict)
+endif()
 if(FOLDHAND_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -153,6 +153,8 @@ std::string calibration_to_json(const CalibrationSet& set) {
     fe["adc_reference_v"] = s.adc_reference_v;
     j["front_end"] = fe;
     j["full_scale_n"] = finite_or_throw(s.full_scale_n, where + ".full_scale_n");
+    j["loss"] = s.loss;
+    j["loss_scale_n"] = finite_or_throw(s.loss_scale_n, where + ".loss_scale_n");
     j["metrics"] = metrics_json(s.metrics, where + ".metrics");
     sensors.push_back(j);
   }
@@ -318,6 +320,10 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
         r.fail(path + ".front_end.adc_reference_v", "expected a positive voltage");
     }
     s.full_scale_n = r.num(js, path, "full_scale_n");
+    if (js.contains("loss")) {
+      s.loss = r.str(js, path, "loss");
+      s.loss_scale_n = r.num(js, path, "loss_scale_n");
+    }
     const Json& m = r.member(js, path, "metrics");
     const std::string mp = path + ".metrics";
     s.metrics.rmse_n = r.num(m, mp, "rmse_n");

@@ -43,6 +43,9 @@ struct SensorCalibration {
   double v_ref_v = -1.0;
   double feedback_resistance_ohm = 10e3;
   double adc_reference_v = 3.3;
+  // Robust loss used for this sensor and its scale in N (0 for "none").
+  std::string loss = "none";
+  double loss_scale_n = 0;
   // Standard errors of `parameters` (square roots of the covariance diagonal).
   std::vector<double> standard_errors;
 

@@ -1,0 +1,440 @@
+// Lab log readers: delimiter and header detection, unit parsing, strict numeric parsing.
+#include "calibrate/log_reader.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "model/io/atomic_file.hpp"
+#include "model/io/input_error.hpp"
+
+namespace foldhand::calibrate {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Line {
+  int number;
+  std::string text;
+};
+
+std::vector<Line> split_lines(const std::string& text) {
+  std::vector<Line> out;
+  size_t start = 0;
+  int n = 1;
+  // A UTF-8 byte-order mark is common in exported spreadsheets.
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(start, end - start);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    out.push_back({n++, l});
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+// Splits one record; double quotes protect delimiters, "" inside quotes is a literal quote.
+// Returns false on an unterminated quote.
+bool split_fields(const std::string& line, char delim, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string cur;
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == delim) {
+      fields.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (quoted) return false;
+  fields.push_back(trim(cur));
+  // A trailing delimiter (common in exports) leaves one empty field; drop it.
+  if (fields.size() > 1 && fields.back().empty() && !line.empty() && trim(line).back() == delim)
+    fields.pop_back();
+  return true;
+}
+
+bool is_comment(const std::string& t) {
+  return t.empty() || t[0] == '#' || t.rfind("//", 0) == 0 || t[0] == '%';
+}
+
+// Strict number: the whole field, finite. With decimal_comma, ',' is the decimal separator.
+bool parse_number(const std::string& field, bool decimal_comma, double& out) {
+  if (field.empty()) return false;
+  std::string s = field;
+  if (decimal_comma) std::replace(s.begin(), s.end(), ',', '.');
+  const char* b = s.c_str();
+  char* e = nullptr;
+  errno = 0;
+  const double v = std::strtod(b, &e);
+  if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v)) return false;
+  // strtod accepts "nan", "inf", hex floats: refuse anything but plain decimal notation.
+  for (char c : s)
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' ||
+          c == 'e' || c == 'E'))
+      return false;
+  out = v;
+  return true;
+}
+
+bool looks_numeric(const std::string& f, bool decimal_comma) {
+  double v;
+  return parse_number(f, decimal_comma, v);
+}
+
+// A unit in parentheses or brackets at the end of a header, or a whole units-row field.
+bool split_unit(const std::string& header, std::string& name, std::string& unit) {
+  const std::string h = trim(header);
+  if (h.size() >= 2 && (h.back() == ')' || h.back() == ']')) {
+    const char open = h.back() == ')' ? '(' : '[';
+    const size_t p = h.rfind(open);
+    if (p != std::string::npos) {
+      name = trim(h.substr(0, p));
+      unit = trim(h.substr(p + 1, h.size() - p - 2));
+      return true;
+    }
+  }
+  name = h;
+  unit.clear();
+  return false;
+}
+
+bool is_units_row(const std::vector<std::string>& f) {
+  bool any = false;
+  for (const auto& s : f) {
+    if (s.empty()) continue;
+    std::string n, u;
+    if (!split_unit(s, n, u) || !n.empty()) return false;
+    any = true;
+  }
+  return any;
+}
+
+struct Layout {
+  char delim;
+  bool decimal_comma;
+  size_t header;  // index into lines
+  bool units_row;
+  size_t units;  // index of the units row when units_row
+  size_t first_data;
+};
+
+size_t next_content(const std::vector<Line>& lines, size_t i) {
+  while (i < lines.size() && is_comment(trim(lines[i].text))) ++i;
+  return i;
+}
+
+// Finds the header: the first line that splits into ≥ 2 non-numeric fields with some delimiter and
+// is followed (after an optional units row) by a numeric record with as many fields. Lines before
+// it are preamble ("Results Table 1", instrument settings).
+bool find_layout(const std::vector<Line>& lines, Layout& out) {
+  const char delims[] = {'\t', ';', ','};
+  std::vector<std::string> f, g;
+  for (size_t i = next_content(lines, 0); i < lines.size(); i = next_content(lines, i + 1)) {
+    const std::string& text = lines[i].text;
+    for (char d : delims) {
+      if (text.find(d) == std::string::npos) continue;
+      if (!split_fields(text, d, f) || f.size() < 2) continue;
+      const bool dc = d != ',';
+      bool names = true;
+      for (const auto& s : f)
+        if (s.empty() || looks_numeric(s, dc)) names = false;
+      if (!names) continue;
+      size_t j = next_content(lines, i + 1);
+      if (j >= lines.size()) continue;
+      bool units = false;
+      size_t u = 0;
+      if (split_fields(lines[j].text, d, g) && is_units_row(g)) {
+        units = true;
+        u = j;
+        j = next_content(lines, j + 1);
+        if (j >= lines.size()) continue;
+      }
+      if (!split_fields(lines[j].text, d, g) || g.size() != f.size()) continue;
+      if (!looks_numeric(g[0], dc)) continue;
+      out = {d, dc, i, units, u, j};
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string delim_name(char d) {
+  return d == '\t' ? "tab" : d == ';' ? "';'" : "','";
+}
+
+}  // namespace
+
+double force_unit_to_n(const std::string& unit) {
+  const std::string u = lower(trim(unit));
+  if (u == "n") return 1.0;
+  if (u == "mn") return 1e-3;
+  if (u == "kn") return 1e3;
+  if (u == "gf" || u == "g") return 9.80665e-3;
+  if (u == "kgf" || u == "kg") return 9.80665;
+  if (u == "lbf" || u == "lb") return 4.4482216152605;
+  throw std::invalid_argument("unknown force unit '" + unit +
+                              "' (expected N, mN, kN, gf, kgf or lbf)");
+}
+
+double time_unit_to_s(const std::string& unit) {
+  const std::string u = lower(trim(unit));
+  if (u.empty() || u == "s" || u == "sec") return 1.0;
+  if (u == "ms") return 1e-3;
+  if (u == "min") return 60.0;
+  throw std::invalid_argument("unknown time unit '" + unit + "' (expected s, ms or min)");
+}
+
+Table parse_table(const std::string& text, const std::string& source) {
+  const std::vector<Line> lines = split_lines(text);
+  Layout lay{};
+  if (!find_layout(lines, lay))
+    throw InputError(source, 0, "",
+                     "no header row found: expected a row of column names separated by ',', ';' "
+                     "or tab, followed by numeric rows with as many fields");
+  Table t;
+  t.source = source;
+  t.delimiter = lay.delim;
+  t.decimal_comma = lay.decimal_comma;
+  t.header_line = lines[lay.header].number;
+  std::vector<std::string> f;
+  split_fields(lines[lay.header].text, lay.delim, f);
+  std::vector<std::string> unit_fields;
+  if (lay.units_row) split_fields(lines[lay.units].text, lay.delim, unit_fields);
+  for (size_t c = 0; c < f.size(); ++c) {
+    TableColumn col;
+    col.header = f[c];
+    split_unit(f[c], col.name, col.unit);
+    if (lay.units_row && c < unit_fields.size() && !unit_fields[c].empty()) {
+      std::string n, u;
+      split_unit(unit_fields[c], n, u);
+      if (!col.unit.empty() && lower(col.unit) != lower(u))
+        throw InputError(source, lines[lay.units].number, col.name,
+                         "units row says '" + u + "' but the header says '" + col.unit + "'");
+      col.unit = u;
+    }
+    for (const auto& other : t.columns)
+      if (lower(other.name) == lower(col.name))
+        throw InputError(source, t.header_line, col.name, "duplicate column name");
+    t.columns.push_back(col);
+  }
+  t.values.assign(t.columns.size(), {});
+  for (size_t i = next_content(lines, lay.first_data); i < lines.size();
+       i = next_content(lines, i + 1)) {
+    const Line& l = lines[i];
+    if (!split_fields(l.text, lay.delim, f))
+      throw InputError(source, l.number, "", "unterminated quote");
+    if (f.size() != t.columns.size())
+      throw InputError(source, l.number, "",
+                       "expected " + std::to_string(t.columns.size()) + " fields separated by " +
+                           delim_name(lay.delim) + " (as in the header on line " +
+                           std::to_string(t.header_line) + "), found " + std::to_string(f.size()));
+    for (size_t c = 0; c < f.size(); ++c) {
+      double v;
+      if (f[c].empty())
+        throw InputError(source, l.number, t.columns[c].name, "empty value (expected a number)");
+      if (!parse_number(f[c], lay.decimal_comma, v))
+        throw InputError(
+            source, l.number, t.columns[c].name,
+            "'" + f[c] + "' is not a number" +
+                (lay.decimal_comma ? " (decimal comma expected with this separator)" : ""));
+      t.values[c].push_back(v);
+    }
+    t.lines.push_back(l.number);
+  }
+  if (t.lines.empty()) throw InputError(source, t.header_line, "", "no data rows after the header");
+  return t;
+}
+
+Table read_table(const std::string& path) {
+  return parse_table(io::read_file(path), path);
+}
+
+namespace {
+
+bool contains(const std::string& hay, const char* needle) {
+  return hay.find(needle) != std::string::npos;
+}
+
+bool is_force_unit(const std::string& u) {
+  try {
+    force_unit_to_n(u);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+int find_named(const Table& t, const std::string& want, const std::string& role) {
+  const std::string w = lower(trim(want));
+  for (size_t c = 0; c < t.columns.size(); ++c)
+    if (lower(t.columns[c].name) == w || lower(t.columns[c].header) == w)
+      return static_cast<int>(c);
+  std::string have;
+  for (const auto& c : t.columns) have += (have.empty() ? "" : ", ") + ("'" + c.header + "'");
+  throw InputError(t.source, t.header_line, want,
+                   "no " + role + " column of that name (columns: " + have + ")");
+}
+
+std::string list_names(const Table& t, const std::vector<int>& idx) {
+  std::string s;
+  for (int i : idx) s += (s.empty() ? "" : ", ") + ("'" + t.columns[i].header + "'");
+  return s;
+}
+
+}  // namespace
+
+LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_time,
+                         bool need_force, bool need_adc, int adc_full_code,
+                         const std::vector<std::string>& sensor_names) {
+  const int ncol = static_cast<int>(t.columns.size());
+  auto lname = [&](int c) { return lower(t.columns[c].name); };
+  auto lunit = [&](int c) { return lower(t.columns[c].unit); };
+
+  int time_col = -1, force_col = -1;
+  if (!choice.time.empty()) {
+    time_col = find_named(t, choice.time, "time");
+  } else {
+    std::vector<int> cand;
+    for (int c = 0; c < ncol; ++c) {
+      const std::string n = lname(c), u = lunit(c);
+      if (u == "s" || u == "ms" || u == "min" || u == "sec" || contains(n, "time") ||
+          contains(n, "zeit") || n == "t")
+        cand.push_back(c);
+    }
+    if (cand.size() > 1)
+      throw InputError(
+          t.source, t.header_line, "time",
+          "ambiguous time column (" + list_names(t, cand) + "): choose with --time-col");
+    if (cand.size() == 1) time_col = cand[0];
+  }
+  if (!choice.force.empty()) {
+    force_col = find_named(t, choice.force, "force");
+  } else {
+    std::vector<int> cand;
+    for (int c = 0; c < ncol; ++c)
+      if (c != time_col && (is_force_unit(t.columns[c].unit) || contains(lname(c), "force") ||
+                            contains(lname(c), "load") || contains(lname(c), "kraft")))
+        cand.push_back(c);
+    if (cand.size() > 1)
+      throw InputError(
+          t.source, t.header_line, "force",
+          "ambiguous force column (" + list_names(t, cand) + "): choose with --force-col");
+    if (cand.size() == 1) force_col = cand[0];
+  }
+  std::vector<int> adc_cols;
+  if (!choice.adc.empty()) {
+    for (const auto& a : choice.adc) {
+      const int c = find_named(t, a, "ADC");
+      adc_cols.push_back(c);
+    }
+  } else {
+    for (int c = 0; c < ncol; ++c) {
+      if (c == time_col || c == force_col) continue;
+      const std::string n = lname(c), u = lunit(c);
+      bool adc = contains(n, "adc") || contains(n, "raw") || contains(n, "count") ||
+                 contains(n, "code") || u == "counts" || u == "count" || u == "lsb";
+      for (const auto& s : sensor_names)
+        if (lower(s) == n) adc = true;
+      if (adc) adc_cols.push_back(c);
+    }
+  }
+
+  LogStream out;
+  out.source = t.source;
+  out.lines = t.lines;
+  const size_t rows = t.lines.size();
+  if (need_time && time_col < 0)
+    throw InputError(t.source, t.header_line, "time",
+                     "no time column found (expected a unit s/ms/min or a name containing 'time'; "
+                     "choose with --time-col)");
+  if (need_force && force_col < 0)
+    throw InputError(t.source, t.header_line, "force",
+                     "no force column found (expected a force unit N/kN/gf/kgf/lbf or a name "
+                     "containing 'force' or 'load'; choose with --force-col)");
+  if (need_adc && adc_cols.empty())
+    throw InputError(t.source, t.header_line, "adc",
+                     "no ADC column found (expected a name containing 'adc', 'raw', 'counts' or a "
+                     "sensor name; choose with --adc-col)");
+  if (time_col >= 0) {
+    const TableColumn& col = t.columns[time_col];
+    double k;
+    try {
+      k = time_unit_to_s(col.unit);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(t.source, t.header_line, col.name, e.what());
+    }
+    out.has_time = true;
+    out.time_s.resize(rows);
+    for (size_t r = 0; r < rows; ++r) {
+      out.time_s[r] = t.values[time_col][r] * k;
+      if (r > 0 && !(out.time_s[r] > out.time_s[r - 1]))
+        throw InputError(t.source, t.lines[r], col.name,
+                         "time must increase strictly (previous row has " +
+                             std::to_string(t.values[time_col][r - 1]) + ")");
+    }
+  }
+  if (force_col >= 0) {
+    const TableColumn& col = t.columns[force_col];
+    if (col.unit.empty())
+      throw InputError(t.source, t.header_line, col.name,
+                       "force column has no unit: give it in the header ('Force (N)') or in a "
+                       "units row");
+    double k;
+    try {
+      k = force_unit_to_n(col.unit);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(t.source, t.header_line, col.name, e.what());
+    }
+    out.has_force = true;
+    out.force_n.resize(rows);
+    for (size_t r = 0; r < rows; ++r) out.force_n[r] = t.values[force_col][r] * k;
+  }
+  for (int c : adc_cols) {
+    const TableColumn& col = t.columns[c];
+    for (size_t r = 0; r < rows; ++r) {
+      const double v = t.values[c][r];
+      if (v < 0 || v > adc_full_code)
+        throw InputError(
+            t.source, t.lines[r], col.name,
+            "ADC value " + std::to_string(v) + " outside 0…" + std::to_string(adc_full_code));
+    }
+    out.adc_names.push_back(col.name);
+    out.adc.push_back(t.values[c]);
+  }
+  return out;
+}
+
+}  // namespace foldhand::calibrate

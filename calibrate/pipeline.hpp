@@ -1,0 +1,43 @@
+#pragma once
+// From lab logs to a calibration set: read, align (two-stream), preprocess, fit every sensor.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibrate/alignment.hpp"
+#include "calibrate/calibration.hpp"
+#include "calibrate/fit.hpp"
+#include "calibrate/log_reader.hpp"
+#include "calibrate/preprocess.hpp"
+#include "calibrate/series.hpp"
+#include "model/hand/hand.hpp"
+
+namespace foldhand::calibrate {
+
+struct FitRequest {
+  std::vector<std::string> logs;  // single-file logs (time optional, force, ADC column(s))
+  std::string tester_log;         // two-stream: tester (time, force) ...
+  std::string controller_log;     // ... and controller (time, ADC per sensor)
+  std::string sensor;             // sensor name / ADC column to fit ("" = every ADC column)
+  ColumnChoice columns;
+  PreprocessOptions preprocess;
+  FitOptions fit;
+  AlignmentOptions alignment;
+  std::string options_text;  // recorded as provenance
+};
+
+struct CalibrationRun {
+  CalibrationSet set;
+  std::vector<SensorSeries> series;  // per sensor, as fitted
+  std::vector<SensorFit> fits;
+  std::optional<Alignment> alignment;
+};
+
+// Throws InputError on bad input (file:line and column named).
+CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand);
+
+// The front end for a sensor: the hand's sensor of that name, else — when all the hand's sensors
+// share one front end — that one. Throws InputError otherwise.
+model::SensorFrontEnd front_end_for(const model::Hand& hand, const std::string& sensor);
+
+}  // namespace foldhand::calibrate

@@ -10,9 +10,17 @@ int index_by_name(const Vec& v, const std::string& name) {
 }
 }  // namespace
 
-int Hand::frame_index(const std::string& n) const { return index_by_name(palm.frames, n); }
-int Hand::finger_index(const std::string& n) const { return index_by_name(fingers, n); }
-int Hand::servo_index(const std::string& n) const { return index_by_name(servos, n); }
-int Hand::sensor_index(const std::string& n) const { return index_by_name(sensors, n); }
+int Hand::frame_index(const std::string& n) const {
+  return index_by_name(palm.frames, n);
+}
+int Hand::finger_index(const std::string& n) const {
+  return index_by_name(fingers, n);
+}
+int Hand::servo_index(const std::string& n) const {
+  return index_by_name(servos, n);
+}
+int Hand::sensor_index(const std::string& n) const {
+  return index_by_name(sensors, n);
+}
 
 }  // namespace foldhand::model

@@ -27,7 +27,8 @@ struct TorsionSpringGeometry {
   double wire_diameter_m = 0;
   double outer_diameter_m = 0;
   double total_coils = 0;
-  double free_leg_angle_rad = 0;  // angle between the legs when unloaded (datasheet "free position")
+  double free_leg_angle_rad =
+      0;  // angle between the legs when unloaded (datasheet "free position")
   WireMaterial material = WireMaterial::kMusicWire;
 };
 
@@ -58,9 +59,9 @@ struct Phalanx {
   double width_m = 0;
   double joint_min_rad = 0;
   double joint_max_rad = 0;
-  double contact_at = 0.5;            // contact candidate, as a fraction of the length from the joint
-  double tendon_moment_arm_m = 0;     // flexor tendon's moment arm about this joint
-  DorsalSpring dorsal;                // extension spring across this joint
+  double contact_at = 0.5;         // contact candidate, as a fraction of the length from the joint
+  double tendon_moment_arm_m = 0;  // flexor tendon's moment arm about this joint
+  DorsalSpring dorsal;             // extension spring across this joint
 };
 
 // The compliant rotating finger base (Fig. 2c): a passive revolute joint with a torsion spring.
@@ -83,7 +84,7 @@ struct Finger {
   std::string frame;  // metacarpal frame it is mounted on
   Pose mount;
   CompliantBase base;
-  std::vector<Phalanx> phalanges;  // proximal first; one flexion joint per phalanx
+  std::vector<Phalanx> phalanges;     // proximal first; one flexion joint per phalanx
   double tendon_pulley_radius_m = 0;  // finger servo pulley
   std::string servo;
   std::string sensor;  // fingertip sensor name ("" for none)
@@ -92,8 +93,8 @@ struct Finger {
 // One metacarpal frame of the fan-shaped palm (Fig. 2d, 4c).
 struct PalmFrame {
   std::string name;
-  int side = 0;   // +1 thumb side, −1 little side, 0 fixed (middle)
-  int layer = 0;  // stacking layer; the frame's plate sits at z = layer · d
+  int side = 0;                  // +1 thumb side, −1 little side, 0 fixed (middle)
+  int layer = 0;                 // stacking layer; the frame's plate sits at z = layer · d
   double abduction_min_rad = 0;  // compression stop (adducted pose is 0)
   double abduction_max_rad = 0;  // abduction stop
   // Angular position of the tendon hole at φ = 0, from +y, positive towards the frame's own side
@@ -117,10 +118,10 @@ struct PalmTendon {
 };
 
 struct Palm {
-  double hole_radius_l1_m = 0;    // l1: hole distance from the base axis
-  double layer_offset_d_m = 0;    // d: offset between adjacent frames' plates along the axis
-  double plate_thickness_b_m = 0; // b: each traversed plate adds b to the tendon path
-  double pulley_radius_m = 0;     // palm servo pulley
+  double hole_radius_l1_m = 0;     // l1: hole distance from the base axis
+  double layer_offset_d_m = 0;     // d: offset between adjacent frames' plates along the axis
+  double plate_thickness_b_m = 0;  // b: each traversed plate adds b to the tendon path
+  double pulley_radius_m = 0;      // palm servo pulley
   std::string servo;
   std::vector<PalmFrame> frames;
   std::vector<PalmSpring> springs;
@@ -135,7 +136,7 @@ struct Servo {
   double pulse_min_us = 0;
   double pulse_neutral_us = 0;
   double pulse_max_us = 0;
-  double period_us = 0;  // PWM period (20000 µs at 50 Hz)
+  double period_us = 0;   // PWM period (20000 µs at 50 Hz)
   double travel_rad = 0;  // angle swept from pulse_min to pulse_max
   int direction = 1;      // +1: longer pulse winds the tendon; −1: the reverse
   double stall_torque_nm = 0;
@@ -168,7 +169,7 @@ struct Control {
   double kp_deg_per_n = 0;            // PD: thumb servo angle increment per N of force error
   double kd_deg_s_per_n = 0;
   double loop_period_s = 0;
-  double output_clamp_deg = 0;        // largest thumb command change per loop
+  double output_clamp_deg = 0;  // largest thumb command change per loop
   double max_fingertip_force_n = 0;
   double max_tendon_tension_n = 0;
 };

@@ -2,6 +2,7 @@
 // Forward kinematics of one finger chain on the fan palm (Eq. 1: T_{i,k} = ^{b_h}T · ^{k}T),
 // written once and templated on the scalar so it runs in double and in ceres::Jet.
 // Joint vector q = [φ, β, θ_1 … θ_n] (FingerChain::dofs()).
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 

@@ -1,0 +1,89 @@
+// Model benchmarks: chain evaluations per second (double and Jet) and the Monte Carlo workspace.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "model/hand/default_hand.hpp"
+#include "model/kinematics/jacobian.hpp"
+#include "model/palm/palm_equilibrium.hpp"
+#include "model/workspace/reachable_workspace.hpp"
+
+using namespace foldhand::model;
+
+namespace {
+
+std::vector<double> random_postures(const FingerChain& c, int n) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 1.5);
+  std::vector<double> q(static_cast<size_t>(n * kMaxDofs));
+  for (double& v : q) v = u(rng);
+  (void)c;
+  return q;
+}
+
+void chain_double(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 4096;
+  const auto q = random_postures(c, kN);
+  for (auto _ : state) {
+    for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_position(c, &q[i * kMaxDofs]));
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+}
+
+void chain_pose_double(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 1024;
+  const auto q = random_postures(c, kN);
+  for (auto _ : state) {
+    for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(finger_pose(c, &q[i * kMaxDofs]));
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+}
+
+void chain_jet(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 1024;
+  const auto q = random_postures(c, kN);
+  for (auto _ : state) {
+    for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_jacobian(c, &q[i * kMaxDofs]));
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+}
+
+void workspace(benchmark::State& state) {
+  const Hand h = default_hand();
+  WorkspaceOptions o;
+  o.state = HandState::kFolding;
+  o.samples = static_cast<uint64_t>(state.range(0));
+  o.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(reachable_workspace(h, o).hand.hull_m3);
+  state.SetItemsProcessed(state.iterations() * state.range(0) *
+                          static_cast<int64_t>(h.fingers.size()));
+}
+
+void palm_equilibrium(benchmark::State& state) {
+  const PalmGeometry g = make_palm_geometry(default_hand());
+  const double s = 0.5 * full_release(g);
+  for (auto _ : state) benchmark::DoNotOptimize(solve_palm_equilibrium(g, s).energy_j);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(chain_double, thumb_tip, "thumb");
+BENCHMARK_CAPTURE(chain_double, index_tip, "index");
+BENCHMARK_CAPTURE(chain_pose_double, thumb_full_pose, "thumb");
+BENCHMARK_CAPTURE(chain_jet, thumb_tip_jacobian, "thumb");
+BENCHMARK_CAPTURE(chain_jet, index_tip_jacobian, "index");
+// 2^20 ≈ 10^6 samples per finger (5 fingers) and a total of 10^6 samples (2^18 per finger ≈ 1.3 M),
+// on one and two threads; includes the palm fold table solve and every hull.
+BENCHMARK(workspace)
+    ->Args({1 << 18, 1})
+    ->Args({1 << 18, 2})
+    ->Args({1 << 20, 2})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(palm_equilibrium)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

@@ -1,0 +1,23 @@
+#pragma once
+// Voxel-occupancy volume: the number of cubic cells of side h that contain at least one sample,
+// times h³. Unlike a convex hull it does not fill concavities, so it bounds a non-convex
+// reachable set more tightly (MODEL-NOTES §2, η); it converges from below as samples grow and
+// depends on h (a thin set is thickened to about one cell), so reports state h.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace foldhand::model {
+
+// Sorted, de-duplicated cell keys of the points for cell size h (m). Cells are indexed from the
+// origin, 21 bits per axis (±1 048 576 cells: ±1 km at 1 mm).
+std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, double h);
+
+// Union of sorted key sets.
+std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets);
+
+inline double voxel_volume(size_t cells, double h) {
+  return static_cast<double>(cells) * h * h * h;
+}
+
+}  // namespace foldhand::model

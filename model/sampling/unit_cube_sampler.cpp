@@ -1,0 +1,76 @@
+#include "model/sampling/unit_cube_sampler.hpp"
+
+#include <boost/random/sobol.hpp>
+#include <stdexcept>
+
+namespace foldhand::model {
+namespace {
+
+uint32_t reverse_bits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+// Burley's improved Laine–Karras permutation: each output bit depends only on the same and
+// lower input bits, which on bit-reversed values is a nested uniform scramble.
+uint32_t laine_karras(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+
+uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+constexpr double kTwoPow32 = 4294967296.0;
+constexpr double kTwoPowMinus53 = 1.0 / 9007199254740992.0;
+
+}  // namespace
+
+SamplerKind parse_sampler_kind(const std::string& name) {
+  if (name == "sobol") return SamplerKind::kSobol;
+  if (name == "random") return SamplerKind::kRandom;
+  throw std::invalid_argument("unknown sampler '" + name + "' (expected sobol or random)");
+}
+
+const char* sampler_kind_name(SamplerKind kind) {
+  return kind == SamplerKind::kSobol ? "sobol" : "random";
+}
+
+UnitCubeSampler::UnitCubeSampler(SamplerKind kind, int dims, uint64_t seed, uint64_t stream)
+    : kind_(kind), dims_(dims), seed_(seed), stream_(stream) {
+  if (dims < 1) throw std::invalid_argument("sampler: dims must be ≥ 1");
+  for (int d = 0; d < dims; ++d) {
+    scramble_seed_.push_back(static_cast<uint32_t>(
+        splitmix64(splitmix64(seed ^ splitmix64(stream + 0x51ull)) + static_cast<uint64_t>(d)) >>
+        32));
+  }
+}
+
+void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
+  if (kind_ == SamplerKind::kSobol) {
+    boost::random::sobol_engine<uint32_t, 32> engine(static_cast<std::size_t>(dims_));
+    engine.seed(begin);
+    for (uint64_t i = 0; i < count; ++i)
+      for (int d = 0; d < dims_; ++d) {
+        const uint32_t x = owen_scramble(engine(), scramble_seed_[static_cast<size_t>(d)]);
+        out[i * dims_ + d] = (static_cast<double>(x) + 0.5) / kTwoPow32;
+      }
+    return;
+  }
+  const uint64_t key = splitmix64(seed_ ^ splitmix64(stream_ * 0x2545f4914f6cdd1dull + 1));
+  for (uint64_t i = 0; i < count; ++i)
+    for (int d = 0; d < dims_; ++d) {
+      const uint64_t r = splitmix64(key ^ splitmix64((begin + i) * 64 + static_cast<uint64_t>(d)));
+      out[i * dims_ + d] = static_cast<double>(r >> 11) * kTwoPowMinus53;
+    }
+}
+
+}  // namespace foldhand::model

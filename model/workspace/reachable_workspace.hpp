@@ -1,0 +1,54 @@
+#pragma once
+// Reachable workspace of the hand (Sec. III.A, Fig. 3b–d): the set of fingertip positions over all
+// feasible postures of every finger in a hand state, estimated by Monte Carlo. The hand's set is
+// the union of the fingers' sets. Volumes by Quickhull (convex hull of the samples; the paper's
+// estimator) and by voxel occupancy (no concavities filled); the standard errors come from R
+// independent replicates (independent scrambles / streams) of N/R samples each.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/hand/hand.hpp"
+#include "model/sampling/unit_cube_sampler.hpp"
+#include "model/workspace/hand_state.hpp"
+
+namespace foldhand::model {
+
+struct WorkspaceOptions {
+  HandState state = HandState::kFolding;
+  uint64_t samples = 1u << 18;  // per finger, split over the replicates
+  uint64_t seed = 1;
+  SamplerKind sampler = SamplerKind::kSobol;
+  int replicates = 4;
+  double voxel_size_m = 2e-3;
+  int palm_table_rows = 65;
+  int threads = 0;           // 0: all hardware threads
+  bool keep_points = false;  // keep the samples (for PLY export and plots)
+};
+
+struct VolumeEstimate {
+  double hull_m3 = 0;  // from all N samples
+  double voxel_m3 = 0;
+  double hull_se_m3 = 0;  // sd over replicates / √R
+  double voxel_se_m3 = 0;
+  std::vector<double> hull_replicates_m3;
+  std::vector<double> voxel_replicates_m3;
+};
+
+struct FingerWorkspace {
+  std::string name;
+  VolumeEstimate volume;
+  Eigen::Vector3d min_m = Eigen::Vector3d::Zero(), max_m = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points;  // when keep_points
+};
+
+struct WorkspaceResult {
+  WorkspaceOptions options;
+  std::vector<FingerWorkspace> fingers;
+  VolumeEstimate hand;  // union of the fingers' sets
+};
+
+WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& options);
+
+}  // namespace foldhand::model

@@ -1,0 +1,211 @@
+#include "studies/paper_study.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "model/io/atomic_file.hpp"
+#include "model/io/gnuplot.hpp"
+#include "model/io/sha256.hpp"
+#include "model/io/version.hpp"
+#include "model/palm/palm_table.hpp"
+#include "model/workspace/workspace_export.hpp"
+#include "studies/report_document.hpp"
+
+namespace foldhand::studies {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// A finished section's result, stored under a key that changes with anything it depends on.
+class SectionCache {
+ public:
+  explicit SectionCache(std::string dir) : dir_(std::move(dir)) { io::make_directories(dir_); }
+  bool load(const std::string& name, const std::string& key, Json& out) const {
+    const std::string p = path(name);
+    if (!fs::exists(p)) return false;
+    try {
+      Json j = Json::parse(io::read_file(p));
+      if (j.value("key", "") != key) return false;
+      out = j["result"];
+      return true;
+    } catch (const std::exception&) {
+      return false;  // unreadable cache: recompute
+    }
+  }
+  void store(const std::string& name, const std::string& key, const Json& result) const {
+    Json j;
+    j["key"] = key;
+    j["result"] = result;
+    io::write_file_atomic(path(name), j.dump());
+  }
+
+ private:
+  std::string path(const std::string& name) const { return dir_ + "/" + name + ".json"; }
+  std::string dir_;
+};
+
+void progress(const std::string& msg) {
+  std::cerr << "foldhand study paper: " << msg << std::endl;
+}
+
+std::string cm3(double m3, double se) {
+  return format("%.1f ± %.1f", m3 * 1e6, se * 1e6);
+}
+
+}  // namespace
+
+std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  io::make_directories(opt.out_dir);
+  const SectionCache cache(opt.out_dir + "/cache");
+  const uint64_t samples =
+      opt.workspace_samples ? opt.workspace_samples : (opt.quick ? (1u << 12) : (1u << 18));
+  const std::string base_key = std::string(kVersion) + "|" + in.hand_sha256;
+  Json results;
+  results["version"] = kVersion;
+  results["hand_file"] = in.hand_source;
+  results["hand_sha256"] = in.hand_sha256;
+
+  ReportDocument doc;
+  doc.heading(1, "Folding Hand: paper study");
+  doc.paragraph("Hand **" + in.hand.name + "** (`" + in.hand_source + "`, canonical sha256 `" +
+                in.hand_sha256 + "`), foldhand " + kVersion +
+                ". Units: lengths in mm, volumes in cm³, angles in degrees (computed in SI).");
+
+  // ---- Reachable workspace, Fig. 3b–d ----
+  doc.heading(2, "Reachable workspace (Fig. 3b–d)");
+  doc.paragraph(format(
+      "Monte Carlo over every finger's joints (flexion, compliant base, palm-servo angle as the "
+      "state allows), %llu scrambled-Sobol' samples per finger in %d independent replicates, seed "
+      "%llu. Fingertip positions; the hand's set is the union of the fingers'. Volumes by "
+      "Quickhull (convex hull, the paper's estimator) and by 2 mm voxel occupancy; ± is one "
+      "standard error over the replicates.",
+      static_cast<unsigned long long>(samples), opt.replicates,
+      static_cast<unsigned long long>(opt.seed)));
+  std::vector<std::vector<std::string>> vol_rows;
+  Json ws_json = Json::object();
+  std::vector<double> hull_by_state;
+  std::vector<double> se_by_state;
+  for (const char* state : {"fixed", "compliant", "folding"}) {
+    const std::string key =
+        base_key + format("|ws|%s|%llu|%llu|%d", state, static_cast<unsigned long long>(samples),
+                          static_cast<unsigned long long>(opt.seed), opt.replicates);
+    const std::string png = std::string("workspace_") + state + ".png";
+    Json j;
+    if (cache.load(std::string("workspace_") + state, key, j) &&
+        fs::exists(opt.out_dir + "/" + png)) {
+      progress(std::string("workspace ") + state + ": cached");
+    } else {
+      progress(std::string("workspace ") + state + " ...");
+      model::WorkspaceOptions w;
+      w.state = model::parse_hand_state(state);
+      w.samples = samples;
+      w.seed = opt.seed;
+      w.replicates = opt.replicates;
+      w.keep_points = true;
+      const auto r = model::reachable_workspace(in.hand, w);
+      model::plot_workspace(r, opt.out_dir + "/" + png,
+                            std::string("Reachable workspace, ") + state);
+      j = model::workspace_to_json(r, {in.hand_source, in.hand_sha256});
+      cache.store(std::string("workspace_") + state, key, j);
+    }
+    ws_json[state] = j;
+    hull_by_state.push_back(j["hull_volume_m3"].get<double>());
+    se_by_state.push_back(j["hull_volume_se_m3"].get<double>());
+    vol_rows.push_back({state, cm3(j["hull_volume_m3"], j["hull_volume_se_m3"]),
+                        cm3(j["voxel_volume_m3"], j["voxel_volume_se_m3"])});
+  }
+  doc.table({"state", "hull volume [cm³]", "voxel volume [cm³]"}, vol_rows);
+  const bool grows =
+      hull_by_state[0] + 2 * se_by_state[0] < hull_by_state[1] - 2 * se_by_state[1] &&
+      hull_by_state[1] + 2 * se_by_state[1] < hull_by_state[2] - 2 * se_by_state[2];
+  doc.paragraph(std::string("Paper's claim (Fig. 3): the reachable volume grows from fixed palm → "
+                            "compliant base → folding palm with compliant base. **") +
+                (grows ? "Holds" : "Does not hold") +
+                "** here (each step larger than two standard errors of both states).");
+  for (const char* state : {"fixed", "compliant", "folding"})
+    doc.image(std::string("workspace_") + state + ".png",
+              std::string("Reachable workspace, ") + state);
+  results["workspace"] = ws_json;
+  results["workspace_grows_fixed_compliant_folding"] = grows;
+
+  // ---- Palm fold table ----
+  doc.heading(2, "Palm fold table (Sec. II.B, Eq. 9 geometry)");
+  {
+    const int rows = 11;
+    const std::string key = base_key + format("|palm|%d", rows);
+    Json j;
+    if (cache.load("palm", key, j)) {
+      progress("palm table: cached");
+    } else {
+      progress("palm table ...");
+      const model::PalmTable t = model::palm_fold_table(in.hand, rows);
+      j["full_release_mm"] = t.full_release_m * 1e3;
+      j["rows"] = Json::array();
+      for (const auto& r : t.rows) {
+        Json row;
+        row["servo_angle_deg"] = r.servo_angle_rad * kRadToDeg;
+        row["tendon_release_mm"] = r.tendon_release_m * 1e3;
+        for (size_t k = 0; k < in.hand.palm.frames.size(); ++k)
+          row["frame_angles_deg"][in.hand.palm.frames[k].name] = r.frame_angles_rad[k] * kRadToDeg;
+        for (size_t k = 0; k < in.hand.palm.tendons.size(); ++k)
+          row["tendon_tension_n"][in.hand.palm.tendons[k].name] = r.tendon_tension_n[k];
+        row["servo_torque_nm"] = r.servo_torque_nm;
+        j["rows"].push_back(row);
+      }
+      cache.store("palm", key, j);
+    }
+    doc.paragraph(format(
+        "Quasi-static equilibrium of the frames (torsion-spring energy minimised subject to both "
+        "tendons' lengths and the stops, Ipopt with Jet derivatives). Full release %.2f mm of "
+        "tendon. Angles are each frame's abduction from the adducted pose.",
+        j["full_release_mm"].get<double>()));
+    std::vector<std::string> header = {"servo [°]", "release [mm]"};
+    for (const auto& f : in.hand.palm.frames)
+      if (f.side != 0) header.push_back(f.name + " [°]");
+    for (const auto& t : in.hand.palm.tendons) header.push_back("T " + t.name + " [N]");
+    header.push_back("servo torque [N·m]");
+    std::vector<std::vector<std::string>> rows_txt;
+    for (const auto& r : j["rows"]) {
+      std::vector<std::string> row = {format("%.1f", r["servo_angle_deg"].get<double>()),
+                                      format("%.2f", r["tendon_release_mm"].get<double>())};
+      for (const auto& f : in.hand.palm.frames)
+        if (f.side != 0) row.push_back(format("%.1f", r["frame_angles_deg"][f.name].get<double>()));
+      for (const auto& t : in.hand.palm.tendons)
+        row.push_back(format("%.2f", r["tendon_tension_n"][t.name].get<double>()));
+      row.push_back(format("%.4f", r["servo_torque_nm"].get<double>()));
+      rows_txt.push_back(row);
+    }
+    doc.table(header, rows_txt);
+    results["palm"] = j;
+  }
+
+  // ---- Provenance ----
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  doc.heading(2, "Provenance");
+  doc.table({"item", "value"}, {{"foldhand version", kVersion},
+                                {"hand", in.hand_source},
+                                {"hand sha256 (canonical YAML)", in.hand_sha256},
+                                {"seed", std::to_string(opt.seed)},
+                                {"workspace samples per finger", std::to_string(samples)},
+                                {"replicates", std::to_string(opt.replicates)},
+                                {"mode", opt.quick ? "quick" : "default"},
+                                {"wall time of this run", format("%.1f s", secs)}});
+  results["seed"] = opt.seed;
+  results["workspace_samples"] = samples;
+  results["replicates"] = opt.replicates;
+
+  const std::string md = opt.out_dir + "/report.md";
+  io::write_file_atomic(md, doc.markdown());
+  io::write_file_atomic(opt.out_dir + "/report.html", doc.html("Folding Hand: paper study"));
+  io::write_file_atomic(opt.out_dir + "/results.json", results.dump(2) + "\n");
+  progress(format("done in %.1f s: %s", secs, md.c_str()));
+  return md;
+}
+
+}  // namespace foldhand::studies

@@ -852,6 +852,22 @@ class Validator {
              "frame '" + pm.frames[i].name + "' is on no palm tendon route, so nothing closes it");
     }
 
+    // ---- sensors ----
+    unique_names("sensors", h.sensors, "sensor");
+    for (size_t i = 0; i < h.sensors.size(); ++i) {
+      const Sensor& s = h.sensors[i];
+      const std::string p = elem("sensors", i);
+      reference(p + ".finger", s.finger, h.finger_index(s.finger), "finger", finger_names);
+      positive(p + ".full_scale_n", s.full_scale_n, kN);
+      const SensorFrontEnd& fe = s.front_end;
+      finite(p + ".front_end.v_ref_v", fe.v_ref_v);
+      if (fe.v_ref_v == 0) fail(p + ".front_end.v_ref_v", "must be nonzero (it drives the sensor)");
+      positive(p + ".front_end.feedback_resistance_ohm", fe.feedback_resistance_ohm, kOhm);
+      if (fe.adc_bits < 8 || fe.adc_bits > 16)
+        fail(p + ".front_end.adc_bits", "must lie in [8, 16], got " + std::to_string(fe.adc_bits));
+      positive(p + ".front_end.adc_reference_v", fe.adc_reference_v, kV);
+    }
+
     // ---- fingers ----
     if (h.fingers.empty()) fail("fingers", "at least one finger is required");
     unique_names("fingers", h.fingers, "finger");
@@ -914,22 +930,6 @@ class Validator {
       }
     }
 
-    // ---- sensors ----
-    unique_names("sensors", h.sensors, "sensor");
-    for (size_t i = 0; i < h.sensors.size(); ++i) {
-      const Sensor& s = h.sensors[i];
-      const std::string p = elem("sensors", i);
-      reference(p + ".finger", s.finger, h.finger_index(s.finger), "finger", finger_names);
-      positive(p + ".full_scale_n", s.full_scale_n, kN);
-      const SensorFrontEnd& fe = s.front_end;
-      finite(p + ".front_end.v_ref_v", fe.v_ref_v);
-      if (fe.v_ref_v == 0) fail(p + ".front_end.v_ref_v", "must be nonzero (it drives the sensor)");
-      positive(p + ".front_end.feedback_resistance_ohm", fe.feedback_resistance_ohm, kOhm);
-      if (fe.adc_bits < 8 || fe.adc_bits > 16)
-        fail(p + ".front_end.adc_bits", "must lie in [8, 16], got " + std::to_string(fe.adc_bits));
-      positive(p + ".front_end.adc_reference_v", fe.adc_reference_v, kV);
-    }
-
     // ---- contact, control, envelope ----
     positive("contact.friction_mu", h.contact.friction_mu, kNone);
     const Control& c = h.control;
@@ -970,19 +970,22 @@ Json torsion_tree(const TorsionSpring& s) {
   Json j = Json::object();
   if (s.geometry) {
     const auto& g = *s.geometry;
-    j["wire_diameter_mm"] = num(g.wire_diameter_m, kMm);
-    j["outer_diameter_mm"] = num(g.outer_diameter_m, kMm);
-    j["total_coils"] = num(g.total_coils, kNone);
-    j["free_leg_angle_deg"] = num(g.free_leg_angle_rad, kDeg);
-    j["material"] = wire_material_name(g.material);
+    const double d = file_value(g.wire_diameter_m, kMm), od = file_value(g.outer_diameter_m, kMm);
+    const double n = file_value(g.total_coils, kNone);
     // The rate a reader will resolve, from the values as written.
     TorsionSpringGeometry w = g;
-    w.wire_diameter_m = j["wire_diameter_mm"].get<double>() * kMm.to_si;
-    w.outer_diameter_m = j["outer_diameter_mm"].get<double>() * kMm.to_si;
-    w.total_coils = j["total_coils"].get<double>();
+    w.wire_diameter_m = d * kMm.to_si;
+    w.outer_diameter_m = od * kMm.to_si;
+    w.total_coils = n;
     char buf[96];
-    std::snprintf(buf, sizeof buf, "resolves to %.4g N·mm/rad", torsion_rate_nm_per_rad(w) * 1e3);
+    std::snprintf(buf, sizeof buf, "by wire geometry: resolves to %.4g N·mm/rad",
+                  torsion_rate_nm_per_rad(w) * 1e3);
     j["#rate"] = buf;
+    j["wire_diameter_mm"] = d;
+    j["outer_diameter_mm"] = od;
+    j["total_coils"] = n;
+    j["free_leg_angle_deg"] = num(g.free_leg_angle_rad, kDeg);
+    j["material"] = wire_material_name(g.material);
   } else {
     j["rate_nmm_per_rad"] = num(s.rate_nm_per_rad, kNmmPerRad);
   }
@@ -1005,7 +1008,9 @@ Json hand_tree(const Hand& h) {
   palm["plate_thickness_b_mm"] = num(p.plate_thickness_b_m, kMm);
   palm["pulley_radius_mm"] = num(p.pulley_radius_m, kMm);
   palm["servo"] = p.servo;
-  palm["#2"] = "side: 1 thumb side, 0 the fixed middle frame, -1 little side";
+  palm["#2"] =
+      "side: 1 thumb side, 0 the fixed middle frame, -1 little side; hole_angle_deg is "
+      "measured from +y towards the frame's own side";
   palm["frames"] = Json::array();
   for (const auto& f : p.frames) {
     Json j = Json::object();

@@ -1,0 +1,788 @@
+// The hand description file: canonical round trip, example files, and broken files each refused
+// with the right key and line. Expected lines are found by locating the defect in the test's own
+// text, expected keys are written out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
+#include "model/hand/spring_rate.hpp"
+#include "model/io/input_error.hpp"
+#include "model/io/sha256.hpp"
+
+namespace fm = foldhand::model;
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---- field-by-field comparison ----
+::testing::AssertionResult near(const std::string& what, double a, double b, double rel) {
+  const double tol = rel * std::max(std::fabs(a), std::fabs(b));
+  if (std::fabs(a - b) <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << ": " << a << " vs " << b;
+}
+
+void expect_torsion(const std::string& p, const fm::TorsionSpring& a, const fm::TorsionSpring& b,
+                    double rel) {
+  EXPECT_TRUE(near(p + ".rate", a.rate_nm_per_rad, b.rate_nm_per_rad, rel));
+  EXPECT_TRUE(near(p + ".unloaded", a.unloaded_angle_rad, b.unloaded_angle_rad, rel));
+  ASSERT_EQ(a.geometry.has_value(), b.geometry.has_value()) << p;
+  if (a.geometry) {
+    EXPECT_TRUE(near(p + ".d", a.geometry->wire_diameter_m, b.geometry->wire_diameter_m, rel));
+    EXPECT_TRUE(near(p + ".od", a.geometry->outer_diameter_m, b.geometry->outer_diameter_m, rel));
+    EXPECT_TRUE(near(p + ".n", a.geometry->total_coils, b.geometry->total_coils, rel));
+    EXPECT_TRUE(
+        near(p + ".free", a.geometry->free_leg_angle_rad, b.geometry->free_leg_angle_rad, rel));
+    EXPECT_EQ(a.geometry->material, b.geometry->material) << p;
+  }
+}
+
+void expect_hands_near(const fm::Hand& a, const fm::Hand& b, double rel) {
+  EXPECT_EQ(a.name, b.name);
+  const fm::Palm &pa = a.palm, &pb = b.palm;
+  EXPECT_TRUE(near("l1", pa.hole_radius_l1_m, pb.hole_radius_l1_m, rel));
+  EXPECT_TRUE(near("d", pa.layer_offset_d_m, pb.layer_offset_d_m, rel));
+  EXPECT_TRUE(near("b", pa.plate_thickness_b_m, pb.plate_thickness_b_m, rel));
+  EXPECT_TRUE(near("pulley", pa.pulley_radius_m, pb.pulley_radius_m, rel));
+  EXPECT_EQ(pa.servo, pb.servo);
+  ASSERT_EQ(pa.frames.size(), pb.frames.size());
+  for (size_t i = 0; i < pa.frames.size(); ++i) {
+    const auto &x = pa.frames[i], &y = pb.frames[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.side, y.side);
+    EXPECT_EQ(x.layer, y.layer);
+    EXPECT_TRUE(near("abd min", x.abduction_min_rad, y.abduction_min_rad, rel));
+    EXPECT_TRUE(near("abd max", x.abduction_max_rad, y.abduction_max_rad, rel));
+    EXPECT_TRUE(near("hole", x.hole_angle_rad, y.hole_angle_rad, rel));
+  }
+  ASSERT_EQ(pa.springs.size(), pb.springs.size());
+  for (size_t i = 0; i < pa.springs.size(); ++i) {
+    EXPECT_EQ(pa.springs[i].inner, pb.springs[i].inner);
+    EXPECT_EQ(pa.springs[i].outer, pb.springs[i].outer);
+    expect_torsion("palm spring", pa.springs[i].spring, pb.springs[i].spring, rel);
+  }
+  ASSERT_EQ(pa.tendons.size(), pb.tendons.size());
+  for (size_t i = 0; i < pa.tendons.size(); ++i) {
+    EXPECT_EQ(pa.tendons[i].name, pb.tendons[i].name);
+    EXPECT_EQ(pa.tendons[i].route, pb.tendons[i].route);
+  }
+  ASSERT_EQ(a.fingers.size(), b.fingers.size());
+  for (size_t i = 0; i < a.fingers.size(); ++i) {
+    const auto &x = a.fingers[i], &y = b.fingers[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.frame, y.frame);
+    EXPECT_EQ(x.servo, y.servo);
+    EXPECT_EQ(x.sensor, y.sensor);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_TRUE(near("pos", x.mount.position_m[k], y.mount.position_m[k], rel));
+      EXPECT_TRUE(near("rpy", x.mount.rpy_rad[k], y.mount.rpy_rad[k], rel));
+      EXPECT_TRUE(near("axis", x.base.axis[k], y.base.axis[k], rel));
+    }
+    EXPECT_TRUE(near("base min", x.base.min_rad, y.base.min_rad, rel));
+    EXPECT_TRUE(near("base max", x.base.max_rad, y.base.max_rad, rel));
+    expect_torsion("base spring", x.base.spring, y.base.spring, rel);
+    EXPECT_TRUE(near("finger pulley", x.tendon_pulley_radius_m, y.tendon_pulley_radius_m, rel));
+    ASSERT_EQ(x.phalanges.size(), y.phalanges.size());
+    for (size_t j = 0; j < x.phalanges.size(); ++j) {
+      const auto &p = x.phalanges[j], &q = y.phalanges[j];
+      EXPECT_TRUE(near("len", p.length_m, q.length_m, rel));
+      EXPECT_TRUE(near("thick", p.thickness_m, q.thickness_m, rel));
+      EXPECT_TRUE(near("width", p.width_m, q.width_m, rel));
+      EXPECT_TRUE(near("jmin", p.joint_min_rad, q.joint_min_rad, rel));
+      EXPECT_TRUE(near("jmax", p.joint_max_rad, q.joint_max_rad, rel));
+      EXPECT_TRUE(near("contact", p.contact_at, q.contact_at, rel));
+      EXPECT_TRUE(near("arm", p.tendon_moment_arm_m, q.tendon_moment_arm_m, rel));
+      EXPECT_TRUE(near("l_prox", p.dorsal.anchor_proximal_m, q.dorsal.anchor_proximal_m, rel));
+      EXPECT_TRUE(near("l_dist", p.dorsal.anchor_distal_m, q.dorsal.anchor_distal_m, rel));
+      EXPECT_TRUE(near("r1", p.dorsal.bearing_radius_m, q.dorsal.bearing_radius_m, rel));
+      EXPECT_TRUE(near("alpha0", p.dorsal.alpha0_rad, q.dorsal.alpha0_rad, rel));
+      EXPECT_TRUE(near("k", p.dorsal.rate_n_per_m, q.dorsal.rate_n_per_m, rel));
+      EXPECT_TRUE(near("l0", p.dorsal.free_length_m, q.dorsal.free_length_m, rel));
+    }
+  }
+  ASSERT_EQ(a.servos.size(), b.servos.size());
+  for (size_t i = 0; i < a.servos.size(); ++i) {
+    const auto &x = a.servos[i], &y = b.servos[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.model, y.model);
+    EXPECT_EQ(x.channel, y.channel);
+    EXPECT_EQ(x.direction, y.direction);
+    EXPECT_TRUE(near("pmin", x.pulse_min_us, y.pulse_min_us, rel));
+    EXPECT_TRUE(near("pneu", x.pulse_neutral_us, y.pulse_neutral_us, rel));
+    EXPECT_TRUE(near("pmax", x.pulse_max_us, y.pulse_max_us, rel));
+    EXPECT_TRUE(near("period", x.period_us, y.period_us, rel));
+    EXPECT_TRUE(near("travel", x.travel_rad, y.travel_rad, rel));
+    EXPECT_TRUE(near("stall", x.stall_torque_nm, y.stall_torque_nm, rel));
+  }
+  ASSERT_EQ(a.sensors.size(), b.sensors.size());
+  for (size_t i = 0; i < a.sensors.size(); ++i) {
+    const auto &x = a.sensors[i], &y = b.sensors[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.finger, y.finger);
+    EXPECT_EQ(x.model, y.model);
+    EXPECT_TRUE(near("fs", x.full_scale_n, y.full_scale_n, rel));
+    EXPECT_TRUE(near("vref", x.front_end.v_ref_v, y.front_end.v_ref_v, rel));
+    EXPECT_TRUE(
+        near("rf", x.front_end.feedback_resistance_ohm, y.front_end.feedback_resistance_ohm, rel));
+    EXPECT_EQ(x.front_end.adc_bits, y.front_end.adc_bits);
+    EXPECT_TRUE(near("adcref", x.front_end.adc_reference_v, y.front_end.adc_reference_v, rel));
+  }
+  EXPECT_TRUE(near("mu", a.contact.friction_mu, b.contact.friction_mu, rel));
+  const auto &c = a.control, &d = b.control;
+  EXPECT_TRUE(near("setpoint", c.thumb_force_setpoint_n, d.thumb_force_setpoint_n, rel));
+  EXPECT_TRUE(near("kp", c.kp_deg_per_n, d.kp_deg_per_n, rel));
+  EXPECT_TRUE(near("kd", c.kd_deg_s_per_n, d.kd_deg_s_per_n, rel));
+  EXPECT_TRUE(near("loop", c.loop_period_s, d.loop_period_s, rel));
+  EXPECT_TRUE(near("clamp", c.output_clamp_deg, d.output_clamp_deg, rel));
+  EXPECT_TRUE(near("max tip", c.max_fingertip_force_n, d.max_fingertip_force_n, rel));
+  EXPECT_TRUE(near("max tendon", c.max_tendon_tension_n, d.max_tendon_tension_n, rel));
+  EXPECT_TRUE(near("env l", a.envelope.length_m, b.envelope.length_m, rel));
+  EXPECT_TRUE(near("env w", a.envelope.width_m, b.envelope.width_m, rel));
+  EXPECT_TRUE(near("env t", a.envelope.thickness_m, b.envelope.thickness_m, rel));
+}
+
+void expect_round_trip(const fm::Hand& h) {
+  const std::string y1 = fm::hand_to_yaml(h);
+  const fm::Hand h1 = fm::parse_hand_yaml(y1, "<round-trip>");
+  expect_hands_near(h, h1, 1e-12);
+  const std::string y2 = fm::hand_to_yaml(h1);
+  EXPECT_EQ(y1, y2);
+  EXPECT_EQ(fm::canonical_hand_sha256(h1), fm::canonical_hand_sha256(h));
+}
+
+TEST(HandYaml, DefaultHandRoundTripsExactly) {
+  const fm::Hand h = fm::default_hand();
+  EXPECT_NO_THROW(fm::validate_hand(h, "<default>"));
+  expect_round_trip(h);
+  // Values the default builds from decimal millimetres/degrees come back bit for bit.
+  const fm::Hand h1 = fm::parse_hand_yaml(fm::hand_to_yaml(h), "<rt>");
+  EXPECT_EQ(h1.fingers[0].phalanges[0].length_m, h.fingers[0].phalanges[0].length_m);
+  EXPECT_EQ(h1.fingers[0].phalanges[0].joint_max_rad, h.fingers[0].phalanges[0].joint_max_rad);
+  EXPECT_EQ(fm::canonical_hand_sha256(h), foldhand::io::sha256_hex(fm::hand_to_yaml(h)));
+}
+
+TEST(HandYaml, UnitsInTheFileAreTheReadableOnes) {
+  const std::string y = fm::hand_to_yaml(fm::default_hand());
+  // The paper's numbers appear as written: 116° flexion, ±18° base range, 0.4 mm wire.
+  EXPECT_NE(y.find("joint_max_deg: 116\n"), std::string::npos);
+  EXPECT_NE(y.find("min_deg: -18\n"), std::string::npos);
+  EXPECT_NE(y.find("wire_diameter_mm: 0.4\n"), std::string::npos);
+  EXPECT_NE(y.find("pulse_max_us: 2500\n"), std::string::npos);
+  EXPECT_NE(y.find("rate_n_per_mm: 0.3\n"), std::string::npos);
+}
+
+// A hand with awkward values: not reachable from short decimals, springs by rate, stainless wire,
+// an oblique axis, a finger without a sensor.
+TEST(HandYaml, AwkwardHandRoundTrips) {
+  fm::Hand h = fm::default_hand();
+  h.name = "odd \"quoted\" name: with # and ünïcode";
+  for (auto& f : h.fingers) {
+    for (auto& p : f.phalanges) {
+      p.length_m *= 1.0 / 3.0 + 0.7;
+      p.joint_max_rad = std::nextafter(p.joint_max_rad, 0.0);
+      p.contact_at = 1.0 / 7.0;
+      p.dorsal.rate_n_per_m = 123.456789012345678;
+    }
+    f.mount.position_m *= M_PI / 3;
+  }
+  h.fingers[1].base.axis = Eigen::Vector3d(1, 2, 3).normalized();
+  h.fingers[2].base.spring.geometry.reset();
+  h.fingers[2].base.spring.rate_nm_per_rad = 0.0071234567890123;
+  h.fingers[3].base.spring.geometry->material = fm::WireMaterial::kStainless302;
+  h.fingers[3].base.spring.rate_nm_per_rad =
+      fm::torsion_rate_nm_per_rad(*h.fingers[3].base.spring.geometry);
+  h.fingers[4].sensor.clear();
+  h.sensors.pop_back();
+  h.palm.springs[0].spring.unloaded_angle_rad = 1.234567890123456789;
+  h.servos[0].pulse_min_us = 543.21;
+  h.control.loop_period_s = 1.0 / 300.0;
+  h.envelope.length_m = 0.2031234567891234;
+  ASSERT_NO_THROW(fm::validate_hand(h, "<awkward>"));
+  expect_round_trip(h);
+}
+
+TEST(HandYaml, AxisIsNormalisedOnInput) {
+  std::string y = fm::hand_to_yaml(fm::default_hand());
+  const size_t at = y.find("axis: [0, 0, 1]");
+  ASSERT_NE(at, std::string::npos);
+  y.replace(at, 15, "axis: [0, 0, 2.5]");
+  const fm::Hand h = fm::parse_hand_yaml(y, "<axis>");
+  EXPECT_EQ(h.fingers[0].base.axis, Eigen::Vector3d(0, 0, 1));
+}
+
+// MODEL-NOTES §1 and spring_rate.hpp: by hand, 207e3 N/mm² · 0.4⁴ mm⁴ / (64 · 4.6 mm · 3) =
+// 5.999 N·mm/rad for the 0.4 × 5 × 3 × 60 base spring; 207e3 · 0.7⁴ / (64 · 3.3 · 3) = 78.44 for
+// the 0.7 × 4 × 3 × 60 palm spring. Resolved through the file, not from the struct.
+TEST(HandYaml, ResolvedSpringRatesFromWireGeometry) {
+  const fm::Hand h = fm::parse_hand_yaml(fm::hand_to_yaml(fm::default_hand()), "<default>");
+  for (const auto& f : h.fingers) {
+    ASSERT_TRUE(f.base.spring.geometry.has_value());
+    EXPECT_NEAR(f.base.spring.rate_nm_per_rad * 1e3, 6.0, 0.06) << f.name;
+  }
+  for (const auto& s : h.palm.springs) EXPECT_NEAR(s.spring.rate_nm_per_rad * 1e3, 78.44, 0.78);
+}
+
+TEST(HandYaml, ExampleFilesLoadAndRoundTrip) {
+  const fs::path dir = fs::path(FOLDHAND_SOURCE_DIR) / "examples" / "hands";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    SCOPED_TRACE(e.path().string());
+    fm::Hand h;
+    ASSERT_NO_THROW(h = fm::load_hand_file(e.path().string()));
+    expect_round_trip(h);
+  }
+  EXPECT_GE(n, 2);
+  const fm::Hand four = fm::load_hand_file((dir / "four_finger_three_joint.yaml").string());
+  EXPECT_EQ(four.fingers.size(), 4u);
+  for (const auto& f : four.fingers) EXPECT_EQ(f.phalanges.size(), 3u) << f.name;
+  const fm::Hand rate = fm::load_hand_file((dir / "springs_by_rate.yaml").string());
+  for (const auto& f : rate.fingers) EXPECT_FALSE(f.base.spring.geometry.has_value()) << f.name;
+  // The rates are the file's numbers, not the default's.
+  EXPECT_NE(rate.fingers[0].base.spring.rate_nm_per_rad,
+            fm::default_hand().fingers[0].base.spring.rate_nm_per_rad);
+}
+
+// ---- broken files ----
+// A small complete hand: a middle and an index frame, two fingers, three servos, one sensor.
+const char* kSmallHand = R"(name: small test hand
+palm:
+  hole_radius_l1_mm: 20
+  layer_offset_d_mm: 5
+  plate_thickness_b_mm: 3
+  pulley_radius_mm: 8
+  servo: palm_servo
+  frames:
+    - name: middle
+      side: 0
+      layer: 0
+      abduction_max_deg: 0
+    - name: index
+      side: 1
+      layer: 1
+      abduction_min_deg: 0
+      abduction_max_deg: 37
+      hole_angle_deg: 10
+  springs:
+    - inner: middle
+      outer: index
+      spring:
+        wire_diameter_mm: 0.7
+        outer_diameter_mm: 4
+        total_coils: 3
+        free_leg_angle_deg: 60
+        material: music_wire
+        unloaded_angle_deg: 60
+  tendons:
+    - name: index_side
+      route: [middle, index]
+fingers:
+  - name: index
+    frame: index
+    mount:
+      position_mm: [17, 86, 0]
+      rpy_deg: [0, 0, 0]
+    base:
+      axis: [0, 0, 1]
+      min_deg: -18
+      max_deg: 18
+      spring:
+        wire_diameter_mm: 0.4
+        outer_diameter_mm: 5
+        total_coils: 3
+        free_leg_angle_deg: 60
+        unloaded_angle_deg: 0
+    tendon_pulley_radius_mm: 8
+    servo: index_servo
+    sensor: index_tip
+    phalanges:
+      - length_mm: 46
+        thickness_mm: 15
+        width_mm: 16
+        joint_max_deg: 116
+        tendon_moment_arm_mm: 6
+        dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}
+      - length_mm: 42
+        thickness_mm: 14
+        width_mm: 15
+        joint_max_deg: 104
+        contact_at: 0.7
+        tendon_moment_arm_mm: 5
+        dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}
+  - name: middle
+    frame: middle
+    mount: {position_mm: [0, 88, 0], rpy_deg: [0, 0, 0]}
+    base:
+      axis: [0, 0, 1]
+      min_deg: -18
+      max_deg: 18
+      spring: {rate_nmm_per_rad: 6, unloaded_angle_deg: 0}
+    tendon_pulley_radius_mm: 8
+    servo: middle_servo
+    phalanges:
+      - length_mm: 48
+        thickness_mm: 15
+        width_mm: 16
+        joint_max_deg: 116
+        tendon_moment_arm_mm: 6
+        dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}
+servos:
+  - name: index_servo
+    model: HPS-0618SG
+    channel: 0
+    pulse_min_us: 500
+    pulse_neutral_us: 1500
+    pulse_max_us: 2500
+    travel_deg: 180
+    stall_torque_nmm: 180
+  - {name: middle_servo, model: HPS-0618SG, channel: 1, pulse_min_us: 500, pulse_neutral_us: 1500, pulse_max_us: 2500, travel_deg: 180, stall_torque_nmm: 180}
+  - {name: palm_servo, model: KST A13-610, channel: 2, pulse_min_us: 500, pulse_neutral_us: 1500, pulse_max_us: 2500, travel_deg: 180, stall_torque_nmm: 600}
+sensors:
+  - name: index_tip
+    finger: index
+    model: FlexiForce A101
+    full_scale_n: 44.48
+    front_end:
+      v_ref_v: -1
+      feedback_resistance_ohm: 10000
+      adc_bits: 12
+      adc_reference_v: 3.3
+contact:
+  friction_mu: 0.8
+control:
+  thumb_force_setpoint_n: 1.96133
+  kp_deg_per_n: 1.5
+  kd_deg_s_per_n: 0.05
+  loop_period_ms: 10
+  output_clamp_deg: 3
+  max_fingertip_force_n: 20
+  max_tendon_tension_n: 30
+envelope:
+  length_mm: 203
+  width_mm: 72
+  thickness_mm: 45
+)";
+
+// 1-based line of the `nth` occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle, int nth = 1) {
+  size_t at = std::string::npos, from = 0;
+  for (int i = 0; i < nth; ++i) {
+    at = text.find(needle, from);
+    if (at == std::string::npos) return -1;
+    from = at + 1;
+  }
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// Replaces the `nth` occurrence of `from` by `to`; returns the line where it happened.
+int edit(std::string& text, const std::string& from, const std::string& to, int nth = 1) {
+  const int line = line_of(text, from, nth);
+  size_t at = 0;
+  for (int i = 0; i < nth; ++i) at = text.find(from, i ? at + 1 : 0);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return line;
+}
+
+struct Refusal {
+  std::string key;
+  int line;
+  std::string message;
+};
+
+Refusal refuse(const std::string& text) {
+  try {
+    fm::parse_hand_yaml(text, "broken.yaml");
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.file(), "broken.yaml");
+    return {e.key(), e.line(), e.what()};
+  }
+  ADD_FAILURE() << "accepted a broken hand file";
+  return {"", -1, ""};
+}
+
+TEST(HandYamlBroken, SmallHandIsValid) {
+  fm::Hand h;
+  ASSERT_NO_THROW(h = fm::parse_hand_yaml(kSmallHand, "small.yaml"));
+  EXPECT_EQ(h.fingers.size(), 2u);
+  EXPECT_DOUBLE_EQ(h.fingers[0].phalanges[0].contact_at, 0.5);  // documented default
+  EXPECT_DOUBLE_EQ(h.servos[0].period_us, 20000);               // documented default
+  EXPECT_EQ(h.fingers[1].sensor, "");
+  EXPECT_FALSE(h.fingers[1].base.spring.geometry.has_value());
+  EXPECT_DOUBLE_EQ(h.fingers[1].base.spring.rate_nm_per_rad, 6e-3);
+}
+
+TEST(HandYamlBroken, UnknownKeySuggestsTheNearest) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "length_mm: 42", "lenght_mm: 42");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].phalanges[1].lenght_mm");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("did you mean 'length_mm'?"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("broken.yaml:" + std::to_string(line)), std::string::npos);
+}
+
+TEST(HandYamlBroken, UnknownTopLevelKey) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "contact:\n", "contacts:\n");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "contacts");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("did you mean 'contact'?"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, WrongTypeSaysWhatWasExpected) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "thickness_mm: 14", "thickness_mm: fourteen");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].phalanges[1].thickness_mm");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("expected a number in mm"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, QuotedNumberIsAString) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "friction_mu: 0.8", "friction_mu: \"0.8\"");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "contact.friction_mu");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, SequenceExpected) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "route: [middle, index]", "route: middle");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.tendons[0].route");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("expected a sequence"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, MissingRequiredKeyNamesItAndItsMapping) {
+  std::string t = kSmallHand;
+  edit(t, "        width_mm: 15\n", "");
+  const int line = line_of(t, "- length_mm: 42");  // the phalanx mapping begins here
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].phalanges[1].width_mm");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("missing required key"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, MissingValue) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "pulley_radius_mm: 8", "pulley_radius_mm:");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.pulley_radius_mm");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("missing value"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, NegativeLength) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "length_mm: 48", "length_mm: -48");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[1].phalanges[0].length_mm");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("must be > 0 mm"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, BaseRangeMinAboveMax) {
+  std::string t = kSmallHand;
+  edit(t, "min_deg: -18", "min_deg: 30");
+  const int line = line_of(t, "max_deg: 18");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].base.max_deg");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("min_deg"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, JointMinAboveMax) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "joint_max_deg: 104", "joint_max_deg: -10");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].phalanges[1].joint_max_deg");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, UnknownFrameInTendonRoute) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "route: [middle, index]", "route: [middle, indx]");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.tendons[0].route[1]");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("did you mean 'index'?"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, TendonRouteMustStartAtTheMiddleFrame) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "route: [middle, index]", "route: [index, middle]");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.tendons[0].route[0]");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, UnknownFrameOfAFinger) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "frame: middle", "frame: midle");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[1].frame");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("did you mean 'middle'?"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, ServoPulsesOutOfOrder) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "pulse_max_us: 2500", "pulse_max_us: 1400");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "servos[0].pulse_max_us");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, ServoPulseBeyondPeriod) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "    travel_deg: 180\n", "    travel_deg: 180\n    period_us: 2000\n");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "servos[0].period_us");
+  EXPECT_EQ(r.line, line + 1);
+}
+
+TEST(HandYamlBroken, ZeroAxis) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "axis: [0, 0, 1]", "axis: [0, 0, 0]", 2);
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[1].base.axis");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("nonzero"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, AxisWithTwoComponents) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "axis: [0, 0, 1]", "axis: [0, 1]");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].base.axis");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, SyntaxError) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "layer_offset_d_mm: 5", "layer_offset_d_mm: 5: 6");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("YAML syntax error"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, EmptyFile) {
+  for (const char* text : {"", "\n\n", "# only a comment\n"}) {
+    const Refusal r = refuse(text);
+    EXPECT_NE(r.message.find("empty hand file"), std::string::npos) << r.message;
+  }
+}
+
+TEST(HandYamlBroken, TopLevelNotAMapping) {
+  const Refusal r = refuse("- just\n- a list\n");
+  EXPECT_EQ(r.line, 1);
+  EXPECT_NE(r.message.find("expected a mapping"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, RateAndGeometryDisagree) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "        unloaded_angle_deg: 0\n",
+                        "        unloaded_angle_deg: 0\n        rate_nmm_per_rad: 9\n");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].base.spring.rate_nmm_per_rad");
+  EXPECT_EQ(r.line, line + 1);
+  EXPECT_NE(r.message.find("1 %"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, RateAndGeometryAgreeingWithinOnePercentIsAccepted) {
+  std::string t = kSmallHand;
+  edit(t, "        unloaded_angle_deg: 0\n",
+       "        unloaded_angle_deg: 0\n        rate_nmm_per_rad: 6.03\n");
+  fm::Hand h;
+  ASSERT_NO_THROW(h = fm::parse_hand_yaml(t, "ok.yaml"));
+  // The geometry wins: the resolved rate is the geometry's, and the file writes geometry back.
+  EXPECT_DOUBLE_EQ(h.fingers[0].base.spring.rate_nm_per_rad,
+                   fm::torsion_rate_nm_per_rad(*h.fingers[0].base.spring.geometry));
+}
+
+TEST(HandYamlBroken, SpringWithNeitherRateNorGeometry) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "spring: {rate_nmm_per_rad: 6, unloaded_angle_deg: 0}",
+                        "spring: {unloaded_angle_deg: 0}");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[1].base.spring");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, NonFiniteNumbers) {
+  for (const char* bad : {".nan", ".inf", "-.inf", "NaN", "1e999"}) {
+    SCOPED_TRACE(bad);
+    std::string t = kSmallHand;
+    const int line = edit(t, "width_mm: 72", std::string("width_mm: ") + bad);
+    const Refusal r = refuse(t);
+    EXPECT_EQ(r.key, "envelope.width_mm");
+    EXPECT_EQ(r.line, line);
+    EXPECT_NE(r.message.find("finite"), std::string::npos) << r.message;
+  }
+}
+
+TEST(HandYamlBroken, DuplicateFingerName) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "\n  - name: middle\n", "\n  - name: index\n") + 1;
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[1].name");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("duplicate finger name"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, DuplicateKey) {
+  std::string t = kSmallHand;
+  const int line =
+      edit(t, "  kd_deg_s_per_n: 0.05\n", "  kd_deg_s_per_n: 0.05\n  kp_deg_per_n: 2\n");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "control.kp_deg_per_n");
+  EXPECT_EQ(r.line, line + 1);
+}
+
+TEST(HandYamlBroken, ContactFractionOutOfRange) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "contact_at: 0.7", "contact_at: 1.5");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "fingers[0].phalanges[1].contact_at");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, TwoFixedFrames) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "side: 1", "side: 0");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.frames[1].side");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, SensorOnUnknownFinger) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "finger: index", "finger: ring");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "sensors[0].finger");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, AdcBitsOutOfRange) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "adc_bits: 12", "adc_bits: 20");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "sensors[0].front_end.adc_bits");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, IntegerExpected) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "adc_bits: 12", "adc_bits: 12.5");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "sensors[0].front_end.adc_bits");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("expected an integer"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, UnknownMaterialSuggestsTheNearest) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "material: music_wire", "material: stainless_304");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.springs[0].spring.material");
+  EXPECT_EQ(r.line, line);
+  EXPECT_NE(r.message.find("did you mean 'stainless_302'?"), std::string::npos) << r.message;
+}
+
+TEST(HandYamlBroken, PlatesThickerThanTheirOffset) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "plate_thickness_b_mm: 3", "plate_thickness_b_mm: 6");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.plate_thickness_b_mm");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, SpringCoilWithoutBore) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "outer_diameter_mm: 4", "outer_diameter_mm: 1.2");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.springs[0].spring.outer_diameter_mm");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, FixedFrameDoesNotRotate) {
+  std::string t = kSmallHand;
+  const int line = edit(t, "      abduction_max_deg: 0\n", "      abduction_max_deg: 5\n");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "palm.frames[0].abduction_max_deg");
+  EXPECT_EQ(r.line, line);
+}
+
+TEST(HandYamlBroken, DefaultedKeyReportsItsMapping) {
+  // period_us is absent (default 20000 µs); a pulse beyond it is reported on that key, at the
+  // line where the servo's mapping begins.
+  std::string t = kSmallHand;
+  edit(t, "pulse_max_us: 2500", "pulse_max_us: 25000");
+  const Refusal r = refuse(t);
+  EXPECT_EQ(r.key, "servos[0].period_us");
+  EXPECT_EQ(r.line, line_of(t, "- name: index_servo"));
+}
+
+TEST(HandValidate, HandBuiltInCodeIsCheckedToo) {
+  fm::Hand h = fm::default_hand();
+  h.fingers[2].phalanges[1].thickness_m = 0;
+  try {
+    fm::validate_hand(h, "<code>");
+    FAIL() << "accepted a zero thickness";
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.key(), "fingers[2].phalanges[1].thickness_mm");
+    EXPECT_EQ(e.line(), 0);
+  }
+  h = fm::default_hand();
+  h.fingers[0].base.spring.rate_nm_per_rad *= 2;  // no longer what its geometry gives
+  EXPECT_THROW(fm::validate_hand(h, "<code>"), foldhand::InputError);
+  h = fm::default_hand();
+  h.palm.tendons[0].route = {"middle", "thumb"};  // skips the index layer
+  try {
+    fm::validate_hand(h, "<code>");
+    FAIL() << "accepted a route that skips a layer";
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.key(), "palm.tendons[0].route[1]");
+  }
+  h = fm::default_hand();
+  h.fingers[1].base.axis = Eigen::Vector3d(0, 0, 1.01);
+  EXPECT_THROW(fm::validate_hand(h, "<code>"), foldhand::InputError);
+}
+
+TEST(HandYaml, LoadFileErrorsNameThePath) {
+  try {
+    fm::load_hand_file("/nonexistent/dir/hand.yaml");
+    FAIL();
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/dir/hand.yaml");
+  }
+  const fs::path dir = fs::temp_directory_path() / "foldhand_hand_yaml_test";
+  fs::create_directories(dir);
+  const fs::path p = dir / "bad.yaml";
+  std::string t = kSmallHand;
+  const int line = edit(t, "length_mm: 46", "length_mm: -46");
+  std::ofstream(p) << t;
+  try {
+    fm::load_hand_file(p.string());
+    FAIL();
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.file(), p.string());
+    EXPECT_EQ(e.line(), line);
+    EXPECT_NE(std::string(e.what()).find(p.string() + ":" + std::to_string(line)),
+              std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace

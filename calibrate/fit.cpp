@@ -52,6 +52,50 @@ struct SampleResidual {
   }
 };
 
+// Residuals of a chunk of samples at once (no robust loss): one residual block per chunk keeps
+// Ceres' per-block overhead off the hot path; the objective is the same sum of squares.
+template <int N>
+struct ChunkResidual {
+  ModelKind kind;
+  const FitData* d;
+  const int* idx;
+  int count;
+  double g_ref;
+  template <typename T>
+  bool operator()(const T* theta, T* r) const {
+    T p[N];
+    internal_to_natural(kind, theta, g_ref, p);
+    for (int j = 0; j < count; ++j) {
+      const int i = idx[j];
+      r[j] = model_force(kind, p, d->g_us[i], d->branch[i]) - T(d->force_n[i]);
+    }
+    return true;
+  }
+};
+
+template <int N>
+ceres::CostFunction* chunk_cost(ModelKind k, const FitData& d, const int* idx, int count,
+                                double g_ref) {
+  return new ceres::AutoDiffCostFunction<ChunkResidual<N>, ceres::DYNAMIC, N>(
+      new ChunkResidual<N>{k, &d, idx, count, g_ref}, count);
+}
+
+ceres::CostFunction* make_chunk_cost(ModelKind k, const FitData& d, const int* idx, int count,
+                                     double g_ref) {
+  switch (parameter_count(k)) {
+    case 2:
+      return chunk_cost<2>(k, d, idx, count, g_ref);
+    case 3:
+      return chunk_cost<3>(k, d, idx, count, g_ref);
+    case 4:
+      return chunk_cost<4>(k, d, idx, count, g_ref);
+    default:
+      return chunk_cost<5>(k, d, idx, count, g_ref);
+  }
+}
+
+constexpr int kChunk = 256;
+
 ceres::CostFunction* make_cost(ModelKind k, double g, double f, double g_ref, int branch) {
   switch (parameter_count(k)) {
     case 2:
@@ -208,17 +252,28 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = false;
   ceres::Problem problem(po);
-  for (int i : idx)
-    problem.AddResidualBlock(make_cost(kind, d.g_us[i], d.force_n[i], g_ref, d.branch[i]),
-                             loss.get(), m.theta.data());
+  if (loss) {
+    // A robust loss acts on a block's squared norm: one sample per block.
+    for (int i : idx)
+      problem.AddResidualBlock(make_cost(kind, d.g_us[i], d.force_n[i], g_ref, d.branch[i]),
+                               loss.get(), m.theta.data());
+  } else {
+    for (int a = 0; a < n; a += kChunk)
+      problem.AddResidualBlock(
+          make_chunk_cost(kind, d, idx.data() + a, std::min(kChunk, n - a), g_ref), nullptr,
+          m.theta.data());
+  }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // p ≤ 5 columns: the normal equations are tiny and well conditioned in θ (u = G/g_ref is O(1)).
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.max_num_iterations = 100;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
+  // Full fits converge tightly (their parameters are reported); cross-validation refits start from
+  // the full fit and only need predictions, so Ceres' default tolerances suffice.
+  so.function_tolerance = with_covariance ? 1e-12 : 1e-6;
+  so.gradient_tolerance = with_covariance ? 1e-12 : 1e-10;
+  so.parameter_tolerance = with_covariance ? 1e-12 : 1e-8;
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);

@@ -25,7 +25,8 @@ int detect_rail(const SensorSeries& s, double force_range, int full) {
       fmax = std::max(fmax, s.force_n[i]);
       ++count;
     }
-  if (count >= 5 && fmax - fmin > 0.02 * force_range) return static_cast<int>(std::floor(top - margin));
+  if (count >= 5 && fmax - fmin > 0.02 * force_range)
+    return static_cast<int>(std::floor(top - margin));
   return -1;
 }
 
@@ -104,7 +105,9 @@ void preprocess(SensorSeries& s, int adc_bits, const PreprocessOptions& opt) {
       ++cyc;
       seen_unloading = false;
     }
-    if (br == kUnloadingLabel) seen_unloading = true;
+    // A leading rest (noise before the first load) is not an unloading branch of a cycle.
+    if (br == kUnloadingLabel && std::abs(s.force_n[b] - s.force_n[a]) > delta)
+      seen_unloading = true;
     for (size_t i = a; i <= b; ++i) {
       s.branch[i] = br;
       s.cycle[i] = cyc;

@@ -176,13 +176,17 @@ TwoStream format_two_stream(const GeneratorOptions& o, const std::vector<std::st
   const double t_end = rec.time_s.back() + 2.0;
   const double idle = code_of_g(o, 0.0);
   const double dtg = rec.time_s.size() > 1 ? rec.time_s[1] - rec.time_s[0] : 1.0;
-  for (double tt = -2.0; tt <= t_end; tt += 1.0 / controller_rate_hz) {
+  const long count = static_cast<long>(std::floor((t_end + 2.0) * controller_rate_hz)) + 1;
+  for (long kc = 0; kc < count; ++kc) {
+    const double tt = -2.0 + static_cast<double>(kc) / controller_rate_hz;
     const double tc = tt + offset_s;
     ts.controller_csv += fmt(tc * 1000.0, 1, false);
     for (const auto& s : sensors) {
       double code;
       if (s == sensor && tt >= 0 && tt <= rec.time_s.back()) {
-        const size_t i = std::min(rec.adc.size() - 1, static_cast<size_t>(tt / dtg));
+        // 1e-9: a controller instant that coincides with a generator sample takes that sample.
+        const size_t i =
+            std::min(rec.adc.size() - 1, static_cast<size_t>(std::floor(tt / dtg + 1e-9)));
         code = rec.adc[i];
       } else {
         code = std::clamp(std::round(idle + o.adc_noise_counts * rng.normal()), 0.0, full_code(o));

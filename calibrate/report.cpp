@@ -160,7 +160,7 @@ void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
   const fs::path png = tmp / "plot.png";
   {
     std::ofstream gp(tmp / "plot.gp");
-    gp << "set terminal pngcairo size 1100,900 enhanced font 'Sans,10'\n"
+    gp << "set terminal pngcairo size 1100,900 noenhanced font 'Sans,10'\n"
        << "set output '" << png.string() << "'\n"
        << "set multiplot layout 2,1 title 'Sensor " << c.sensor << " — model " << c.model << "'\n"
        << "set xlabel 'ADC code (counts)'\nset ylabel 'Force (N)'\nset key left top\n"

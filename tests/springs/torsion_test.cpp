@@ -91,8 +91,9 @@ TEST(Strength, MinimumTensileStrengthFromTable10_4) {
   // Stainless below its fitted range (0.3 mm) takes the 0.3 mm value: 1867/0.3^0.146.
   EXPECT_NEAR(sp::minimum_tensile_strength_pa(ss, 0.2e-3),
               sp::minimum_tensile_strength_pa(ss, 0.3e-3), 1e-6);
-  // Stainless 3 mm uses the 2.5–5 mm fit: 2065/3^0.263 = 2065/1.33546 = 1546.3 MPa.
-  EXPECT_NEAR(sp::minimum_tensile_strength_pa(ss, 3e-3) * 1e-6, 1546.3, 0.2);
+  // Stainless 3 mm uses the 2.5–5 mm fit: 2065/3^0.263 = 2065/e^{0.263·1.098612} = 2065/1.335008
+  // = 1546.8 MPa.
+  EXPECT_NEAR(sp::minimum_tensile_strength_pa(ss, 3e-3) * 1e-6, 1546.8, 0.1);
   EXPECT_THROW(sp::minimum_tensile_strength_pa(mw, 7e-3), foldhand::InputError);
 }
 

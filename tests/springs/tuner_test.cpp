@@ -64,12 +64,27 @@ TEST(TorsionTuner, RecoversThePapersPalmSpring) {
   s.max_outer_diameter_m = 5e-3;
   s.max_coils = 5;
   s.working_deflection_rad = 30 * kDeg;
+  // 0.7 × 4.3 × 2.75 has the same d and D·N (3.6·2.75 = 3.3·3 = 9.9), so the same rate, and a
+  // larger C (5.14 vs 4.71) hence a smaller K_i and a larger margin: it ranks first. The paper's
+  // spring must be the other exact match in the list.
   const double target = sp::torsion_rate_nm_per_rad({0.7e-3, 4e-3, 3});
+  const auto r = sp::propose_torsion_springs(target, s, 5);
+  ASSERT_FALSE(r.proposals.empty());
+  EXPECT_LT(std::abs(r.proposals.front().rate_error), 1e-12);
+  bool found = false;
+  for (const auto& p : r.proposals) {
+    if (std::abs(p.design.wire_diameter_m - 0.7e-3) < 1e-12 &&
+        std::abs(p.design.outer_diameter_m - 4e-3) < 1e-12 &&
+        std::abs(p.design.body_coils - 3.0) < 1e-12) {
+      found = true;
+      EXPECT_LT(std::abs(p.rate_error), 1e-12);
+      EXPECT_LE(p.analysis.stress_margin, r.proposals.front().analysis.stress_margin);
+    }
+  }
+  EXPECT_TRUE(found);
   auto best = sp::best_torsion_spring(target, s);
   ASSERT_TRUE(best.has_value());
-  EXPECT_NEAR(best->design.wire_diameter_m, 0.7e-3, 1e-12);
-  EXPECT_NEAR(best->design.outer_diameter_m, 4e-3, 1e-12);
-  EXPECT_NEAR(best->design.body_coils, 3.0, 1e-12);
+  EXPECT_NEAR(best->design.outer_diameter_m, r.proposals.front().design.outer_diameter_m, 1e-15);
 
   s.material = WireMaterial::kStainless302;
   s.rate_model = sp::RateModel::kShigley;

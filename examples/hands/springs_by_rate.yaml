@@ -1,8 +1,8 @@
-# The paper's Folding Hand with every torsion spring given by its rate instead of its wire
-# geometry: what a designer writes after measuring springs on a bench, or when tuning rates before
-# choosing wire. The thumb base is stiffer and the ring/little bases softer than the paper's
-# 0.4 x 5 x 3 x 60 spring (6 N·mm/rad); the little-side palm springs are stiffer than the thumb side.
-# Schema: model/hand/hand-file.md. Check with `foldhand hand validate FILE`.
+# The built-in Folding Hand (`foldhand hand default`) with every torsion spring given by its rate
+# instead of its wire geometry: what a designer writes when tuning rates before choosing wire, or
+# after measuring springs. The thumb base is stiffer and the ring/little bases softer than the
+# paper's 0.4 x 5 x 3 x 60 spring (6 N·mm/rad); the little-side palm springs are stiffer than the
+# thumb side's. Schema: model/hand/hand-file.md. Check with `foldhand hand validate FILE`.
 schema_version: 1
 name: "Folding Hand, springs by rate"
 # Fan-shaped folding palm: metacarpal frames, springs that open them, tendons that close them
@@ -13,7 +13,7 @@ palm:
   plate_thickness_b_mm: 3
   pulley_radius_mm: 8
   servo: palm_servo
-  # side: 1 thumb side, 0 the fixed middle frame, -1 little side
+  # side: 1 thumb side, 0 the fixed middle frame, -1 little side; hole_angle_deg is measured from +y towards the frame's own side
   frames:
     - name: thumb
       side: 1
@@ -26,7 +26,7 @@ palm:
       layer: 1
       abduction_min_deg: 0
       abduction_max_deg: 37
-      hole_angle_deg: 10
+      hole_angle_deg: 15
     - name: middle
       side: 0
       layer: 0
@@ -38,7 +38,7 @@ palm:
       layer: -1
       abduction_min_deg: 0
       abduction_max_deg: 46
-      hole_angle_deg: 10
+      hole_angle_deg: 15
     - name: little
       side: -1
       layer: -2
@@ -59,12 +59,12 @@ palm:
     - inner: middle
       outer: ring
       spring:
-        rate_nmm_per_rad: 90  # stiffer: holds the little side open under load
+        rate_nmm_per_rad: 90  # little side: stiffer, holds the little side open under load
         unloaded_angle_deg: 60
     - inner: ring
       outer: little
       spring:
-        rate_nmm_per_rad: 90  # stiffer: holds the little side open under load
+        rate_nmm_per_rad: 90  # little side: stiffer, holds the little side open under load
         unloaded_angle_deg: 10
   tendons:
     - name: thumb_side
@@ -141,7 +141,7 @@ fingers:
       min_deg: -18
       max_deg: 18
       spring:
-        rate_nmm_per_rad: 6  # paper value, 0.4 x 5 x 3 x 60
+        rate_nmm_per_rad: 6  # the paper's 0.4 x 5 x 3 x 60 spring resolves to 6
         unloaded_angle_deg: 0
     tendon_pulley_radius_mm: 8
     servo: index_servo
@@ -185,7 +185,7 @@ fingers:
       min_deg: -18
       max_deg: 18
       spring:
-        rate_nmm_per_rad: 6  # paper value, 0.4 x 5 x 3 x 60
+        rate_nmm_per_rad: 6  # the paper's 0.4 x 5 x 3 x 60 spring resolves to 6
         unloaded_angle_deg: 0
     tendon_pulley_radius_mm: 8
     servo: middle_servo

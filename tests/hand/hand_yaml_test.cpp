@@ -786,3 +786,47 @@ TEST(HandYaml, LoadFileErrorsNameThePath) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every single-line defect of a valid file is either accepted or refused with an InputError that
+// names a line inside the file; nothing else escapes (no crash, no yaml-cpp exception, no NaN).
+TEST(HandYamlBroken, EverySingleLineMutationIsHandled) {
+  const std::string base = kSmallHand;
+  std::vector<std::string> lines;
+  {
+    std::stringstream ss(base);
+    for (std::string l; std::getline(ss, l);) lines.push_back(l);
+  }
+  const std::vector<std::string> values = {"",   "x", "[1, 2]", "{a: 1}",
+                                           "-1", "0", "1e999",  "\"7\""};
+  int refused = 0, accepted = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    std::vector<std::string> variants;
+    variants.push_back("");  // line deleted
+    const size_t colon = lines[i].find(": ");
+    if (colon != std::string::npos)
+      for (const auto& v : values) variants.push_back(lines[i].substr(0, colon + 2) + v);
+    for (const auto& v : variants) {
+      std::string text;
+      for (size_t j = 0; j < lines.size(); ++j) text += (j == i ? v : lines[j]) + "\n";
+      try {
+        const fm::Hand h = fm::parse_hand_yaml(text, "m.yaml");
+        ++accepted;
+        for (const auto& f : h.fingers)
+          for (const auto& p : f.phalanges) EXPECT_TRUE(std::isfinite(p.length_m));
+      } catch (const foldhand::InputError& e) {
+        ++refused;
+        EXPECT_GE(e.line(), 0) << e.what();
+        EXPECT_LE(e.line(), static_cast<int>(lines.size()) + 1) << e.what();
+        EXPECT_EQ(e.file(), "m.yaml");
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "line " << i + 1 << " -> '" << v << "': " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 500);
+  EXPECT_GT(accepted, 0);  // e.g. deleting a defaulted key
+}
+
+}  // namespace

@@ -39,6 +39,7 @@ std::vector<std::string_view> split_commas(std::string_view line) {
 ContactSet parse_contacts_csv(const std::string& text, const std::string& source_name) {
   ContactSet contacts;
   bool header_seen = false;
+  int header_line = 0;
   int line_no = 0;
   std::size_t pos = 0;
   while (pos <= text.size()) {
@@ -58,6 +59,7 @@ ContactSet parse_contacts_csv(const std::string& text, const std::string& source
                          "expected the header '" + std::string(kContactCsvHeader) + "', got '" +
                              std::string(line) + "'");
       header_seen = true;
+      header_line = line_no;
       continue;
     }
     if (fields.size() != kColumns.size())

@@ -165,8 +165,16 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
   for (auto& s : run.series) {
     const model::SensorFrontEnd fe = front_end_for(hand, s.sensor);
     preprocess(s, fe.adc_bits, req.preprocess);
+    if (req.progress)
+      req.progress("sensor " + s.sensor + ": " + std::to_string(s.size()) + " samples, " +
+                   std::to_string(s.cycles) + " cycles; fitting");
     SensorFit fit = fit_sensor(s, fe, req.fit);
-    set.cv_fold_method = fit.fold_method;
+    // One method for the run when all sensors agree; otherwise say so (each sensor's report
+    // section names its own).
+    if (set.sensors.empty())
+      set.cv_fold_method = fit.fold_method;
+    else if (set.cv_fold_method != fit.fold_method)
+      set.cv_fold_method = "mixed";
     set.sensors.push_back(fit.calibration);
     run.fits.push_back(std::move(fit));
   }

@@ -1,5 +1,6 @@
 #pragma once
 // From lab logs to a calibration set: read, align (two-stream), preprocess, fit every sensor.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct FitRequest {
   FitOptions fit;
   AlignmentOptions alignment;
   std::string options_text;  // recorded as provenance
+  // Progress messages (one line each), e.g. printed on stderr by the CLI; may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 struct CalibrationRun {

@@ -73,6 +73,7 @@ void run_fit(const FitCli& o) {
   req.alignment.seed = o.seed;
   req.alignment.max_offset_s = o.max_offset_s;
   req.options_text = options_text(o);
+  req.progress = [](const std::string& m) { std::cerr << "  " << m << "\n"; };
   const model::Hand hand =
       o.hand_file.empty() ? model::default_hand() : model::load_hand_file(o.hand_file);
   if (!o.report.empty() && !gnuplot_available())

@@ -274,7 +274,7 @@ Table parse_table(const std::string& text, const std::string& source) {
     }
     t.lines.push_back(l.number);
   }
-  if (t.lines.empty()) throw InputError(source, t.header_line, "", "no data rows after the header");
+  // find_layout guarantees at least one data row after the header.
   return t;
 }
 

@@ -176,3 +176,7 @@ TEST(ReaderErrors, CannotOpen) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/log.csv"), std::string::npos);
   }
 }
+
+TEST(ReaderErrors, AmbiguousTime) {
+  expect_error("Time (s),t_ms (ms),Force (N),ADC\n0,0,1,2\n", 1, "time", "ambiguous time column");
+}

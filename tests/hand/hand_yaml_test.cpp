@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -827,6 +828,60 @@ TEST(HandYamlBroken, EverySingleLineMutationIsHandled) {
   }
   EXPECT_GT(refused, 500);
   EXPECT_GT(accepted, 0);  // e.g. deleting a defaulted key
+}
+
+}  // namespace
+
+#include <yaml-cpp/yaml.h>
+
+namespace {
+
+void collect_keys(const YAML::Node& n, std::set<std::string>& numeric, std::set<std::string>& all,
+                  const std::string& key = "") {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      all.insert(k);
+      collect_keys(kv.second, numeric, all, k);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) collect_keys(e, numeric, all, key);
+  } else if (n.IsScalar() && n.Tag() == "?") {
+    double x;
+    if (YAML::convert<double>::decode(n, x)) numeric.insert(key);
+  }
+}
+
+bool ends_with(const std::string& s, const std::string& suf) {
+  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+
+// The canonical file carries units in its key names, and the schema document names every key.
+TEST(HandYaml, EveryNumericKeyNamesItsUnitAndIsDocumented) {
+  const YAML::Node root = YAML::Load(fm::hand_to_yaml(fm::default_hand()));
+  std::set<std::string> numeric, all;
+  collect_keys(root, numeric, all);
+  const std::set<std::string> unitless = {"schema_version", "side",     "layer",      "channel",
+                                          "direction",      "adc_bits", "contact_at", "total_coils",
+                                          "friction_mu",    "axis"};
+  const std::vector<std::string> units = {"_mm", "_deg", "_us",          "_ms",
+                                          "_n",  "_nmm", "_nmm_per_rad", "_n_per_mm",
+                                          "_v",  "_ohm", "_deg_per_n",   "_deg_s_per_n"};
+  for (const auto& k : numeric) {
+    if (unitless.count(k)) continue;
+    bool ok = false;
+    for (const auto& u : units) ok = ok || ends_with(k, u);
+    EXPECT_TRUE(ok) << "numeric key without a unit suffix: " << k;
+  }
+  std::ifstream in(fs::path(FOLDHAND_SOURCE_DIR) / "model" / "hand" / "hand-file.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  ASSERT_FALSE(doc.empty());
+  for (const auto& k : all)
+    EXPECT_TRUE(doc.find("`" + k + "`") != std::string::npos ||
+                doc.find("." + k + "`") != std::string::npos)
+        << "key not documented in hand-file.md: " << k;
 }
 
 }  // namespace

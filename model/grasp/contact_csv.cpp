@@ -92,7 +92,7 @@ ContactSet parse_contacts_csv(const std::string& text, const std::string& source
                      "expected the header '" + std::string(kContactCsvHeader) +
                          "' and at least one contact, got no data");
   if (contacts.empty())
-    throw InputError(source_name, line_no, "",
+    throw InputError(source_name, header_line, "",
                      "expected at least one contact row after the header");
   return contacts;
 }

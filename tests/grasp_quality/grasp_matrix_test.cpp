@@ -95,8 +95,8 @@ TEST(GraspMatrixMetrics, TetrahedronClosedForm) {
   const double rr = 0.03;
   const double k = rr / std::sqrt(3.0);
   ContactSet cs;
-  for (const Eigen::Vector3d v : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1),
-                                  Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)})
+  for (const Eigen::Vector3d& v : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1),
+                                   Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)})
     cs.push_back({k * v, -v.normalized()});
   const GraspMatrixMetrics m = grasp_matrix_metrics(cs, Eigen::Vector3d::Zero());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(m.singular_values(i), rr * std::sqrt(8.0 / 3.0), 1e-12);

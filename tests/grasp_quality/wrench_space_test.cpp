@@ -143,8 +143,8 @@ TEST(FerrariCanny, EqualNormalsGiveAFlatWrenchSpace) {
   // With unit normal force per contact every wrench has f·n = 1 when all normals are equal: the
   // L1 wrench space lies in that hyperplane, so Qhull reports it degenerate — not force closure.
   ContactSet cs;
-  for (const Eigen::Vector3d q : {Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0, 0.02, 0),
-                                  Eigen::Vector3d(-0.02, 0, 0.005), Eigen::Vector3d(0, -0.02, 0)})
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d(0, 0.02, 0),
+                                   Eigen::Vector3d(-0.02, 0, 0.005), Eigen::Vector3d(0, -0.02, 0)})
     cs.push_back({q, Eigen::Vector3d::UnitZ()});
   ::testing::internal::CaptureStderr();
   const FerrariCanny fc = ferrari_canny(cs, contact_centroid(cs), {0.5, 8, 0});

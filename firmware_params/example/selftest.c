@@ -5,7 +5,7 @@
  *
  * Lines:  H <schema> <hash32>
  *         F <sensor> <adc> <force_mn>          every code 0…4095, then 4096 and 65535
- *         P <k> <force_mn> <increment_mdeg>    PD steps on a pseudo-random force sequence
+ *         P <k> <force_mn> <increment_mdeg>    PD steps on a random walk of forces
  *         S <servo> <pulse_us> <wind_mdeg> <pulse_back_us>
  *         T <finger> <pulse_us> <tendon_um> <pulse_back_us>
  *         A <frame> <pulse_us> <angle_mdeg>    palm table (when HAND_PALM_AVAILABLE)
@@ -88,8 +88,16 @@ int selftest_main(void) {
   {
     hand_thumb_pd_state pd;
     hand_thumb_pd_init(&pd);
+    int32_t walk = HAND_THUMB_FORCE_SETPOINT_MN;
     for (k = 0; k < 300; ++k) {
-      int32_t f = (int32_t)(lcg() % 8000u) - 1000; /* -1 N … 7 N around the 1.96 N setpoint */
+      /* A random walk around the setpoint (±150 mN per step) with a jump every 25 steps, so both
+       * the unclamped law and the clamp are exercised. */
+      int32_t f;
+      walk += (int32_t)(lcg() % 301u) - 150;
+      if (k % 25 == 12) walk += (k % 50 == 12) ? 3000 : -3000;
+      if (walk < -500) walk = -500;
+      if (walk > 8000) walk = 8000;
+      f = walk;
       if (k % 50 == 17) f = HAND_FORCE_SATURATED_MN;
       if (k % 50 == 31) f = HAND_FORCE_INVALID_SENSOR_MN;
       if (k % 50 == 40) f = HAND_THUMB_FORCE_SETPOINT_MN;

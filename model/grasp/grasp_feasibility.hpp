@@ -36,8 +36,8 @@ struct FeasibilityOptions {
 
 struct Feasibility {
   bool feasible = false;
-  double residual_n = 0;       // ‖residual‖ at the returned t
-  double total_normal_n = 0;   // Σ f_n
+  double residual_n = 0;      // ‖residual‖ at the returned t
+  double total_normal_n = 0;  // Σ f_n
   int iterations = 0;
   std::vector<Eigen::Vector3d> tangential_n;  // t_n
 };

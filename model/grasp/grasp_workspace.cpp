@@ -57,7 +57,9 @@ PalmMode parse_palm_mode(const std::string& s) {
   throw std::invalid_argument("unknown palm mode '" + s + "' (expected adducted or folding)");
 }
 
-const char* palm_mode_name(PalmMode m) { return m == PalmMode::kAdducted ? "adducted" : "folding"; }
+const char* palm_mode_name(PalmMode m) {
+  return m == PalmMode::kAdducted ? "adducted" : "folding";
+}
 
 std::vector<int> parse_finger_list(const std::string& text, const Hand& hand) {
   std::vector<int> out;
@@ -82,12 +84,13 @@ std::vector<int> parse_finger_list(const std::string& text, const Hand& hand) {
   return out;
 }
 
-GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg,
-                           const GraspOptions& opt, const PalmTable* palm_table) {
+GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
+                           const PalmTable* palm_table) {
   if (opt.replicates < 1 || opt.samples < static_cast<uint64_t>(opt.replicates))
     throw std::invalid_argument("grasp: need at least one sample per replicate");
-  const int threads = opt.threads > 0 ? opt.threads
-                                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = opt.threads > 0
+                          ? opt.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
   std::vector<FingerChain> chains;
   for (int f : cfg.fingers) chains.push_back(make_finger_chain(hand, f));
@@ -95,8 +98,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg,
   const PalmState closed = closed_palm(palm);
   std::unique_ptr<PalmInterpolator> interp;
   if (cfg.palm == PalmMode::kFolding)
-    interp = std::make_unique<PalmInterpolator>(palm_table ? *palm_table
-                                                           : palm_fold_table(hand, opt.palm_table_rows));
+    interp = std::make_unique<PalmInterpolator>(
+        palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
   int dims = cfg.palm == PalmMode::kFolding ? 1 : 0;
   for (const auto& c : chains) dims += c.n + 1;
 
@@ -126,7 +129,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg,
     for (uint64_t i = 0; i < count; ++i) {
       const double* ui = &u[i * static_cast<uint64_t>(dims)];
       int d = 0;
-      const double servo = cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
+      const double servo =
+          cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
       contacts.clear();
       bool every_finger_touches = true;
       for (size_t fi = 0; fi < chains.size(); ++fi) {
@@ -152,7 +156,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg,
         every_finger_touches = every_finger_touches && touches;
         // Base joint: mount point and axis in the palm frame at this posture.
         const double a = c.side == 0 ? 0.0 : -double(c.side) * q[0];
-        const Eigen::Matrix3d rz = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        const Eigen::Matrix3d rz =
+            Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         bases[fi] = {rz * c.mount_position, rz * c.mount_rotation * c.base_axis, st.base_torque};
       }
       if (!every_finger_touches || contacts.size() < 2) continue;

@@ -20,7 +20,7 @@
 
 namespace foldhand::model::grasp {
 
-enum class PalmMode { kAdducted, kFolding };  // the paper's U and F
+enum class PalmMode { kAdducted, kFolding };     // the paper's U and F
 PalmMode parse_palm_mode(const std::string& s);  // "adducted" | "folding"
 const char* palm_mode_name(PalmMode m);
 
@@ -40,7 +40,7 @@ struct GraspOptions {
   double tendon_tension_n = 5.0;  // nominal flexor tension on every finger of Ω
   double friction_mu = -1;        // < 0: the hand's contact.friction_mu
   double feasibility_tolerance = 1e-3;
-  bool compute_epsilon = false;   // Ferrari–Canny ε per instance (6-D hull; slower)
+  bool compute_epsilon = false;  // Ferrari–Canny ε per instance (6-D hull; slower)
   double voxel_size_m = 2e-3;
   int palm_table_rows = 65;
   int threads = 0;

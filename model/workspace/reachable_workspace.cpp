@@ -49,7 +49,8 @@ void parallel_for(int n, int threads, F f) {
 
 }  // namespace
 
-WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& opt) {
+WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& opt,
+                                    const PalmTable* palm_table) {
   if (opt.replicates < 1) throw std::invalid_argument("workspace: replicates must be ≥ 1");
   if (opt.samples < static_cast<uint64_t>(opt.replicates) * 4)
     throw std::invalid_argument("workspace: need at least 4 samples per replicate");
@@ -66,8 +67,10 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   const PalmGeometry palm = make_palm_geometry(hand);
   const PalmState closed = closed_palm(palm);
   std::unique_ptr<PalmInterpolator> interp;
-  if (opt.state == HandState::kFolding)
-    interp = std::make_unique<PalmInterpolator>(palm_fold_table(hand, opt.palm_table_rows));
+  if (opt.state == HandState::kFolding) {
+    interp = std::make_unique<PalmInterpolator>(palm_table ? *palm_table
+                                                           : palm_fold_table(hand, opt.palm_table_rows));
+  }
 
   // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set.
   std::vector<Block> blocks(static_cast<size_t>(n_fingers * R));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "model/hand/hand.hpp"
+#include "model/palm/palm_table.hpp"
 #include "model/sampling/unit_cube_sampler.hpp"
 #include "model/workspace/hand_state.hpp"
 
@@ -49,6 +50,10 @@ struct WorkspaceResult {
   VolumeEstimate hand;  // union of the fingers' sets
 };
 
-WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& options);
+// `palm_table` (optional) supplies the fold table for the folding state; it is solved from the
+// hand (options.palm_table_rows rows) when absent. A caller evaluating one hand many times passes
+// it once: each table row is an Ipopt solve (bench/bench_model.cpp).
+WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& options,
+                                    const PalmTable* palm_table = nullptr);
 
 }  // namespace foldhand::model

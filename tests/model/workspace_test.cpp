@@ -131,13 +131,17 @@ TEST(PalmInterpolator, MatchesDirectEquilibriumBetweenRows) {
 }
 
 namespace {
+const PalmTable& default_table() {
+  static const PalmTable t = palm_fold_table(default_hand(), WorkspaceOptions().palm_table_rows);
+  return t;
+}
 WorkspaceResult run(HandState s, uint64_t seed = 1, SamplerKind k = SamplerKind::kSobol) {
   WorkspaceOptions o;
   o.state = s;
   o.samples = 1 << 15;
   o.seed = seed;
   o.sampler = k;
-  return reachable_workspace(default_hand(), o);
+  return reachable_workspace(default_hand(), o, &default_table());
 }
 }  // namespace
 

@@ -1,0 +1,50 @@
+#pragma once
+// Dorsal extension spring across a flexion joint (Eq. 3, Fig. 4b), templated on the scalar.
+// Anchors at l_{n−1}, l_n from the joint centre with angle A = α0 + γ between them. The straight
+// spring touches the grooved bearing (radius r1) when it becomes tangent to it, i.e. when
+//   A_c = acos(r1/l_{n−1}) + acos(r1/l_n),   γ_c = A_c − α0   (derived; the paper leaves γ_c
+//   implicit),
+// after which it is two tangents and an arc: √(l_{n−1}² − r1²) + √(l_n² − r1²) + B·r1, B = A − A_c.
+// The two branches meet at γ_c with equal value and slope, which tests check.
+#include <cmath>
+
+#include "model/hand/hand.hpp"
+
+namespace foldhand::model {
+
+inline double dorsal_contact_angle(const DorsalSpring& s) {
+  return std::acos(s.bearing_radius_m / s.anchor_proximal_m) +
+         std::acos(s.bearing_radius_m / s.anchor_distal_m) - s.alpha0_rad;
+}
+
+// l_{n,s}(γ) of Eq. 3.
+template <typename T>
+T dorsal_spring_length(const DorsalSpring& s, const T& gamma) {
+  using std::cos;
+  using std::sqrt;
+  const double l1 = s.anchor_proximal_m, l2 = s.anchor_distal_m, r = s.bearing_radius_m;
+  const double gamma_c = dorsal_contact_angle(s);
+  if (gamma <= T(gamma_c))
+    return sqrt(T(l1 * l1 + l2 * l2) - T(2 * l1 * l2) * cos(T(s.alpha0_rad) + gamma));
+  return T(std::sqrt(l1 * l1 - r * r) + std::sqrt(l2 * l2 - r * r)) + (gamma - T(gamma_c)) * T(r);
+}
+
+// Spring tension T_n = k_n (l − l0), zero while slack (an extension spring cannot push).
+template <typename T>
+T dorsal_spring_tension(const DorsalSpring& s, const T& gamma) {
+  const T stretch = dorsal_spring_length(s, gamma) - T(s.free_length_m);
+  return stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
+}
+
+// Torque of the spring about the joint, positive in flexion: −dE/dγ = −T_n · dl/dγ.
+inline double dorsal_spring_torque(const DorsalSpring& s, double gamma) {
+  if (s.rate_n_per_m <= 0) return 0;
+  const double l1 = s.anchor_proximal_m, l2 = s.anchor_distal_m;
+  const double len = dorsal_spring_length(s, gamma);
+  const double dl = gamma <= dorsal_contact_angle(s)
+                        ? l1 * l2 * std::sin(s.alpha0_rad + gamma) / len
+                        : s.bearing_radius_m;
+  return -dorsal_spring_tension(s, gamma) * dl;
+}
+
+}  // namespace foldhand::model

@@ -1,0 +1,74 @@
+// Grasping workspace, η and the Table I trends on the default hand.
+#include <gtest/gtest.h>
+
+#include "model/grasp/grasp_workspace.hpp"
+#include "model/hand/default_hand.hpp"
+#include "model/io/input_error.hpp"
+#include "model/palm/palm_table.hpp"
+
+using namespace foldhand::model;
+using namespace foldhand::model::grasp;
+
+namespace {
+const Hand& hand() {
+  static const Hand h = default_hand();
+  return h;
+}
+const PalmTable& table() {
+  static const PalmTable t = palm_fold_table(hand(), GraspOptions().palm_table_rows);
+  return t;
+}
+GraspResult analyse(std::vector<int> fingers, PalmMode palm, uint64_t samples = 1 << 13,
+                    uint64_t seed = 1) {
+  GraspConfiguration c{std::move(fingers), palm};
+  GraspOptions o;
+  o.samples = samples;
+  o.seed = seed;
+  return grasp_analysis(hand(), c, o, &table());
+}
+}  // namespace
+
+TEST(GraspConfiguration, ParsesPaperNumbersAndRequiresTheThumb) {
+  EXPECT_EQ(parse_finger_list("1,2,3", hand()), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(parse_finger_list("5,1", hand()), (std::vector<int>{0, 4}));
+  EXPECT_THROW(parse_finger_list("2,3", hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,6", hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,x", hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,2,2", hand()), foldhand::InputError);
+}
+
+TEST(GraspWorkspace, EtaIsAFractionAndInstancesExist) {
+  for (PalmMode p : {PalmMode::kAdducted, PalmMode::kFolding}) {
+    const GraspResult r = analyse({0, 1, 2}, p);
+    EXPECT_GT(r.instances, 0u);
+    EXPECT_GT(r.eta, 0.0);
+    EXPECT_LE(r.eta, 1.0);
+    EXPECT_GT(r.quality.ssv.mean, 0.0);
+    EXPECT_GE(r.quality.vm.mean, 0.0);
+  }
+}
+
+TEST(GraspWorkspace, SameSeedSameResult) {
+  const GraspResult a = analyse({0, 1, 2}, PalmMode::kFolding, 1 << 12, 3);
+  const GraspResult b = analyse({0, 1, 2}, PalmMode::kFolding, 1 << 12, 3);
+  EXPECT_EQ(a.instances, b.instances);
+  EXPECT_EQ(a.eta, b.eta);
+  EXPECT_EQ(a.quality.ssv.mean, b.quality.ssv.mean);
+}
+
+// The paper's Table I trends (Sec. III.B) on the default hand.
+TEST(GraspWorkspace, FoldingRaisesEtaInEveryPaperConfiguration) {
+  for (std::vector<int> c :
+       std::vector<std::vector<int>>{{0, 1, 2, 3, 4}, {0, 1, 2, 3}, {0, 1, 3}, {0, 1, 2}, {0, 4}}) {
+    const GraspResult u = analyse(c, PalmMode::kAdducted), f = analyse(c, PalmMode::kFolding);
+    EXPECT_GT(f.eta, u.eta) << "configuration of " << c.size() << " fingers";
+  }
+}
+
+TEST(GraspWorkspace, FiveFingersBeatThumbAndLittleInMssvAndMvm) {
+  for (PalmMode p : {PalmMode::kAdducted, PalmMode::kFolding}) {
+    const GraspResult five = analyse({0, 1, 2, 3, 4}, p), two = analyse({0, 4}, p);
+    EXPECT_GT(five.quality.ssv.mean, two.quality.ssv.mean);
+    EXPECT_GT(five.quality.vm.mean, two.quality.vm.mean);
+  }
+}

@@ -1,0 +1,79 @@
+// The model commands end to end, through the built executable.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r{-1, {}};
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  r.status = pclose(p);
+  return r;
+}
+
+}  // namespace
+
+TEST(WorkspaceCli, SameSeedGivesByteIdenticalJson) {
+  const std::string args = "workspace --state folding --samples 4096 --seed 7 --json";
+  const CliRun a = run(args), b = run(args),
+               c = run("workspace --state folding --samples 4096 --seed 8 --json");
+  ASSERT_EQ(a.status, 0);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+  const auto j = nlohmann::json::parse(a.out);
+  for (const char* key : {"state", "samples", "seed", "sampler", "hull_volume_m3",
+                          "voxel_volume_m3", "fingers", "hand_sha256", "version"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["state"], "folding");
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_EQ(j["samples"], 4096);
+  EXPECT_EQ(j["fingers"].size(), 5u);
+  EXPECT_GT(j["hull_volume_m3"].get<double>(), 0.0);
+}
+
+TEST(WorkspaceCli, WritesPlyAndRejectsBadState) {
+  const auto dir = std::filesystem::temp_directory_path() / "foldhand_cli_ws";
+  std::filesystem::create_directories(dir);
+  const auto ply = (dir / "ws.ply").string();
+  ASSERT_EQ(run("workspace --state compliant --samples 1024 --ply " + ply).status, 0);
+  const std::string head = [&] {
+    FILE* f = std::fopen(ply.c_str(), "r");
+    char b[64] = {0};
+    if (f) {
+      (void)std::fread(b, 1, 63, f);
+      std::fclose(f);
+    }
+    return std::string(b);
+  }();
+  EXPECT_EQ(head.rfind("ply\nformat ascii 1.0\n", 0), 0u);
+  EXPECT_NE(run("workspace --state sideways").status, 0);
+}
+
+TEST(PalmCli, JsonTableIsMonotoneInServoAngle) {
+  const CliRun r = run("palm --json --rows 9");
+  ASSERT_EQ(r.status, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 9u);
+  double prev = -1;
+  for (const auto& row : j["rows"]) {
+    EXPECT_GT(row["servo_angle_deg"].get<double>(), prev);
+    prev = row["servo_angle_deg"].get<double>();
+    EXPECT_GE(row["servo_torque_nm"].get<double>(), 0.0);
+  }
+  EXPECT_NEAR(j["rows"][8]["frame_angles_deg"]["thumb"].get<double>(), 39.0, 1e-4);
+}

@@ -783,9 +783,12 @@ static inline int hand_force_over_limit(int32_t force_mn) {
 static inline int32_t hand_palm_frame_angle_at_pulse_mdeg(uint8_t frame, int32_t pulse_us) {
   int32_t r;
   const int32_t s = hand_palm_pulse_us[HAND_PALM_ROWS - 1] > hand_palm_pulse_us[0] ? 1 : -1;
+  const int32_t first = hand_palm_pulse_us[0], last = hand_palm_pulse_us[HAND_PALM_ROWS - 1];
   if (frame >= HAND_PALM_FRAME_COUNT) return 0;
-  if ((pulse_us - hand_palm_pulse_us[0]) * s <= 0)
-    return hand_palm_frame_angle_mdeg[frame];
+  /* Ends first, so the differences below stay small whatever the argument. */
+  if (s > 0 ? pulse_us <= first : pulse_us >= first) return hand_palm_frame_angle_mdeg[frame];
+  if (s > 0 ? pulse_us >= last : pulse_us <= last)
+    return hand_palm_frame_angle_mdeg[(HAND_PALM_ROWS - 1) * HAND_PALM_FRAME_COUNT + frame];
   for (r = 0; r + 1 < HAND_PALM_ROWS; ++r) {
     const int32_t p0 = hand_palm_pulse_us[r], p1 = hand_palm_pulse_us[r + 1];
     if ((pulse_us - p1) * s <= 0) {

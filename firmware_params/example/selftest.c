@@ -1,7 +1,8 @@
 /* Self-test of the generated header, built twice from the same source: for the Cortex-M3 (run
  * under qemu-system-arm with semihosting) and for the host. Both print the same lines; the test
  * (tests/firmware) requires the two outputs to be identical byte for byte and checks the host's
- * numbers against the double-precision model.
+ * numbers against the double-precision model (the host C build runs under UBSan, which turns
+ * any signed overflow or bad shift in the header's arithmetic into a failure).
  *
  * Lines:  H <schema> <hash32>
  *         F <sensor> <adc> <force_mn>          every code 0…4095, then 4096 and 65535
@@ -10,6 +11,7 @@
  *         T <finger> <pulse_us> <tendon_um> <pulse_back_us>
  *         A <frame> <pulse_us> <angle_mdeg>    palm table (when HAND_PALM_AVAILABLE)
  *         B <frame> <angle_mdeg> <pulse_us>
+ *         X ...                                 extreme arguments (clamping, no overflow)
  *         C <k> <flags> <increment_mdeg> <wind_mdeg> <pulse_us> <tendon_um>   control steps
  *         END                                                                                 */
 #include <stdint.h>
@@ -117,6 +119,15 @@ int selftest_main(void) {
       v[3] = hand_servo_wind_mdeg_to_pulse_us(s, (int32_t)v[2]);
       line('S', 4, v);
     }
+    /* Arguments far outside the range must clamp, not overflow. */
+    v[0] = s;
+    v[1] =
+        hand_servo_pulse_to_wind_mdeg(s, INT32_MIN) + hand_servo_pulse_to_wind_mdeg(s, INT32_MAX);
+    v[2] = hand_servo_wind_mdeg_to_pulse_us(s, INT32_MIN);
+    v[3] = hand_servo_wind_mdeg_to_pulse_us(s, INT32_MAX);
+    v[4] = hand_finger_tendon_um_to_pulse_us(0, INT32_MIN) +
+           hand_finger_pulse_to_tendon_um(0, INT32_MAX);
+    line('X', 5, v);
   }
   for (s = 0; s < HAND_FINGER_COUNT; ++s) {
     const uint8_t sv = hand_finger_servo[s];
@@ -139,6 +150,12 @@ int selftest_main(void) {
       v[2] = hand_palm_frame_angle_at_pulse_mdeg(s, p);
       line('A', 3, v);
     }
+    v[0] = s;
+    v[1] = hand_palm_frame_angle_at_pulse_mdeg(s, INT32_MIN);
+    v[2] = hand_palm_frame_angle_at_pulse_mdeg(s, INT32_MAX);
+    v[3] = hand_palm_pulse_for_frame_angle_us(s, INT32_MIN);
+    v[4] = hand_palm_pulse_for_frame_angle_us(s, INT32_MAX);
+    line('X', 5, v);
     for (a = -1000; a <= 50000; a += 250) {
       v[0] = s;
       v[1] = a;

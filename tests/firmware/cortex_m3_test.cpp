@@ -50,8 +50,9 @@ class CortexM3 : public ::testing::Test {
     const std::string inc = " -I. -I" + E + " ";
     std::string log;
     const std::string cd = "cd '" + r.dir + "' && ";
-    // Host, as C and as C++.
-    if (run(cd + "gcc -std=c99 -O2 " + kStrict + inc + srcs + E +
+    // Host, as C (under UBSan: any signed overflow or invalid shift aborts) and as C++.
+    if (run(cd + "gcc -std=c99 -O2 -fsanitize=undefined -fno-sanitize-recover=undefined " +
+                kStrict + inc + srcs + E +
                 "/platform_host.c -o selftest_host && ./selftest_host > host.txt",
             &log) != 0)
       r.log += "host build/run failed:\n" + log;

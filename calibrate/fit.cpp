@@ -52,8 +52,30 @@ struct SampleResidual {
   }
 };
 
-// Residuals of a chunk of samples at once (no robust loss): one residual block per chunk keeps
-// Ceres' per-block overhead off the hot path; the objective is the same sum of squares.
+// √ρ residual: sign(r)·√ρ(r²) with ρ as Ceres defines HuberLoss(a) / CauchyLoss(a), so that
+// Σ r̃² = Σ ρ(r²) — the robust objective itself, written as a sum of squares.
+template <typename T>
+T sqrt_rho_residual(LossKind k, double a, const T& r) {
+  using std::abs;
+  using std::log;
+  using std::sqrt;
+  if (k == LossKind::kNone) return r;
+  const T ar = abs(r);
+  const T sign = r < T(0.0) ? T(-1.0) : T(1.0);
+  if (k == LossKind::kHuber) {
+    if (ar <= T(a)) return r;
+    return sign * sqrt(T(2.0 * a) * ar - T(a * a));
+  }
+  // Cauchy: ρ(s) = a²·log(1 + s/a²); near 0 the series keeps the derivative finite.
+  const T x = (r * r) / T(a * a);
+  if (x < T(1e-8)) return r * (T(1.0) - x / T(4.0));
+  return sign * T(a) * sqrt(log(T(1.0) + x));
+}
+
+// Residuals of a chunk of samples at once: one residual block per chunk keeps Ceres' per-block
+// overhead off the hot path. Without a loss the objective is the plain sum of squares; with one
+// (cross-validation refits only) the residuals are √ρ-transformed, which leaves the objective
+// Σρ(r²) — and so the estimate — unchanged.
 template <int N>
 struct ChunkResidual {
   ModelKind kind;
@@ -61,13 +83,16 @@ struct ChunkResidual {
   const int* idx;
   int count;
   double g_ref;
+  LossKind loss;
+  double scale;
   template <typename T>
   bool operator()(const T* theta, T* r) const {
     T p[N];
     internal_to_natural(kind, theta, g_ref, p);
     for (int j = 0; j < count; ++j) {
       const int i = idx[j];
-      r[j] = model_force(kind, p, d->g_us[i], d->branch[i]) - T(d->force_n[i]);
+      r[j] = sqrt_rho_residual(loss, scale,
+                               model_force(kind, p, d->g_us[i], d->branch[i]) - T(d->force_n[i]));
     }
     return true;
   }
@@ -75,22 +100,22 @@ struct ChunkResidual {
 
 template <int N>
 ceres::CostFunction* chunk_cost(ModelKind k, const FitData& d, const int* idx, int count,
-                                double g_ref) {
+                                double g_ref, LossKind loss, double scale) {
   return new ceres::AutoDiffCostFunction<ChunkResidual<N>, ceres::DYNAMIC, N>(
-      new ChunkResidual<N>{k, &d, idx, count, g_ref}, count);
+      new ChunkResidual<N>{k, &d, idx, count, g_ref, loss, scale}, count);
 }
 
 ceres::CostFunction* make_chunk_cost(ModelKind k, const FitData& d, const int* idx, int count,
-                                     double g_ref) {
+                                     double g_ref, LossKind loss, double scale) {
   switch (parameter_count(k)) {
     case 2:
-      return chunk_cost<2>(k, d, idx, count, g_ref);
+      return chunk_cost<2>(k, d, idx, count, g_ref, loss, scale);
     case 3:
-      return chunk_cost<3>(k, d, idx, count, g_ref);
+      return chunk_cost<3>(k, d, idx, count, g_ref, loss, scale);
     case 4:
-      return chunk_cost<4>(k, d, idx, count, g_ref);
+      return chunk_cost<4>(k, d, idx, count, g_ref, loss, scale);
     default:
-      return chunk_cost<5>(k, d, idx, count, g_ref);
+      return chunk_cost<5>(k, d, idx, count, g_ref, loss, scale);
   }
 }
 
@@ -251,17 +276,21 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = false;
+  // Every block has the one parameter block of known size: Ceres' per-block checks only cost time.
+  po.disable_all_safety_checks = true;
   ceres::Problem problem(po);
-  if (loss) {
-    // A robust loss acts on a block's squared norm: one sample per block.
+  if (loss && with_covariance) {
+    // The reported fit uses Ceres' robust loss as such (it acts on a block's squared norm: one
+    // sample per block), so its covariance is Ceres' robustified one.
     for (int i : idx)
       problem.AddResidualBlock(make_cost(kind, d.g_us[i], d.force_n[i], g_ref, d.branch[i]),
                                loss.get(), m.theta.data());
   } else {
     for (int a = 0; a < n; a += kChunk)
       problem.AddResidualBlock(
-          make_chunk_cost(kind, d, idx.data() + a, std::min(kChunk, n - a), g_ref), nullptr,
-          m.theta.data());
+          make_chunk_cost(kind, d, idx.data() + a, std::min(kChunk, n - a), g_ref,
+                          loss ? loss_kind : LossKind::kNone, loss_scale),
+          nullptr, m.theta.data());
   }
   ceres::Solver::Options so;
   // p ≤ 5 columns: the normal equations are tiny and well conditioned in θ (u = G/g_ref is O(1)).

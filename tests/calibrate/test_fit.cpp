@@ -301,3 +301,25 @@ TEST(Alignment, InterpolateOutsideIsNan) {
   EXPECT_DOUBLE_EQ(v[2], 20);
   EXPECT_TRUE(std::isnan(v[3]));
 }
+
+// Cross-validation refits minimise Σρ(r²) through √ρ-transformed residuals in chunks; the reported
+// fit uses ceres::HuberLoss / CauchyLoss per sample. Both must reach the same estimate (to the
+// refits' looser convergence tolerance).
+TEST(Fit, SqrtRhoRefitMatchesCeresLoss) {
+  GeneratorOptions g = clean_linear(51);
+  g.spike_fraction = 0.05;
+  const SensorSeries s = series_from(generate_record(g), 0);
+  const SensorFit base = fit_sensor(s, front_end(), {});
+  const double g_ref = base.calibration.conductance_us(4095);
+  for (LossKind k : {LossKind::kHuber, LossKind::kCauchy}) {
+    for (ModelKind m : {ModelKind::kLinear, ModelKind::kPoly2}) {
+      const ModelFit a = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, true);
+      const ModelFit b = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, false);
+      ASSERT_TRUE(a.ok && b.ok);
+      for (size_t i = 0; i < a.params.size(); ++i)
+        // Refits stop at Ceres' default tolerances: agreement to 5 % of a standard error.
+        EXPECT_NEAR(a.params[i], b.params[i], 0.05 * std::sqrt(a.covariance(i, i)))
+            << loss_name(k) << " " << model_name(m) << " parameter " << i;
+    }
+  }
+}

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "model/grasp/grasp_workspace.hpp"
+#include "model/grasp/paper_table1.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/io/sha256.hpp"
@@ -185,6 +187,89 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     results["palm"] = j;
   }
 
+  // ---- Table I: grasp metrics per configuration, U and F ----
+  const uint64_t grasp_samples =
+      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 15));
+  doc.heading(2, "Grasp capability: Table I");
+  {
+    const std::string key =
+        base_key + format("|table1|%llu|%llu", static_cast<unsigned long long>(grasp_samples),
+                          static_cast<unsigned long long>(opt.seed));
+    Json j;
+    if (cache.load("table1", key, j)) {
+      progress("Table I: cached");
+    } else {
+      const model::PalmTable table = model::palm_fold_table(in.hand, 65);
+      j = Json::array();
+      for (const auto& row : model::grasp::paper_table1()) {
+        for (auto mode : {model::grasp::PalmMode::kAdducted, model::grasp::PalmMode::kFolding}) {
+          model::grasp::GraspConfiguration cfg;
+          for (int n : row.config) cfg.fingers.push_back(n - 1);
+          cfg.palm = mode;
+          model::grasp::GraspOptions go;
+          go.samples = grasp_samples;
+          go.seed = opt.seed;
+          progress("Table I " + std::string(model::grasp::palm_mode_name(mode)) + " ...");
+          const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table);
+          const bool f = mode == model::grasp::PalmMode::kFolding;
+          j.push_back({{"config", row.config},
+                       {"palm", model::grasp::palm_mode_name(mode)},
+                       {"eta", r.eta},
+                       {"eta_se", r.eta_se},
+                       {"mssv", r.quality.ssv.mean},
+                       {"mvm", r.quality.vm.mean},
+                       {"instances", r.instances},
+                       {"paper",
+                        {{"mssv", f ? row.mssv_f : row.mssv_u},
+                         {"mvm", f ? row.mvm_f : row.mvm_u},
+                         {"eta", f ? row.eta_f : row.eta_u}}}});
+        }
+      }
+      cache.store("table1", key, j);
+    }
+    doc.paragraph(
+        format("%llu postures per cell (seed %llu), nominal tendon tension 5 N, μ = %.2f; an "
+               "instance is a "
+               "posture where every finger of Ω touches and the wrench balance is achievable in "
+               "the friction "
+               "cones. G in metres. Paper values from Table I.",
+               static_cast<unsigned long long>(grasp_samples),
+               static_cast<unsigned long long>(opt.seed), in.hand.contact.friction_mu));
+    std::vector<std::vector<std::string>> rows;
+    bool eta_up = true;
+    for (size_t i = 0; i + 1 < j.size(); i += 2) eta_up = eta_up && j[i + 1]["eta"] > j[i]["eta"];
+    for (const auto& r : j) {
+      std::string cfg = "(";
+      for (size_t k = 0; k < r["config"].size(); ++k)
+        cfg += (k ? "," : "") + std::to_string(r["config"][k].get<int>());
+      cfg += ")";
+      rows.push_back(
+          {cfg, r["palm"] == "folding" ? "F" : "U", format("%.4f", r["mssv"].get<double>()),
+           format("%.4f", r["paper"]["mssv"].get<double>()), format("%.4f", r["mvm"].get<double>()),
+           format("%.4f", r["paper"]["mvm"].get<double>()),
+           format("%.3f ± %.3f", r["eta"].get<double>(), r["eta_se"].get<double>()),
+           format("%.4f", r["paper"]["eta"].get<double>()),
+           std::to_string(r["instances"].get<uint64_t>())});
+    }
+    doc.table({"Ω", "palm", "MSSV", "paper", "MVM", "paper", "η", "paper", "instances"}, rows);
+    auto metric = [&](size_t row, bool f, const char* m) {
+      return j[2 * row + (f ? 1 : 0)][m].get<double>();
+    };
+    bool more = true;
+    for (bool f : {false, true})
+      for (const char* m : {"mssv", "mvm"})
+        more = more && metric(0, f, m) > metric(1, f, m) &&
+               metric(1, f, m) > std::max(metric(2, f, m), metric(3, f, m)) &&
+               std::min(metric(2, f, m), metric(3, f, m)) > metric(4, f, m);
+    doc.paragraph(std::string("Paper's trends: folding raises η in every configuration — **") +
+                  (eta_up ? "holds" : "does not hold") +
+                  "**; more fingers give higher MSSV and MVM (5 > 4 > 3 > 2, U and F) — **" +
+                  (more ? "holds" : "does not hold") + "**.");
+    results["table1"] = j;
+    results["table1_folding_raises_eta"] = eta_up;
+    results["table1_more_fingers_higher_metrics"] = more;
+  }
+
   // ---- Provenance ----
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   doc.heading(2, "Provenance");
@@ -194,6 +279,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
                                 {"seed", std::to_string(opt.seed)},
                                 {"workspace samples per finger", std::to_string(samples)},
                                 {"replicates", std::to_string(opt.replicates)},
+                                {"grasp postures per Table I cell", std::to_string(grasp_samples)},
                                 {"mode", opt.quick ? "quick" : "default"},
                                 {"wall time of this run", format("%.1f s", secs)}});
   results["seed"] = opt.seed;

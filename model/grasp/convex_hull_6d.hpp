@@ -31,7 +31,8 @@ struct OriginHullDistance {
 
 // `points` holds one point per column. `inside_tolerance` (same units as the points) separates
 // "strictly inside" from "on the boundary"; pass a small multiple of the points' scale.
-// Qhull options "Qt Qx": triangulated output, exact pre-merges (Qhull's default in 5-D and up).
+// Qhull options: "Q0" (no pre-merging), and "Qx" (exact pre-merges) if that stops on a precision
+// error; `qhull_exit_code` is that of the last pass.
 OriginHullDistance origin_to_hull_6d(const Eigen::Matrix<double, 6, Eigen::Dynamic>& points,
                                      double inside_tolerance);
 

@@ -16,6 +16,8 @@
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_interpolator.hpp"
 #include "model/statics/finger_statics.hpp"
+#include "model/util/parallel_for.hpp"
+#include "model/util/standard_error.hpp"
 
 namespace foldhand::model::grasp {
 namespace {
@@ -25,18 +27,6 @@ struct BlockResult {
   QualityAccumulator quality;
   uint64_t instances = 0;
 };
-
-template <typename F>
-void parallel_for(int n, int threads, F f) {
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i = next++; i < n; i = next++) f(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-}
 
 // Hull vertices only: the hull of a union is the hull of its parts' hull vertices.
 void reduce_to_hull(std::vector<Eigen::Vector3d>& pts) {
@@ -88,9 +78,7 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
                            const PalmTable* palm_table) {
   if (opt.replicates < 1 || opt.samples < static_cast<uint64_t>(opt.replicates))
     throw std::invalid_argument("grasp: need at least one sample per replicate");
-  const int threads = opt.threads > 0
-                          ? opt.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolve_threads(opt.threads);
   const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
   std::vector<FingerChain> chains;
   for (int f : cfg.fingers) chains.push_back(make_finger_chain(hand, f));
@@ -212,14 +200,7 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   res.grasp_voxel_m3 = voxel_volume(voxel_union(grasp_vox).size(), opt.voxel_size_m);
   res.reach_voxel_m3 = voxel_volume(voxel_union(reach_vox).size(), opt.voxel_size_m);
   res.eta_voxel = res.reach_voxel_m3 > 0 ? res.grasp_voxel_m3 / res.reach_voxel_m3 : 0.0;
-  if (R > 1) {
-    double m = 0;
-    for (double e : res.eta_replicates) m += e;
-    m /= R;
-    double ss = 0;
-    for (double e : res.eta_replicates) ss += (e - m) * (e - m);
-    res.eta_se = std::sqrt(ss / (R - 1) / R);
-  }
+  res.eta_se = standard_error(res.eta_replicates);
   res.quality = all.summary();
   return res;
 }

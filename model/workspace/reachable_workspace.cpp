@@ -11,6 +11,8 @@
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_interpolator.hpp"
+#include "model/util/parallel_for.hpp"
+#include "model/util/standard_error.hpp"
 #include "model/workspace/posture_sampler.hpp"
 
 namespace foldhand::model {
@@ -23,30 +25,6 @@ struct Block {
   std::vector<uint64_t> voxels;
 };
 
-double standard_error(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  double mean = 0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double ss = 0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-}
-
-// Runs f(i) for i in [0, n) on `threads` threads; each index is done exactly once, and the
-// results go to fixed slots, so the outcome does not depend on scheduling.
-template <typename F>
-void parallel_for(int n, int threads, F f) {
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i = next++; i < n; i = next++) f(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-}
-
 }  // namespace
 
 WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& opt,
@@ -55,9 +33,7 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   if (opt.samples < static_cast<uint64_t>(opt.replicates) * 4)
     throw std::invalid_argument("workspace: need at least 4 samples per replicate");
   if (!(opt.voxel_size_m > 0)) throw std::invalid_argument("workspace: voxel size must be > 0");
-  const int threads = opt.threads > 0
-                          ? opt.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = resolve_threads(opt.threads);
   const int n_fingers = static_cast<int>(hand.fingers.size());
   const int R = opt.replicates;
   const uint64_t per_rep = opt.samples / static_cast<uint64_t>(R);
@@ -68,8 +44,8 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   const PalmState closed = closed_palm(palm);
   std::unique_ptr<PalmInterpolator> interp;
   if (opt.state == HandState::kFolding) {
-    interp = std::make_unique<PalmInterpolator>(palm_table ? *palm_table
-                                                           : palm_fold_table(hand, opt.palm_table_rows));
+    interp = std::make_unique<PalmInterpolator>(
+        palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
   }
 
   // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set.

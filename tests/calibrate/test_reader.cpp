@@ -28,9 +28,10 @@ void expect_error(const std::string& text, int line, const std::string& key,
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_EQ(e.key(), key) << e.what();
     EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    if (line > 0)
+    if (line > 0) {
       EXPECT_NE(std::string(e.what()).find("log.csv:" + std::to_string(line)), std::string::npos)
           << e.what();
+    }
   }
 }
 

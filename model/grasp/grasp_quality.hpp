@@ -11,7 +11,10 @@
 //
 // Numerics (why the methods differ):
 //  - The σᵢ come from a 6×6 self-adjoint eigen-solve of G Gᵀ (accumulated in O(N) by grasp_gram)
-//    rather than an SVD of the 6×3N matrix: ~5× cheaper for 6–10 contacts. The price is absolute
+//    rather than an SVD of the 6×3N matrix. Measured (bench_grasp_quality, this 2-core machine)
+//    it costs about the same as an explicit G + JacobiSVD for 6–10 contacts (≈2–3 µs per
+//    instance, VM included), but it is O(N), allocation-free and carries Jet derivatives
+//    (singular_values_from_gram), which the SVD route does not. The price is absolute
 //    accuracy ~ε_mach·λ_max on λ, i.e. ~√(ε_mach)·σ_max on a σ near zero. Eigenvalues below
 //    kGramRankTolerance·λ_max (σ/σ_max < 2.9e-7) are numerically zero and flushed to 0, so a
 //    rank-deficient G reports SSV = 0 instead of rounding noise. Tests check the σᵢ against
@@ -130,7 +133,7 @@ inline constexpr double kDefaultFrictionCoefficient = 0.5;
 
 struct GraspQualityOptions {
   WrenchSpaceOptions wrench{kDefaultFrictionCoefficient, 8, 0.0};
-  bool compute_epsilon = true;  // ε needs a 6-D hull (≈10–100× the cost of the matrix metrics)
+  bool compute_epsilon = true;  // ε needs a 6-D hull: ≈0.5–15 ms vs ≈2–3 µs for the rest
 };
 
 struct GraspQuality {

@@ -32,8 +32,8 @@ struct Summary {
 // Type-7 percentile of sorted values, p ∈ [0, 1]. 0 for an empty span.
 double percentile_sorted(std::span<const double> sorted, double p);
 
-// Summary of values (any order; all must be ≥ 0 for the geometric mean to be meaningful — a
-// negative value makes it NaN-free 0 too, and is counted nowhere else). All zero for no values.
+// Summary of values in any order. The metrics are ≥ 0; should a value be ≤ 0 the geometric mean
+// is reported as 0 (never NaN). All fields zero for no values.
 Summary summarize(std::span<const double> values);
 
 struct QualityAggregate {

@@ -189,7 +189,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
 
   // ---- Table I: grasp metrics per configuration, U and F ----
   const uint64_t grasp_samples =
-      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 15));
+      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 17));
   doc.heading(2, "Grasp capability: Table I");
   {
     const std::string key =

@@ -135,9 +135,10 @@ TEST(TorsionTuner, EveryProposalHoldsTheSpaceAndIsRanked) {
     EXPECT_GE(c, 4 - 1e-9);
     EXPECT_LE(c, 16 + 1e-9);
     EXPECT_NEAR(p.rate_error, (p.rate_nm_per_rad - target) / target, 1e-15);
-    if (i > 0)
+    if (i > 0) {
       EXPECT_LE(std::round(std::abs(all.proposals[i - 1].rate_error) * 1e9),
                 std::round(std::abs(p.rate_error) * 1e9));
+    }
   }
   // The top 5 of a small request are the first 5 of the full ranking.
   const auto top = sp::propose_torsion_springs(target, s, 5);
@@ -160,7 +161,9 @@ TEST(TorsionTuner, ToleranceBandRanksByMargin) {
     const double ba = std::floor(std::abs(a.rate_error) / 0.05);
     const double bb = std::floor(std::abs(b.rate_error) / 0.05);
     EXPECT_LE(ba, bb);
-    if (ba == bb) EXPECT_GE(a.analysis.stress_margin, b.analysis.stress_margin);
+    if (ba == bb) {
+      EXPECT_GE(a.analysis.stress_margin, b.analysis.stress_margin);
+    }
   }
   // There are more than 50 springs within 5 % of 6 N·mm/rad here, so all 50 are in band 0 and the
   // first has the largest margin; strict error order would not put it first.

@@ -57,12 +57,6 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
     }
   }
   const double target = opt.tolerance * out.total_normal_n;
-  // Step 1/‖A‖²: the largest eigenvalue of AᵀA bounds the gradient's Lipschitz constant.
-  const Eigen::MatrixXd ata = A.transpose() * A;
-  const double lip = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ata, Eigen::EigenvaluesOnly)
-                         .eigenvalues()
-                         .maxCoeff();
-  Eigen::VectorXd t = Eigen::VectorXd::Zero(2 * nc), y = t, t_prev = t;
   auto project = [&](Eigen::VectorXd& v) {
     for (int k = 0; k < nc; ++k) {
       const double cap = opt.friction_mu * std::max(0.0, contacts[k].normal_force_n);
@@ -70,20 +64,49 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
       if (nrm > cap) v.segment<2>(2 * k) *= cap / nrm;
     }
   };
-  const Eigen::VectorXd atw = A.transpose() * w;
-  double momentum = 1;
+  auto inside_cones = [&](const Eigen::VectorXd& v) {
+    for (int k = 0; k < nc; ++k)
+      if (v.segment<2>(2 * k).norm() > opt.friction_mu * std::max(0.0, contacts[k].normal_force_n))
+        return false;
+    return true;
+  };
+  // The row-space Gram matrix A Aᵀ (at most 6 + fingers square) gives both the step 1/λ_max — the
+  // gradient's Lipschitz constant, λ_max(AAᵀ) = λ_max(AᵀA) — and the minimum-norm exact solution
+  // t* = Aᵀ(AAᵀ)⁻¹w: when t* already lies in the cones the balance is feasible without iterating.
+  const Eigen::MatrixXd aat = A * A.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(aat, Eigen::EigenvaluesOnly);
+  const double lip = es.eigenvalues().maxCoeff();
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(2 * nc);
   double residual = w.norm();
   int it = 0;
-  if (lip > 0) {
+  if (lip > 0 && es.eigenvalues().minCoeff() > 1e-12 * lip) {
+    const Eigen::VectorXd t_star = A.transpose() * aat.ldlt().solve(w);
+    if (inside_cones(t_star)) {
+      t = t_star;
+      residual = (A * t - w).norm();
+    }
+  }
+  if (lip > 0 && residual > target) {
+    t.setZero();
+    Eigen::VectorXd y = t, t_prev = t;
+    double momentum = 1;
+    double checkpoint = residual;
+    constexpr int kCheckEvery = 5, kStallWindow = 25;
     for (; it < opt.max_iterations && residual > target; ++it) {
       t_prev = t;
-      t = y - (ata * y - atw) / lip;
+      t = y - A.transpose() * (A * y - w) / lip;
       project(t);
       const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
       y = t + ((momentum - 1) / next) * (t - t_prev);
       momentum = next;
-      residual = (A * t - w).norm();
+      if ((it + 1) % kCheckEvery == 0) residual = (A * t - w).norm();
+      // Stalled far above the target: the residual's floor is set by the cones, stop.
+      if ((it + 1) % kStallWindow == 0) {
+        if (residual > 2 * target && residual > 0.995 * checkpoint) break;
+        checkpoint = residual;
+      }
     }
+    residual = (A * t - w).norm();
   }
   out.iterations = it;
   out.residual_n = residual;

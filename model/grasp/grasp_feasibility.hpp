@@ -7,9 +7,11 @@
 //   Σ (f_n n_n + t_n) = 0,  Σ (c_n − o) × (f_n n_n + t_n) = 0              (object wrench balance)
 //   a_i · Σ_{n ∈ finger i} (c_n − b_i) × (f_n n_n + t_n) = τ_base,i        (compliant base balance)
 // hold. We minimise ½‖residual‖² over t with the exact (round) cones by accelerated projected
-// gradient (FISTA, Beck & Teboulle 2009); torque rows are divided by a characteristic length L
-// (the largest contact distance from o) so all rows are forces. Feasible when the residual norm is
-// at most `tolerance` × Σ f_n (default 1e-3: 0.1 % of the total grip force).
+// gradient (FISTA, Beck & Teboulle 2009), after trying the minimum-norm exact solution; torque rows
+// are divided by a characteristic length L (the largest contact distance from o) so all rows are
+// forces. Iteration stops early once the residual stalls (< 0.5 % progress in 25 steps) at more
+// than twice the target. Feasible when the residual norm is at most `tolerance` × Σ f_n (default
+// 1e-3: 0.1 % of the total grip force).
 #include <Eigen/Core>
 #include <vector>
 

@@ -1,5 +1,6 @@
 // `foldhand quality` end to end and the contact CSV reader's errors (file:line and column).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,14 +29,17 @@ std::string slurp(const std::string& path) {
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/foldhand_quality_" + name;
+  // Per process: ctest runs tests of this file in parallel processes.
+  const std::string path =
+      ::testing::TempDir() + "/foldhand_quality_" + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
 
 CliRun run_cli(const std::string& args) {
-  const std::string out = ::testing::TempDir() + "/foldhand_quality_stdout";
-  const std::string err = ::testing::TempDir() + "/foldhand_quality_stderr";
+  const std::string tag = std::to_string(::getpid());
+  const std::string out = ::testing::TempDir() + "/foldhand_quality_stdout_" + tag;
+  const std::string err = ::testing::TempDir() + "/foldhand_quality_stderr_" + tag;
   const std::string cmd =
       std::string("'") + FOLDHAND_CLI + "' quality " + args + " >'" + out + "' 2>'" + err + "'";
   CliRun r;

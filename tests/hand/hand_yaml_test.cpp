@@ -2,6 +2,7 @@
 // with the right key and line. Expected lines are found by locating the defect in the test's own
 // text, expected keys are written out by hand.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -768,7 +769,8 @@ TEST(HandYaml, LoadFileErrorsNameThePath) {
   } catch (const foldhand::InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/dir/hand.yaml");
   }
-  const fs::path dir = fs::temp_directory_path() / "foldhand_hand_yaml_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("foldhand_hand_yaml_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / "bad.yaml";
   std::string t = kSmallHand;

@@ -1,5 +1,6 @@
 // The model commands end to end, through the built executable.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -47,7 +48,8 @@ TEST(WorkspaceCli, SameSeedGivesByteIdenticalJson) {
 }
 
 TEST(WorkspaceCli, WritesPlyAndRejectsBadState) {
-  const auto dir = std::filesystem::temp_directory_path() / "foldhand_cli_ws";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("foldhand_cli_ws_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto ply = (dir / "ws.ply").string();
   ASSERT_EQ(run("workspace --state compliant --samples 1024 --ply " + ply).status, 0);

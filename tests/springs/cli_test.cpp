@@ -1,6 +1,7 @@
 // `foldhand springs …` end to end: JSON keys and values, text output, and bad options refused with
 // exit code 2 and the option named.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 #include <array>
@@ -17,7 +18,9 @@ struct Run {
 };
 
 Run run(const std::string& args) {
-  const std::string err_path = ::testing::TempDir() + "springs_cli_stderr.txt";
+  // Per process: ctest runs tests of this file in parallel processes.
+  const std::string err_path =
+      ::testing::TempDir() + "springs_cli_stderr_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " 2>" + err_path;
   Run r{};
   FILE* p = popen(cmd.c_str(), "r");

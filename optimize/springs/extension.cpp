@@ -8,6 +8,7 @@
 
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
+#include "optimize/springs/input_checks.hpp"
 #include "optimize/springs/torsion.hpp"
 
 namespace foldhand::optimize::springs {
@@ -15,15 +16,8 @@ namespace foldhand::optimize::springs {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-void require(bool ok, const char* key, const std::string& msg) {
-  if (!ok) throw InputError("command line", 0, key, msg);
-}
+using detail::fmt;
+using detail::require;
 
 double g_over_e(model::WireMaterial m) {
   const auto p = model::wire_properties(m);

@@ -10,6 +10,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# A developer convenience only: compile through ccache when it is installed (CI does not need it).
+find_program(FOLDHAND_CCACHE ccache)
+if(FOLDHAND_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FOLDHAND_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${FOLDHAND_CCACHE})
+endif()
+
 option(FOLDHAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FOLDHAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOLDHAND_BUILD_BENCH "Build the Google Benchmark programs" ON)

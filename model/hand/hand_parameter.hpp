@@ -1,0 +1,41 @@
+#pragma once
+// A scalar of the hand file named by its dotted key path, exactly as error messages spell keys:
+//   palm.layer_offset_d_mm
+//   palm.frames[thumb].abduction_max_deg        (list element by its `name` …)
+//   fingers[1].phalanges[0].length_mm           (… or by 0-based index)
+//   fingers[index].base.spring.rate_nmm_per_rad
+//   fingers[thumb].mount.position_mm[2]         (element of a number list)
+// Values are read and written in the key's own file unit (`_mm`, `_deg`, …): a designer writes
+// bounds in the units of the file. Setting goes through the hand file itself (canonical YAML → edit
+// → parse_hand_yaml), so units are converted and the result validated by the one reader, and an
+// optimiser or sweep can never build a hand that the file format would refuse.
+//
+// Torsion springs: setting `…spring.rate_nmm_per_rad` on a spring given by wire geometry replaces
+// the geometry by the rate (the optimiser sizes rates; optimize/springs names real springs later).
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/hand/hand.hpp"
+
+namespace foldhand::model {
+
+struct HandParameterValue {
+  std::string path;
+  double value = 0;  // in the key's file unit
+};
+
+// Throws InputError(source, line, key, …) naming `path` when it does not lead to a number in the
+// hand's canonical file (the message lists the valid keys at the point where it went wrong).
+double get_hand_parameter(const Hand& hand, const std::string& path,
+                          const std::string& source = "<hand>", int line = 0);
+
+// All values applied at once, then the hand re-read and validated; errors name `source` and the
+// path (and `line` if the caller knows where the path was written).
+Hand set_hand_parameters(const Hand& hand, const std::vector<HandParameterValue>& values,
+                         const std::string& source = "<hand>", int line = 0);
+
+// Every scalar path of the hand's canonical file (for `--help`-style listings and suggestions).
+std::vector<std::string> list_hand_parameters(const Hand& hand);
+
+}  // namespace foldhand::model

@@ -1,0 +1,40 @@
+#pragma once
+// The metrics a design study or an optimiser asks of a hand variant: η, MSSV, MVM (Eq. 5, 7, 8)
+// of a grasp configuration Ω in a palm mode, by model/grasp/grasp_workspace.hpp. Several metrics of
+// the same (Ω, palm) share one grasp analysis, and all folding ones share one palm fold table.
+//
+// In spec files (optimisation specs, sweep files) a metric is a mapping
+//   {metric: eta | eta_voxel | mssv | mvm | instances, config: [1, 2, 3], palm: adducted | folding}
+// with the paper's 1-based finger numbers; `palm` defaults to folding.
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "model/grasp/grasp_workspace.hpp"
+#include "model/hand/hand.hpp"
+
+namespace foldhand::optimize {
+
+enum class Metric { kEta, kEtaVoxel, kMssv, kMvm, kInstances };
+
+struct MetricSpec {
+  Metric metric = Metric::kEta;
+  model::grasp::GraspConfiguration config;
+};
+
+const char* metric_name(Metric m);
+// "eta(1,2,3;F)": the column name in tables and CSV files.
+std::string metric_label(const MetricSpec& m);
+
+// Parses one metric mapping; errors name `file`, the node's line and `key` (e.g. "objective[0]").
+MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const std::string& file,
+                        const std::string& key);
+
+// One value per spec, in order. Deterministic for a fixed options.seed (common random numbers).
+// Throws std::runtime_error if the model fails (e.g. the palm equilibrium has no solution).
+std::vector<double> evaluate_metrics(const model::Hand& hand,
+                                     const std::vector<MetricSpec>& metrics,
+                                     const model::grasp::GraspOptions& options);
+
+}  // namespace foldhand::optimize

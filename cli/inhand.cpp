@@ -1,0 +1,160 @@
+// `foldhand inhand`: quasi-static in-hand rotation of a sphere by thumb, index and middle while
+// the palm opens (Sec. III.C, Eq. 10–12; model/inhand/README.md). Object size and mass in mm and
+// g at this edge; SI inside.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "cli/command.hpp"
+#include "cli/hand_input.hpp"
+#include "model/inhand/inhand_simulation.hpp"
+#include "model/io/input_error.hpp"
+#include "model/io/version.hpp"
+
+namespace {
+
+using namespace foldhand;
+namespace ih = foldhand::model::inhand;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+struct InHandCliOptions {
+  double diameter_mm = 0;
+  double mass_g = 0;
+  int steps = 10;
+  std::string hand;
+  bool json = false;
+  std::string out;
+};
+
+nlohmann::ordered_json vec_json(const Eigen::Vector3d& v, double scale) {
+  return nlohmann::ordered_json::array({v.x() * scale, v.y() * scale, v.z() * scale});
+}
+
+void run(const InHandCliOptions& o) {
+  // Option checks first: an error names the option and nothing is written.
+  if (!(o.diameter_mm > 0) || !std::isfinite(o.diameter_mm))
+    throw InputError("", 0, "--diameter-mm", "object diameter must be a number > 0");
+  if (!(o.mass_g > 0) || !std::isfinite(o.mass_g))
+    throw InputError("", 0, "--mass-g", "object mass must be a number > 0");
+  if (o.steps < 1) throw InputError("", 0, "--steps", "at least 1 palm step");
+  const cli::HandInput in = cli::load_hand_input(o.hand);
+  const model::Hand& h = in.hand;
+  ih::InHandOptions opt;
+  opt.steps = o.steps;
+  const ih::InHandObject obj{o.diameter_mm * 1e-3, o.mass_g * 1e-3};
+  ih::InHandResult r;
+  try {
+    r = ih::simulate_inhand(h, obj, opt);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", 0, "--diameter-mm", e.what());
+  }
+  if (r.steps.empty())  // lost while lifting (stage G): the weight is beyond the grasp
+    throw InputError("", 0, "--mass-g",
+                     "the fingertip grasp cannot hold this object at the thumb force setpoint (" +
+                         r.lost_reason + ")");
+  const char* names[ih::kInHandFingers] = {"thumb", "index", "middle"};
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["version"] = kVersion;
+    j["hand_file"] = in.source;
+    j["hand_sha256"] = in.sha256;
+    j["diameter_mm"] = o.diameter_mm;
+    j["mass_g"] = o.mass_g;
+    j["steps_requested"] = o.steps;
+    j["completed"] = r.completed;
+    if (!r.completed) j["lost_reason"] = r.lost_reason;
+    j["rotation_deg"] = r.rotation_rad * kRadToDeg;
+    j["translation_mm"] = r.translation_norm_m * 1e3;
+    j["translation_vector_mm"] = vec_json(r.translation_m, 1e3);
+    j["thumb_force_setpoint_n"] = h.control.thumb_force_setpoint_n;
+    j["friction_mu"] = h.contact.friction_mu;
+    j["model"] = {{"skin_normal_stiffness_n_per_m", opt.skin_normal_stiffness_n_per_m},
+                  {"skin_shear_ratio", opt.skin_shear_ratio},
+                  {"base_stop_stiffness_nm_per_rad", opt.base_stop_stiffness_nm_per_rad},
+                  {"sensor_sensitivity_us_per_n", opt.sensor_sensitivity_us_per_n},
+                  {"substeps", opt.substeps},
+                  {"pd_periods", opt.pd_periods},
+                  {"grasp_periods", opt.grasp_periods},
+                  {"gravity_direction", vec_json(opt.gravity_direction, 1.0)},
+                  {"residual_tolerance_n", opt.residual_tolerance_n}};
+    j["grasp_center_mm"] = vec_json(r.grasp.center_m, 1e3);
+    j["max_residual_n"] = r.max_residual_n;
+    j["solves"] = r.solves;
+    nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+    for (const auto& s : r.steps) {
+      nlohmann::ordered_json js;
+      js["step"] = s.step;
+      js["palm_fraction"] = s.palm_fraction;
+      js["palm_servo_deg"] = s.palm_servo_rad * kRadToDeg;
+      js["thumb_frame_deg"] = s.thumb_frame_rad * kRadToDeg;
+      js["index_frame_deg"] = s.index_frame_rad * kRadToDeg;
+      js["rotation_deg"] = s.rotation_rad * kRadToDeg;
+      js["translation_mm"] = s.translation_norm_m * 1e3;
+      js["translation_vector_mm"] = vec_json(s.translation_m, 1e3);
+      for (int i = 0; i < ih::kInHandFingers; ++i) {
+        const auto& f = s.fingers[i];
+        js["contact_forces_n"][names[i]] = vec_json(f.force_n, 1.0);
+        js["normal_force_n"][names[i]] = f.normal_force_n;
+        js["tangential_force_n"][names[i]] = f.tangential_force_n;
+        js["sliding"][names[i]] = f.sliding;
+        js["base_angle_deg"][names[i]] = f.base_angle_rad * kRadToDeg;
+        js["contact_point_mm"][names[i]] = vec_json(f.contact_point_m, 1e3);
+      }
+      js["thumb_command"] = s.thumb_command_rad * kRadToDeg;
+      js["thumb_command_unit"] = "deg";
+      js["thumb_sensed_force_n"] = s.thumb_sensed_force_n;
+      js["force_held"] = s.force_held;
+      js["residual_n"] = s.residual_n;
+      js["max_cone_ratio"] = s.max_cone_ratio;
+      steps.push_back(js);
+    }
+    j["steps"] = steps;
+    cli::emit(j.dump(2) + "\n", o.out);
+    return;
+  }
+
+  std::ostringstream out;
+  char buf[512];
+  out << "In-hand rotation, Omega = {thumb, index, middle}, " << h.name << " (" << in.source
+      << ", sha256 " << in.sha256.substr(0, 12) << ")\n";
+  std::snprintf(
+      buf, sizeof buf, "sphere %.1f mm, %.1f g; thumb setpoint %.3f N; mu %.2f; %d palm steps\n\n",
+      o.diameter_mm, o.mass_g, h.control.thumb_force_setpoint_n, h.contact.friction_mu, o.steps);
+  out << buf;
+  out << "step palm  rot[deg] trans[mm]  F_thumb  F_index F_middle [N]  slip  thumb[deg] "
+         "sensed[N] residual[N]\n";
+  for (const auto& s : r.steps) {
+    std::string slip;
+    for (int i = 0; i < ih::kInHandFingers; ++i) slip += s.fingers[i].sliding ? names[i][0] : '-';
+    std::snprintf(
+        buf, sizeof buf, "%4d %4.2f %9.2f %9.2f %8.3f %8.3f %8.3f      %5s %10.2f %9.3f %11.2e\n",
+        s.step, s.palm_fraction, s.rotation_rad * kRadToDeg, s.translation_norm_m * 1e3,
+        s.fingers[0].force_n.norm(), s.fingers[1].force_n.norm(), s.fingers[2].force_n.norm(),
+        slip.c_str(), s.thumb_command_rad * kRadToDeg, s.thumb_sensed_force_n, s.residual_n);
+    out << buf;
+  }
+  std::snprintf(buf, sizeof buf, "\nfinal rotation %.2f deg, translation %.2f mm%s\n",
+                r.rotation_rad * kRadToDeg, r.translation_norm_m * 1e3,
+                r.completed ? "" : (" (grasp lost: " + r.lost_reason + ")").c_str());
+  out << buf;
+  cli::emit(out.str(), o.out);
+}
+
+cli::Command reg(75, [](CLI::App& app) {
+  auto opts = std::make_shared<InHandCliOptions>();
+  auto* c = app.add_subcommand("inhand",
+                               "In-hand rotation of a sphere by thumb, index and middle while the "
+                               "palm opens (Sec. III.C, Table III)");
+  c->add_option("--diameter-mm", opts->diameter_mm, "Sphere diameter (mm)")->required();
+  c->add_option("--mass-g", opts->mass_g, "Sphere mass (g)")->required();
+  c->add_option("--steps", opts->steps, "Palm steps from adducted to abducted");
+  c->add_option("--hand", opts->hand, "Hand file (YAML); the built-in default when omitted");
+  c->add_flag("--json", opts->json, "JSON output");
+  c->add_option("--out", opts->out, "Write the output to this file (atomically)");
+  c->callback([opts] { run(*opts); });
+});
+
+}  // namespace

@@ -1,0 +1,159 @@
+#pragma once
+// Quasi-static in-hand rotation of a sphere about the palm normal z by Ω = {1, 2, 3} (thumb,
+// index, middle) while the folding palm steps from adducted to abducted (Sec. III.C, Eq. 10–12;
+// Sec. IV.B, Fig. 7/8, Table III). The full model, its assumptions and its estimated parameters
+// are in model/inhand/README.md ("In-hand rotation model"); in short:
+//
+//  1. Grasp (stage G). With the palm adducted (fold table row 0) the sphere (radius r) is placed
+//     where all three fingertip pads touch it in *normal* contact (Sec. III.C: "in the initial
+//     state … the fingertips of all three fingers are in normal contact with the object"): for
+//     each finger the pad point t_i and its palmar normal n_i satisfy o = t_i + r n_i, so that
+//     ‖t_i − o‖ = r (Eq. 10) and the pad is tangent to the sphere. Of the postures (o, β, θ) that
+//     satisfy this and keep the sphere clear of the palm plane z = 0, the one closest to the
+//     middle of every joint's range (normalised, Liégeois' joint-limit criterion) is taken.
+//  2. Contact. Each pad is a point on the silicone skin with a normal stiffness k_n and a shear
+//     stiffness k_t = shear_ratio·k_n (penalty regularisation of the rigid contact of Eq. 10):
+//     normal force k_n·δ along the sphere normal, δ = r − ‖t_i − o‖ the skin compression;
+//     tangential force k_t·(t_i − a_i)_tangential with a_i the object's material point stuck to
+//     the pad. Coulomb's law ‖F_t‖ ≤ μ F_n: a contact outside its cone slides (return mapping:
+//     the anchor a_i moves until ‖F_t‖ = μ F_n). The contact point on the object is
+//     c_i = o + r (t_i − o)/‖t_i − o‖, exactly on the sphere (Eq. 10).
+//  3. Equilibrium (Eq. 11 with α = 0: the quasi-static process is "a sequence of stable grasping
+//     actions"). Unknowns: object position p, object rotation, base angles β_1..3. Residuals:
+//       Σ F_i + m g = 0,   Σ (c_i − o) × F_i = 0                 (object wrench, Eq. 11)
+//       a_i · ((t_i − b_i) × (−F_i)) − k_β,i (β_i − β_0,i) − τ_stop(β_i) = 0   (compliant bases)
+//     solved by Ceres (Levenberg–Marquardt, Jacobians by Jets through finger_pose<T>). The
+//     residual norm (torques divided by r) is reported per step.
+//  4. Control (Fig. 7). Index and middle are position-controlled: their flexion stays at the
+//     grasp posture; only their bases turn. The thumb is force-controlled: the fingertip force
+//     goes through the sensor model (FlexiForce conductance ∝ force, the hand's inverting front
+//     end and ADC: quantisation and saturation) into the hand's discrete PD loop, incremental
+//     form Δu = clamp(k_p e_k + k_d (e_k − e_{k−1})/T_s, ±clamp), e = F_set − F_sensed, u the
+//     thumb servo angle. The tendon excursion r_pulley·Δu is shared over the thumb's joints as
+//     Δθ_j ∝ r_j (minimum joint motion for a given excursion: equal dorsal stiffnesses), each
+//     joint clamped to its range — when the thumb runs out of range the force is no longer held
+//     (the paper's R2 stage).
+//  5. Palm. Step n sets the palm servo to the fraction n/N of its full travel; frame angles from
+//     the palm fold table (quasi-static palm equilibrium, Eq. 9 generalised). Each step is split
+//     into sub-steps, each followed by PD loop periods, so the friction path is resolved.
+//  The object's rotation is the twist about z of its orientation relative to the state after
+//  lift-off (the rotation of Eq. 12 summed over the steps); its translation is the displacement
+//  of its centre from there.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/hand/hand.hpp"
+
+namespace foldhand::model::inhand {
+
+inline constexpr int kInHandFingers = 3;  // Ω = {1, 2, 3}: Hand::fingers[0..2]
+
+struct InHandObject {
+  double diameter_m = 0;
+  double mass_kg = 0;
+};
+
+struct InHandOptions {
+  int steps = 10;          // N palm steps from adducted (0) to abducted (N) (Sec. IV.B: 10 cycles)
+  int substeps = 4;        // palm increments per step (friction path resolution)
+  int pd_periods = 5;      // PD loop periods after each palm sub-step
+  int grasp_periods = 60;  // PD loop periods to close the grasp (stage G) before and after lift
+  // Gravity in the palm base frame; default +z: palm facing down, the sphere hangs from the
+  // fingertips and its weight is carried by friction (the hand picks objects from a workbench).
+  Eigen::Vector3d gravity_direction = Eigen::Vector3d::UnitZ();
+  double gravity_m_s2 = 9.80665;
+  // [E] Silicone pad (Smooth-Sil 960, ≈ 3 mm thick) under a fingertip load: ≈ 2 N/mm normal.
+  double skin_normal_stiffness_n_per_m = 2000;
+  // [E] Tangential/normal stiffness of a bonded rubber pad, ≈ G/E = 1/3 for an incompressible
+  // elastomer, rounded up for the pad's finite thickness.
+  double skin_shear_ratio = 0.5;
+  // [E] Stop plates of the compliant bases: much stiffer than the base spring.
+  double base_stop_stiffness_nm_per_rad = 1.0;
+  double joint_stop_stiffness_nm_per_rad = 1.0;  // [E] flexion joint limits, likewise
+  // [E] FlexiForce sensitivity, conductance per newton (the calibrate generator's default:
+  // 300 µS at the A101's 44.5 N full scale).
+  double sensor_sensitivity_us_per_n = 6.74;
+  // Grasp selection (item 1): the contact must lie on the pad, within this angle of the pad's
+  // normal; the weight of normal contact against mid-range joints in the objective; the smallest
+  // share of the squeeze any finger carries.
+  double pad_half_angle_deg = 45;
+  double normal_contact_weight = 1.0;
+  double min_force_share = 0.1;
+  // The thumb's free closing motion must press its pad into the sphere, within this angle of the
+  // inward normal, or the force loop has nothing to act on.
+  double thumb_closing_max_angle_deg = 60;
+  // The thumb servo keeps this much travel beyond the grasp to raise the force.
+  double thumb_command_margin_deg = 20;
+  // Largest thumb command change per equilibrium solve (numerical continuation only).
+  double continuation_increment_deg = 0.2;
+  double residual_tolerance_n = 1e-8;  // equilibrium residual accepted at every solve
+  int max_slip_iterations = 60;        // return-mapping passes per solve
+};
+
+struct InHandFingerState {
+  Eigen::Vector3d contact_point_m = Eigen::Vector3d::Zero();  // on the sphere (Eq. 10)
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();          // finger on object, palm frame
+  double normal_force_n = 0;
+  double tangential_force_n = 0;
+  bool sliding = false;       // returned to the cone in this step
+  double base_angle_rad = 0;  // β
+};
+
+struct InHandStep {
+  int step = 0;
+  double palm_fraction = 0;  // palm servo angle / full travel
+  double palm_servo_rad = 0;
+  double thumb_frame_rad = 0;  // φ of the thumb and index metacarpal frames
+  double index_frame_rad = 0;
+  double rotation_rad = 0;  // twist about z since lift-off (signed, right-hand about +z)
+  Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
+  double translation_norm_m = 0;
+  std::array<InHandFingerState, kInHandFingers> fingers{};
+  double thumb_command_rad = 0;  // thumb servo angle (tendon excursion / pulley radius)
+  double thumb_sensed_force_n = 0;
+  bool force_held = false;    // |F_set − F_sensed| within 5 % of the setpoint
+  double residual_n = 0;      // equilibrium residual norm of the last solve
+  double max_cone_ratio = 0;  // max ‖F_t‖ / (μ F_n) over the contacts
+};
+
+struct InHandGrasp {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();     // at first touch
+  std::array<std::array<double, 6>, kInHandFingers> q{};  // [φ, β, θ…] per finger
+  double residual_m = 0;                                  // max ‖o − (t_i + r n_i)‖
+};
+
+struct InHandResult {
+  InHandObject object;
+  InHandGrasp grasp;
+  std::vector<InHandStep> steps;  // step 0 (after lift-off, palm adducted) … step N
+  double rotation_rad = 0;        // final
+  Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
+  double translation_norm_m = 0;
+  bool completed = true;  // false when the grasp was lost (a contact opened or no equilibrium)
+  std::string lost_reason;
+  double max_residual_n = 0;  // over every solve
+  int solves = 0;
+};
+
+// Thrown (std::invalid_argument) for a non-positive diameter, mass or step count, a hand with
+// fewer than three fingers, and when no normal-contact grasp of the sphere exists (message names
+// what failed); callers turn it into an input error.
+InHandResult simulate_inhand(const Hand& hand, const InHandObject& object,
+                             const InHandOptions& options = {});
+
+// Force the thumb sensor reports for a true normal force (sensor model of item 4 above).
+double sensed_force_n(const Hand& hand, const std::string& sensor, double force_n,
+                      const InHandOptions& options = {});
+
+// The paper's Table III objects with their published rotation and translation.
+struct Table3Object {
+  std::string name;
+  InHandObject object;
+  double paper_rotation_deg = 0;
+  double paper_translation_mm = 0;
+};
+std::vector<Table3Object> table3_objects();
+
+}  // namespace foldhand::model::inhand

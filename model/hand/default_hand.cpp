@@ -1,6 +1,6 @@
 // The built-in hand. Every number is either published in the paper (marked [P], with its place) or
 // an estimate (marked [E], with the reasoning). Estimates are chosen so the hand fits the published
-// 203 × 72 × 45 mm envelope (tests/model/default_hand_test.cpp checks it) and are named parameters
+// 203 × 72 × 45 mm envelope (tests/hand/hand_extent_test.cpp checks it) and are named parameters
 // of the hand file, i.e. the optimiser's variables.
 #include "model/hand/default_hand.hpp"
 
@@ -154,7 +154,11 @@ Hand default_hand() {
   // ---- Fingers ----
   // [P] maximum flexion: thumb 116°, 111°, 106°; other fingers 116°, 104° (Sec. II.C).
   // [E] lengths, thicknesses, widths and positions: anthropometric proportions scaled so the
-  // adducted, extended hand spans 203 mm (axis hub to middle tip) × 72 mm × 45 mm.
+  // adducted, extended hand fits 203 mm × 72 mm × 45 mm: its reference-posture extent
+  // (model/hand/hand_extent.hpp) is 180 mm from the axis hub to the middle tip (the wrist part of
+  // the 203 mm is not modelled), 71.8 mm wide (little finger at x = −30.5 mm, whose 14 mm width
+  // reaches −37.5 mm; the thumb's pitched box reaches +34.3 mm) and 36 mm thick
+  // (tests/hand/hand_extent_test.cpp).
   // [E] tendon moment arms 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7.
   using V = Eigen::Vector3d;
   h.fingers = {
@@ -168,7 +172,7 @@ Hand default_hand() {
              {phalanx(48, 15, 16, 116, 0.5, 6), phalanx(44, 14, 15, 104, 0.7, 5)}, "middle_servo"),
       finger("ring", "ring", V(-16, 85, 0), V(0, 0, 0),
              {phalanx(46, 14, 15, 116, 0.5, 6), phalanx(42, 13, 14, 104, 0.7, 5)}, "ring_servo"),
-      finger("little", "little", V(-31, 78, 0), V(0, 0, 0),
+      finger("little", "little", V(-30.5, 78, 0), V(0, 0, 0),
              {phalanx(38, 13, 14, 116, 0.5, 6), phalanx(34, 12, 13, 104, 0.7, 5)}, "little_servo"),
   };
 

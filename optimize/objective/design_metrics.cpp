@@ -1,6 +1,7 @@
 // Metrics of a hand variant for studies and the optimiser (see design_metrics.hpp).
 #include "optimize/objective/design_metrics.hpp"
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,13 +39,15 @@ std::string metric_label(const MetricSpec& m) {
 }
 
 MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const std::string& file,
-                        const std::string& key) {
+                        const std::string& key, std::initializer_list<const char*> extra_keys) {
   const int line = node.Mark().line + 1;
   if (!node.IsMap())
     throw InputError(file, line, key, "expected a mapping {metric: …, config: [...], palm: …}");
   for (const auto& kv : node) {
     const auto k = kv.first.as<std::string>();
-    if (k != "metric" && k != "config" && k != "palm")
+    const bool extra =
+        std::any_of(extra_keys.begin(), extra_keys.end(), [&](const char* e) { return k == e; });
+    if (k != "metric" && k != "config" && k != "palm" && !extra)
       throw InputError(file, kv.first.Mark().line + 1, key + "." + k,
                        "unknown key; expected metric, config or palm");
   }
@@ -88,6 +91,13 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
 std::vector<double> evaluate_metrics(const model::Hand& hand,
                                      const std::vector<MetricSpec>& metrics,
                                      const model::grasp::GraspOptions& options) {
+  return evaluate_metrics(hand, metrics, options, nullptr);
+}
+
+std::vector<double> evaluate_metrics(const model::Hand& hand,
+                                     const std::vector<MetricSpec>& metrics,
+                                     const model::grasp::GraspOptions& options,
+                                     const model::PalmTable* palm_table) {
   // One grasp analysis per distinct (Ω, palm); one fold table for all folding ones.
   std::map<std::pair<std::vector<int>, int>, model::grasp::GraspResult> done;
   std::optional<model::PalmTable> table;
@@ -99,8 +109,12 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
     if (it == done.end()) {
       const model::PalmTable* t = nullptr;
       if (m.config.palm == PalmMode::kFolding) {
-        if (!table) table = model::palm_fold_table(hand, options.palm_table_rows);
-        t = &*table;
+        if (palm_table) {
+          t = palm_table;
+        } else {
+          if (!table) table = model::palm_fold_table(hand, options.palm_table_rows);
+          t = &*table;
+        }
       }
       it = done.emplace(key, model::grasp::grasp_analysis(hand, m.config, options, t)).first;
     }

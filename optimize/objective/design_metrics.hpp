@@ -6,6 +6,7 @@
 // In spec files (optimisation specs, sweep files) a metric is a mapping
 //   {metric: eta | eta_voxel | mssv | mvm | instances, config: [1, 2, 3], palm: adducted | folding}
 // with the paper's 1-based finger numbers; `palm` defaults to folding.
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,16 @@ const char* metric_name(Metric m);
 std::string metric_label(const MetricSpec& m);
 
 // Parses one metric mapping; errors name `file`, the node's line and `key` (e.g. "objective[0]").
+// `extra_keys` are further keys the caller reads from the same mapping (e.g. "weight").
 MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const std::string& file,
-                        const std::string& key);
+                        const std::string& key, std::initializer_list<const char*> extra_keys = {});
+
+// As evaluate_metrics below, with a fold table computed once by the caller for every folding
+// metric (an optimiser whose variables do not touch the palm reuses one table for all designs).
+std::vector<double> evaluate_metrics(const model::Hand& hand,
+                                     const std::vector<MetricSpec>& metrics,
+                                     const model::grasp::GraspOptions& options,
+                                     const model::PalmTable* palm_table);
 
 // One value per spec, in order. Deterministic for a fixed options.seed (common random numbers).
 // Throws std::runtime_error if the model fails (e.g. the palm equilibrium has no solution).

@@ -1,0 +1,281 @@
+// Reading the optimisation spec strictly: unknown keys, wrong types, empty bounds and unknown
+// paths are refused with the file, line and key (see optimization_spec.hpp).
+#include "optimize/spec/optimization_spec.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+
+#include "model/hand/hand_parameter.hpp"
+#include "model/io/input_error.hpp"
+#include "model/io/sha256.hpp"
+
+namespace foldhand::optimize {
+namespace {
+
+int line_of(const YAML::Node& n) {
+  return n.Mark().line + 1;
+}
+
+// A mapping whose keys are checked against the allowed set.
+class Map {
+ public:
+  Map(const YAML::Node& node, std::string source, std::string path,
+      std::initializer_list<const char*> allowed)
+      : node_(node), source_(std::move(source)), path_(std::move(path)) {
+    if (!node.IsMap())
+      throw InputError(source_, line_of(node), path_.empty() ? "<top>" : path_,
+                       "expected a mapping");
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      if (!ok.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        throw InputError(source_, line_of(kv.first), key(k),
+                         "unknown key; expected one of " + list);
+      }
+    }
+  }
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  bool has(const char* k) const { return static_cast<bool>(node_[k]); }
+  YAML::Node get(const char* k) const { return node_[k]; }
+  YAML::Node require(const char* k) const {
+    if (!node_[k]) throw InputError(source_, line_of(node_), key(k), "missing");
+    return node_[k];
+  }
+  double number(const char* k, double fallback, bool required = false) const {
+    if (!has(k)) {
+      if (required) require(k);
+      return fallback;
+    }
+    const YAML::Node n = node_[k];
+    double v = 0;
+    try {
+      if (!n.IsScalar() || n.Tag() == "!") throw YAML::Exception(n.Mark(), "");
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(source_, line_of(n), key(k), "expected a number");
+    }
+    if (!std::isfinite(v)) throw InputError(source_, line_of(n), key(k), "must be finite");
+    return v;
+  }
+  int64_t integer(const char* k, int64_t fallback, int64_t lo) const {
+    const double v = number(k, static_cast<double>(fallback));
+    if (v != std::floor(v) || v < static_cast<double>(lo))
+      throw InputError(source_, line_of(node_[k]), key(k),
+                       "expected an integer ≥ " + std::to_string(lo));
+    return static_cast<int64_t>(v);
+  }
+  bool boolean(const char* k, bool fallback) const {
+    if (!has(k)) return fallback;
+    try {
+      return node_[k].as<bool>();
+    } catch (const YAML::Exception&) {
+      throw InputError(source_, line_of(node_[k]), key(k), "expected true or false");
+    }
+  }
+  std::string string(const char* k, const std::string& fallback) const {
+    if (!has(k)) return fallback;
+    if (!node_[k].IsScalar())
+      throw InputError(source_, line_of(node_[k]), key(k), "expected a string");
+    return node_[k].as<std::string>();
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  YAML::Node node_;
+  std::string source_, path_;
+};
+
+YAML::Node load(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source, e.mark.line + 1, "", std::string("not valid YAML: ") + e.msg);
+  }
+}
+
+void check_path(const model::Hand& hand, const std::string& path, const std::string& source,
+                int line) {
+  model::get_hand_parameter(hand, path, source, line);  // throws with the path named
+}
+
+const std::set<std::string> kGlobal = {"GN_ISRES", "GN_CRS2_LM", "GN_DIRECT_L", "GN_MLSL_LDS",
+                                       "none"};
+const std::set<std::string> kLocal = {"LN_BOBYQA", "LN_COBYLA", "none"};
+
+}  // namespace
+
+std::string spec_hand_file(const std::string& text, const std::string& source) {
+  const YAML::Node root = load(text, source);
+  if (root.IsMap() && root["hand"] && root["hand"].IsScalar())
+    return root["hand"].as<std::string>();
+  return "";
+}
+
+OptimizationSpec parse_optimization_spec(const std::string& text, const std::string& source,
+                                         const model::Hand& hand) {
+  OptimizationSpec s;
+  s.source = source;
+  s.text_sha256 = io::sha256_hex(text);
+  const YAML::Node root = load(text, source);
+  if (!root || root.IsNull()) throw InputError(source, 1, "", "the spec is empty");
+  const Map top(root, source, "",
+                {"hand", "variables", "objective", "normalise", "constraints", "algorithm",
+                 "sampling", "sensitivity", "propose_springs"});
+  s.hand_file = top.string("hand", "");
+
+  // ---- variables ----
+  const YAML::Node vars = top.require("variables");
+  if (!vars.IsSequence() || vars.size() == 0)
+    throw InputError(source, line_of(vars), "variables", "expected a non-empty list");
+  std::set<std::string> seen;
+  for (size_t i = 0; i < vars.size(); ++i) {
+    const std::string key = "variables[" + std::to_string(i) + "]";
+    const Map m(vars[i], source, key, {"path", "min", "max"});
+    DesignVariable v;
+    v.line = line_of(vars[i]);
+    v.path = m.string("path", "");
+    if (v.path.empty()) throw InputError(source, v.line, m.key("path"), "missing");
+    if (!seen.insert(v.path).second)
+      throw InputError(source, v.line, m.key("path"), "'" + v.path + "' is listed twice");
+    check_path(hand, v.path, source, line_of(m.get("path")));
+    v.min = m.number("min", 0, true);
+    v.max = m.number("max", 0, true);
+    if (!(v.min < v.max))
+      throw InputError(source, line_of(m.get("max")), m.key("max"),
+                       "empty bounds: max must exceed min");
+    const double start = model::get_hand_parameter(hand, v.path, source, v.line);
+    if (start < v.min || start > v.max)
+      throw InputError(source, v.line, key,
+                       "the starting design's value " + std::to_string(start) +
+                           " lies outside [min, max]: the start must be a point of the design "
+                           "space");
+    s.variables.push_back(v);
+  }
+
+  // ---- objective ----
+  const YAML::Node obj = top.require("objective");
+  if (!obj.IsSequence() || obj.size() == 0)
+    throw InputError(source, line_of(obj), "objective",
+                     "expected a non-empty list of {metric, config, palm, weight}");
+  for (size_t i = 0; i < obj.size(); ++i) {
+    const std::string key = "objective[" + std::to_string(i) + "]";
+    const Map m(obj[i], source, key, {"metric", "config", "palm", "weight"});
+    ObjectiveTerm t;
+    t.metric = parse_metric(obj[i], hand, source, key, {"weight"});
+    t.weight = m.number("weight", 1.0);
+    if (!(t.weight > 0))
+      throw InputError(source, line_of(obj[i]), m.key("weight"), "must be > 0 (maximised)");
+    if (t.metric.metric == Metric::kInstances)
+      throw InputError(source, line_of(obj[i]), m.key("metric"),
+                       "'instances' counts grasps; it is not an objective");
+    s.objective.push_back(t);
+  }
+  s.normalise = top.boolean("normalise", true);
+
+  // ---- constraints ----
+  if (top.has("constraints")) {
+    const Map c(top.get("constraints"), source, "constraints",
+                {"envelope", "tendon_tension", "palm_excursion", "palm_servo_torque",
+                 "spring_stress", "relations"});
+    s.constraints.envelope = c.boolean("envelope", true);
+    s.constraints.tendon_tension = c.boolean("tendon_tension", true);
+    s.constraints.palm_excursion = c.boolean("palm_excursion", true);
+    s.constraints.palm_servo_torque = c.boolean("palm_servo_torque", true);
+    const std::string scope = c.string("spring_stress", "all");
+    if (scope == "all")
+      s.constraints.spring_stress = SpringStressScope::kAll;
+    else if (scope == "fingers")
+      s.constraints.spring_stress = SpringStressScope::kFingers;
+    else if (scope == "none")
+      s.constraints.spring_stress = SpringStressScope::kNone;
+    else
+      throw InputError(source, line_of(c.get("spring_stress")), "constraints.spring_stress",
+                       "expected all, fingers or none");
+    if (c.has("relations")) {
+      const YAML::Node rel = c.get("relations");
+      if (!rel.IsSequence())
+        throw InputError(source, line_of(rel), "constraints.relations", "expected a list");
+      for (size_t i = 0; i < rel.size(); ++i) {
+        const std::string key = "constraints.relations[" + std::to_string(i) + "]";
+        const Map m(rel[i], source, key, {"left", "right", "scale", "offset"});
+        Relation r;
+        r.line = line_of(rel[i]);
+        r.left = m.string("left", "");
+        r.right = m.string("right", "");
+        if (r.left.empty()) throw InputError(source, r.line, m.key("left"), "missing");
+        if (r.right.empty()) throw InputError(source, r.line, m.key("right"), "missing");
+        check_path(hand, r.left, source, line_of(m.get("left")));
+        check_path(hand, r.right, source, line_of(m.get("right")));
+        r.scale = m.number("scale", 1.0);
+        r.offset = m.number("offset", 0.0);
+        s.constraints.relations.push_back(r);
+      }
+    }
+  }
+
+  // ---- algorithm ----
+  if (top.has("algorithm")) {
+    const Map a(top.get("algorithm"), source, "algorithm",
+                {"global", "local", "global_evaluations", "local_evaluations", "max_wall_s", "seed",
+                 "local_xtol_rel", "population"});
+    s.algorithm.global = a.string("global", s.algorithm.global);
+    if (!kGlobal.count(s.algorithm.global))
+      throw InputError(source, line_of(a.get("global")), "algorithm.global",
+                       "'" + s.algorithm.global +
+                           "': expected GN_ISRES, GN_CRS2_LM, GN_DIRECT_L, GN_MLSL_LDS or none");
+    s.algorithm.local = a.string("local", s.algorithm.local);
+    if (!kLocal.count(s.algorithm.local))
+      throw InputError(source, line_of(a.get("local")), "algorithm.local",
+                       "'" + s.algorithm.local + "': expected LN_BOBYQA, LN_COBYLA or none");
+    if (s.algorithm.global == "GN_MLSL_LDS" && s.algorithm.local == "none")
+      throw InputError(source, line_of(a.get("global")), "algorithm.local",
+                       "GN_MLSL_LDS needs a local method (LN_BOBYQA or LN_COBYLA)");
+    s.algorithm.global_evaluations =
+        static_cast<int>(a.integer("global_evaluations", s.algorithm.global_evaluations, 0));
+    s.algorithm.local_evaluations =
+        static_cast<int>(a.integer("local_evaluations", s.algorithm.local_evaluations, 0));
+    s.algorithm.max_wall_s = a.number("max_wall_s", 0);
+    if (s.algorithm.max_wall_s < 0)
+      throw InputError(source, line_of(a.get("max_wall_s")), "algorithm.max_wall_s",
+                       "must be ≥ 0 (0: no limit)");
+    s.algorithm.seed = static_cast<uint64_t>(a.integer("seed", 1, 0));
+    s.algorithm.local_xtol_rel = a.number("local_xtol_rel", s.algorithm.local_xtol_rel);
+    if (!(s.algorithm.local_xtol_rel > 0))
+      throw InputError(source, line_of(a.get("local_xtol_rel")), "algorithm.local_xtol_rel",
+                       "must be > 0");
+    s.algorithm.population = static_cast<double>(a.integer("population", 0, 0));
+  }
+  if (s.algorithm.global == "none" && s.algorithm.local == "none")
+    throw InputError(source, 1, "algorithm", "both global and local are none: nothing to run");
+
+  // ---- sampling ----
+  if (top.has("sampling")) {
+    const Map m(top.get("sampling"), source, "sampling",
+                {"samples", "seed", "replicates", "palm_table_rows", "tendon_tension_n"});
+    s.sampling.samples = static_cast<uint64_t>(m.integer("samples", s.sampling.samples, 64));
+    s.sampling.seed = static_cast<uint64_t>(m.integer("seed", 1, 0));
+    s.sampling.replicates = static_cast<int>(m.integer("replicates", s.sampling.replicates, 0));
+    s.sampling.palm_table_rows =
+        static_cast<int>(m.integer("palm_table_rows", s.sampling.palm_table_rows, 3));
+    s.sampling.tendon_tension_n = m.number("tendon_tension_n", s.sampling.tendon_tension_n);
+    if (!(s.sampling.tendon_tension_n > 0))
+      throw InputError(source, line_of(m.get("tendon_tension_n")), "sampling.tendon_tension_n",
+                       "must be > 0");
+  }
+  if (top.has("sensitivity")) {
+    const Map m(top.get("sensitivity"), source, "sensitivity", {"enabled", "step_fraction"});
+    s.sensitivity.enabled = m.boolean("enabled", true);
+    s.sensitivity.step_fraction = m.number("step_fraction", s.sensitivity.step_fraction);
+    if (!(s.sensitivity.step_fraction > 0 && s.sensitivity.step_fraction <= 0.5))
+      throw InputError(source, line_of(m.get("step_fraction")), "sensitivity.step_fraction",
+                       "expected a fraction of the range in (0, 0.5]");
+  }
+  s.propose_springs = top.boolean("propose_springs", true);
+  return s;
+}
+
+}  // namespace foldhand::optimize

@@ -1,0 +1,324 @@
+// Writing the optimisation's outputs (see optimization_report.hpp).
+#include "studies/optimization/optimization_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "model/hand/hand_parameter.hpp"
+#include "model/hand/hand_yaml.hpp"
+#include "model/hand/spring_rate.hpp"
+#include "model/io/atomic_file.hpp"
+#include "model/io/gnuplot.hpp"
+#include "model/io/version.hpp"
+#include "optimize/springs/tuner.hpp"
+#include "studies/report_document.hpp"
+
+namespace foldhand::studies {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using optimize::OptimizationResult;
+using optimize::OptimizationSpec;
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The finger of a `fingers[NAME].base.spring.rate_nmm_per_rad` path, or -1.
+int base_spring_finger(const model::Hand& h, const std::string& path) {
+  const std::string head = "fingers[";
+  const std::string tail = "].base.spring.rate_nmm_per_rad";
+  if (path.rfind(head, 0) != 0 || !ends_with(path, tail)) return -1;
+  const std::string id = path.substr(head.size(), path.size() - head.size() - tail.size());
+  const int by_name = h.finger_index(id);
+  if (by_name >= 0) return by_name;
+  if (!id.empty() && std::all_of(id.begin(), id.end(), ::isdigit)) {
+    const int i = std::stoi(id);
+    if (i < static_cast<int>(h.fingers.size())) return i;
+  }
+  return -1;
+}
+
+std::string fmt_g(double v) {
+  return format("%.5g", v);
+}
+
+}  // namespace
+
+std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
+                                              const OptimizationSpec& spec,
+                                              const OptimizationResult& result) {
+  std::vector<SpringSuggestion> out;
+  if (!spec.propose_springs) return out;
+  for (size_t i = 0; i < spec.variables.size(); ++i) {
+    const std::string& path = spec.variables[i].path;
+    const int f = base_spring_finger(start, path);
+    if (f < 0) continue;
+    SpringSuggestion s;
+    s.path = path;
+    s.rate = result.x_best[i];
+    const model::Finger& fin = start.fingers[static_cast<size_t>(f)];
+    optimize::springs::TorsionSpace space;
+    // The space the start's spring occupies (its outer diameter, twice its coils); a start given
+    // by rate gets the paper's base-spring size, 5 mm OD, up to 6 coils.
+    const auto& g = fin.base.spring.geometry;
+    space.max_outer_diameter_m = g ? g->outer_diameter_m : 5e-3;
+    space.max_coils = g ? 2 * g->total_coils : 6;
+    space.material = g ? g->material : model::WireMaterial::kMusicWire;
+    space.working_deflection_rad =
+        std::max(std::fabs(fin.base.min_rad - fin.base.spring.unloaded_angle_rad),
+                 std::fabs(fin.base.max_rad - fin.base.spring.unloaded_angle_rad));
+    const auto best = optimize::springs::best_torsion_spring(s.rate * 1e-3, space);
+    if (best) {
+      s.spring = format("d %.2f mm × OD %.1f mm × %.2f coils, %s",
+                        best->design.wire_diameter_m * 1e3, best->design.outer_diameter_m * 1e3,
+                        best->design.body_coils, model::wire_material_name(best->design.material));
+      s.rate_error = best->rate_error;
+      s.stress_margin = best->analysis.stress_margin;
+    } else {
+      s.note = format("no standard spring within OD %.1f mm and %.1f coils at %.1f° wind-up",
+                      space.max_outer_diameter_m * 1e3, space.max_coils,
+                      space.working_deflection_rad * 180 / M_PI);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string optimization_result_json(const OptimizationSpec& spec, const std::string& hand_source,
+                                     const std::string& hand_sha256, const OptimizationResult& r,
+                                     const std::vector<SpringSuggestion>& springs) {
+  Json j;
+  j["tool"] = "foldhand optimize";
+  j["version"] = kVersion;
+  j["spec"] = spec.source;
+  j["spec_sha256"] = spec.text_sha256;
+  j["hand"] = hand_source;
+  j["hand_sha256"] = hand_sha256;
+  j["optimized_hand_sha256"] = model::canonical_hand_sha256(r.best_hand);
+  j["sampling"] = {{"samples", spec.sampling.samples},
+                   {"seed", spec.sampling.seed},
+                   {"replicates", spec.sampling.replicates},
+                   {"sampler", "sobol (Owen-scrambled)"},
+                   {"palm_table_rows", spec.sampling.palm_table_rows},
+                   {"tendon_tension_n", spec.sampling.tendon_tension_n}};
+  j["algorithm"] = {{"global", spec.algorithm.global},
+                    {"local", spec.algorithm.local},
+                    {"global_evaluations", spec.algorithm.global_evaluations},
+                    {"local_evaluations", spec.algorithm.local_evaluations},
+                    {"max_wall_s", spec.algorithm.max_wall_s},
+                    {"seed", spec.algorithm.seed}};
+  Json vars = Json::array();
+  for (size_t i = 0; i < spec.variables.size(); ++i)
+    vars.push_back({{"path", spec.variables[i].path},
+                    {"min", spec.variables[i].min},
+                    {"max", spec.variables[i].max},
+                    {"start", r.x_start[i]},
+                    {"best", r.x_best[i]}});
+  j["variables"] = vars;
+  Json terms = Json::array();
+  for (size_t k = 0; k < spec.objective.size(); ++k) {
+    Json t = {{"metric", optimize::metric_label(spec.objective[k].metric)},
+              {"weight", spec.objective[k].weight},
+              {"reference", r.reference[k]},
+              {"start", r.start.metrics.at(k)},
+              {"best", r.best.metrics.at(k)}};
+    if (k < r.best_replicates.metric_sd.size()) {
+      t["start_replicate_mean"] = r.start_replicates.metric_mean[k];
+      t["start_replicate_sd"] = r.start_replicates.metric_sd[k];
+      t["best_replicate_mean"] = r.best_replicates.metric_mean[k];
+      t["best_replicate_sd"] = r.best_replicates.metric_sd[k];
+    }
+    terms.push_back(t);
+  }
+  j["objective_terms"] = terms;
+  j["objective"] = {{"start", r.start.objective},
+                    {"best", r.best.objective},
+                    {"gain", r.best.objective - r.start.objective},
+                    {"start_replicates", r.start_replicates.objective},
+                    {"best_replicates", r.best_replicates.objective},
+                    {"sampling_sd_start", r.start_replicates.sd},
+                    {"sampling_sd_best", r.best_replicates.sd}};
+  Json cons = Json::array();
+  for (const auto& c : r.best.constraints)
+    cons.push_back(
+        {{"name", c.name}, {"g", c.g}, {"value", c.value}, {"limit", c.limit}, {"unit", c.unit}});
+  j["constraints_at_best"] = cons;
+  Json sens = Json::array();
+  for (const auto& s : r.sensitivities)
+    sens.push_back({{"path", s.path},
+                    {"x", s.x},
+                    {"f_minus", s.f_minus},
+                    {"f_plus", s.f_plus},
+                    {"h_minus", s.h_minus},
+                    {"h_plus", s.h_plus},
+                    {"feasible_minus", s.feasible_minus},
+                    {"feasible_plus", s.feasible_plus},
+                    {"derivative", s.derivative},
+                    {"elasticity", s.elasticity}});
+  j["sensitivities"] = sens;
+  Json sp = Json::array();
+  for (const auto& s : springs)
+    sp.push_back({{"path", s.path},
+                  {"rate", s.rate},
+                  {"spring", s.spring},
+                  {"rate_error", s.rate_error},
+                  {"stress_margin", s.stress_margin},
+                  {"note", s.note}});
+  j["springs"] = sp;
+  j["evaluations"] = r.evaluations;
+  j["replayed_from_journal"] = r.replayed;
+  j["best_evaluation"] = r.best.index;
+  j["wall_s"] = r.wall_s;
+  j["stop_reason"] = r.stop_reason;
+  return j.dump(2) + "\n";
+}
+
+OptimizationOutputs write_optimization_outputs(const std::string& dir, const OptimizationSpec& spec,
+                                               const model::Hand& start,
+                                               const std::string& hand_source,
+                                               const std::string& hand_sha256,
+                                               const OptimizationResult& r) {
+  OptimizationOutputs o;
+  io::make_directories(dir);
+  const auto springs = suggest_springs(start, spec, r);
+  o.hand_yaml = dir + "/optimized_hand.yaml";
+  io::write_file_atomic(o.hand_yaml, model::hand_to_yaml(r.best_hand));
+  o.result_json = dir + "/result.json";
+  io::write_file_atomic(o.result_json,
+                        optimization_result_json(spec, hand_source, hand_sha256, r, springs));
+
+  // Convergence: every feasible design's objective, and the best so far.
+  std::ostringstream all, best, infeasible;
+  double b = -1e300;
+  for (const auto& e : r.history) {
+    if (e.phase != "start" && e.phase != "global" && e.phase != "local") continue;
+    if (e.feasible && e.metrics_evaluated) {
+      all << e.index << " " << e.objective << " " << (e.phase == "local" ? 1 : 0) << "\n";
+      b = std::max(b, e.objective);
+    } else {
+      infeasible << e.index << " " << r.start.objective << "\n";
+    }
+    if (b > -1e300) best << e.index << " " << b << "\n";
+  }
+  o.convergence_png = dir + "/convergence.png";
+  std::string script =
+      "set xlabel 'evaluation'\nset ylabel 'objective (1 = start)'\nset grid\nset key bottom "
+      "right\n";
+  std::vector<io::GnuplotData> data = {{"all.dat", all.str()}, {"best.dat", best.str()}};
+  script +=
+      "plot 'all.dat' using 1:($3==0?$2:1/0) with points pt 7 ps 0.6 lc rgb '#4477aa' title "
+      "'global (feasible)', 'all.dat' using 1:($3==1?$2:1/0) with points pt 7 ps 0.6 lc rgb "
+      "'#228833' title 'local (feasible)', 'best.dat' with steps lw 2 lc rgb '#cc3311' title "
+      "'best so far'";
+  if (!infeasible.str().empty()) {
+    data.push_back({"infeasible.dat", infeasible.str()});
+    script +=
+        ", 'infeasible.dat' with points pt 2 ps 0.6 lc rgb '#999999' title 'infeasible (at start "
+        "level)'";
+  }
+  script += "\n";
+  std::string plot_note;
+  try {
+    io::render_png(o.convergence_png, script, data, 900, 560);
+  } catch (const std::exception& e) {
+    plot_note = std::string("(convergence plot not drawn: ") + e.what() + ")";
+    o.convergence_png.clear();
+  }
+
+  ReportDocument d;
+  d.heading(1, "Design optimisation");
+  d.paragraph(
+      format("Spec `%s` (sha256 %.12s…), start hand %s (sha256 %.12s…), foldhand %s. "
+             "Optimised hand: `optimized_hand.yaml` (sha256 %.12s…).",
+             spec.source.c_str(), spec.text_sha256.c_str(), hand_source.c_str(),
+             hand_sha256.c_str(), kVersion, model::canonical_hand_sha256(r.best_hand).c_str()));
+  d.paragraph(
+      format("%s then %s; %d evaluations (%d from the journal), best at evaluation %d; %.1f s; "
+             "stopped by: %s. Objective: fixed scrambled-Sobol point set of %llu postures per "
+             "configuration, seed %llu (common random numbers).",
+             spec.algorithm.global.c_str(), spec.algorithm.local.c_str(), r.evaluations, r.replayed,
+             r.best.index, r.wall_s, r.stop_reason.c_str(),
+             static_cast<unsigned long long>(spec.sampling.samples),
+             static_cast<unsigned long long>(spec.sampling.seed)));
+  d.heading(2, "Parameters");
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < spec.variables.size(); ++i)
+    rows.push_back({"`" + spec.variables[i].path + "`", fmt_g(spec.variables[i].min),
+                    fmt_g(spec.variables[i].max), fmt_g(r.x_start[i]), fmt_g(r.x_best[i])});
+  d.table({"parameter (unit in its key)", "min", "max", "start", "optimised"}, rows);
+  d.heading(2, "Metrics");
+  rows.clear();
+  for (size_t k = 0; k < spec.objective.size(); ++k) {
+    std::string sd_s = "–", sd_b = "–";
+    if (k < r.best_replicates.metric_sd.size() && spec.sampling.replicates > 0) {
+      sd_s = fmt_g(r.start_replicates.metric_sd[k]);
+      sd_b = fmt_g(r.best_replicates.metric_sd[k]);
+    }
+    rows.push_back({optimize::metric_label(spec.objective[k].metric),
+                    fmt_g(spec.objective[k].weight), fmt_g(r.start.metrics[k]), sd_s,
+                    fmt_g(r.best.metrics[k]), sd_b,
+                    format("%+.1f %%", 100 * (r.best.metrics[k] / r.start.metrics[k] - 1))});
+  }
+  rows.push_back({"**objective**", "", fmt_g(r.start.objective), fmt_g(r.start_replicates.sd),
+                  fmt_g(r.best.objective), fmt_g(r.best_replicates.sd),
+                  format("%+.1f %%", 100 * (r.best.objective / r.start.objective - 1))});
+  d.table({"metric", "weight", "start", "sd (seeds)", "optimised", "sd (seeds)", "change"}, rows);
+  d.paragraph(format(
+      "Sampling error: the objective at %d further seeds (%llu…%llu) besides the fixed one; "
+      "'sd' is their standard deviation, the error of one evaluation. Gain %.4g against an sd of "
+      "%.3g at the optimum. Replicate means: start %.4g, optimised %.4g.",
+      spec.sampling.replicates, static_cast<unsigned long long>(spec.sampling.seed + 1),
+      static_cast<unsigned long long>(spec.sampling.seed + spec.sampling.replicates),
+      r.best.objective - r.start.objective, r.best_replicates.sd, r.start_replicates.mean,
+      r.best_replicates.mean));
+  if (!o.convergence_png.empty())
+    d.image("convergence.png", "Objective per evaluation and best so far");
+  else
+    d.paragraph(plot_note);
+  d.heading(2, "Constraints at the optimum");
+  rows.clear();
+  for (const auto& c : r.best.constraints)
+    rows.push_back({c.name, fmt_g(c.value), fmt_g(c.limit), c.unit, format("%.3g", c.g),
+                    c.g > -0.01 ? "active" : ""});
+  d.table({"constraint", "value", "limit", "unit", "g (≤ 0)", ""}, rows);
+  const auto unchecked = optimize::unchecked_springs(r.best_hand, spec.constraints);
+  if (!unchecked.empty()) {
+    std::string u;
+    for (const auto& s : unchecked) u += (u.empty() ? "" : ", ") + ("`" + s + "`");
+    d.paragraph("Given by rate, so no stress check here (see the springs below): " + u + ".");
+  }
+  if (!r.sensitivities.empty()) {
+    d.heading(2, "Sensitivities at the optimum (one at a time)");
+    rows.clear();
+    for (const auto& s : r.sensitivities)
+      rows.push_back({"`" + s.path + "`", fmt_g(s.x), fmt_g(s.f_minus), fmt_g(s.f_plus),
+                      fmt_g(s.derivative), format("%.3g", s.elasticity),
+                      (s.feasible_minus ? "" : "− infeasible ") +
+                          std::string(s.feasible_plus ? "" : "+ infeasible")});
+    d.table({"parameter", "x*", "f(x* − h)", "f(x* + h)", "df/dx", "elasticity", "note"}, rows);
+    d.paragraph(
+        format("h = %.3g of each range (one-sided at a bound). Differences smaller than "
+               "the sampling sd above are not resolved.",
+               spec.sensitivity.step_fraction));
+  }
+  if (!springs.empty()) {
+    d.heading(2, "Real springs for the optimised rates");
+    rows.clear();
+    for (const auto& s : springs)
+      rows.push_back({"`" + s.path + "`", fmt_g(s.rate), s.spring.empty() ? s.note : s.spring,
+                      s.spring.empty() ? "" : format("%+.2f %%", 100 * s.rate_error),
+                      s.spring.empty() ? "" : format("%.2f", s.stress_margin)});
+    d.table({"spring", "rate", "proposal (optimize/springs)", "rate error", "stress margin"}, rows);
+  }
+  o.report_md = dir + "/report.md";
+  o.report_html = dir + "/report.html";
+  io::write_file_atomic(o.report_md, d.markdown());
+  io::write_file_atomic(o.report_html, d.html("foldhand optimisation"));
+  return o;
+}
+
+}  // namespace foldhand::studies

@@ -1,0 +1,48 @@
+#pragma once
+// The outputs of `foldhand optimize` (optimize/search/design_optimizer.hpp): the optimised hand
+// file (valid input to every command), result.json, a convergence plot and report.md/.html with
+// the before/after table of parameters and metrics, the sampling error from replicates, the
+// sensitivities at the optimum and real springs for optimised spring rates. Files are written
+// atomically; the journal sits beside them.
+#include <string>
+#include <vector>
+
+#include "model/hand/hand.hpp"
+#include "optimize/search/design_optimizer.hpp"
+#include "optimize/spec/optimization_spec.hpp"
+
+namespace foldhand::studies {
+
+// A real spring for an optimised rate (optimize/springs/tuner.hpp), or why there is none.
+struct SpringSuggestion {
+  std::string path;
+  double rate = 0;     // the optimised rate, in the path's unit
+  std::string spring;  // "d 0.45 × OD 5.0 × 3.25 coils, music wire" or empty
+  double rate_error = 0;
+  double stress_margin = 0;
+  std::string note;
+};
+
+std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
+                                              const optimize::OptimizationSpec& spec,
+                                              const optimize::OptimizationResult& result);
+
+struct OptimizationOutputs {
+  std::string hand_yaml, result_json, report_md, report_html, convergence_png;
+};
+
+// `hand_source`: where the start came from (a path or "<default>"); `hand_sha256` its hash.
+OptimizationOutputs write_optimization_outputs(const std::string& out_dir,
+                                               const optimize::OptimizationSpec& spec,
+                                               const model::Hand& start,
+                                               const std::string& hand_source,
+                                               const std::string& hand_sha256,
+                                               const optimize::OptimizationResult& result);
+
+// The result as JSON text (what result.json holds; `foldhand optimize --json` prints it).
+std::string optimization_result_json(const optimize::OptimizationSpec& spec,
+                                     const std::string& hand_source, const std::string& hand_sha256,
+                                     const optimize::OptimizationResult& result,
+                                     const std::vector<SpringSuggestion>& springs);
+
+}  // namespace foldhand::studies

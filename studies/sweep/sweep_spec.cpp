@@ -1,0 +1,300 @@
+// The sweep spec reader and the design (see sweep_spec.hpp).
+#include "studies/sweep/sweep_spec.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "model/hand/hand_parameter.hpp"
+#include "model/io/atomic_file.hpp"
+#include "model/io/input_error.hpp"
+#include "model/io/sha256.hpp"
+#include "model/sampling/unit_cube_sampler.hpp"
+
+namespace foldhand::studies::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The design's own Sobol' stream, distinct from the grasp sampler's streams (0x67xx), so a
+// design seed equal to the grasp seed does not correlate parameter values with postures.
+constexpr uint64_t kDesignStream = 0x5357u;
+
+int line_of(const YAML::Node& n) {
+  return n.Mark().line + 1;
+}
+
+// A hand path written in a spec is relative to the spec's folder, so a spec and its hand move
+// together.
+std::string relative_to_spec(const std::string& written, const std::string& spec_path) {
+  const fs::path p(written);
+  return p.is_absolute() ? p.string()
+                         : (fs::path(spec_path).parent_path() / p).lexically_normal().string();
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    // The likely cause in a sweep spec: `[` `]` of a key path are flow-sequence brackets inside
+    // a `{ … }` mapping unless the path is quoted.
+    std::string line;
+    size_t at = 0;
+    for (int l = 0; l < e.mark.line && at != std::string::npos; ++l) {
+      at = text.find('\n', at);
+      if (at != std::string::npos) ++at;
+    }
+    if (at != std::string::npos) line = text.substr(at, text.find('\n', at) - at);
+    const bool hint =
+        line.find('{') != std::string::npos && line.find("path: \"") == std::string::npos &&
+        line.find("path: '") == std::string::npos && line.find('[') != std::string::npos;
+    throw InputError(file, e.mark.line + 1, "",
+                     "not valid YAML: " + e.msg +
+                         (hint ? std::string("; inside { } quote a path with [ ]: "
+                                             "{path: \"fingers[index].phalanges[0].length_mm\", …}")
+                               : std::string()));
+  }
+}
+
+// Rejects keys outside `allowed` and keys written twice (yaml-cpp keeps both silently).
+void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
+                const std::vector<std::string>& allowed) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const auto k = kv.first.as<std::string>();
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (!seen.insert(k).second) throw InputError(file, line_of(kv.first), key, "written twice");
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == k;
+    if (!ok) {
+      std::string list;
+      for (size_t i = 0; i < allowed.size(); ++i)
+        list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + allowed[i];
+      throw InputError(file, line_of(kv.first), key, "unknown key; expected " + list);
+    }
+  }
+}
+
+double number(const YAML::Node& n, const std::string& file, const std::string& key) {
+  const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+  double v = 0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (!n.IsScalar() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
+    throw InputError(file, line_of(n), key, "expected a finite number, got '" + t + "'");
+  return v;
+}
+
+uint64_t count(const YAML::Node& n, const std::string& file, const std::string& key,
+               uint64_t min_value) {
+  const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+  uint64_t v = 0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (!n.IsScalar() || r.ec != std::errc() || r.ptr != t.data() + t.size() || v < min_value)
+    throw InputError(
+        file, line_of(n), key,
+        "expected a whole number ≥ " + std::to_string(min_value) + ", got '" + t + "'");
+  return v;
+}
+
+}  // namespace
+
+const char* design_name(Design d) {
+  return d == Design::kGrid ? "grid" : "sobol";
+}
+
+std::string read_spec_hand_path(const std::string& spec_path) {
+  const YAML::Node root = load_yaml(io::read_file(spec_path), spec_path);
+  if (!root.IsMap() || !root["hand"]) return "";
+  const YAML::Node h = root["hand"];
+  if (!h.IsScalar() || h.Scalar().empty())
+    throw InputError(spec_path, line_of(h), "hand", "expected the path of a hand file");
+  return relative_to_spec(h.Scalar(), spec_path);
+}
+
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& file,
+                           const model::Hand& hand) {
+  const YAML::Node root = load_yaml(text, file);
+  if (!root.IsMap())
+    throw InputError(file, root ? line_of(root) : 0, "",
+                     "expected a mapping with design, parameters and metrics");
+  check_keys(root, file, "",
+             {"hand", "design", "points", "design_seed", "parameters", "metrics", "samples", "seed",
+              "replicates"});
+  SweepSpec s;
+  s.file = file;
+  if (root["hand"]) {
+    if (!root["hand"].IsScalar() || root["hand"].Scalar().empty())
+      throw InputError(file, line_of(root["hand"]), "hand", "expected the path of a hand file");
+    s.hand_file = relative_to_spec(root["hand"].Scalar(), file);
+  }
+
+  if (!root["design"]) throw InputError(file, line_of(root), "design", "missing; grid or sobol");
+  const std::string design = root["design"].IsScalar() ? root["design"].Scalar() : "";
+  if (design == "grid") {
+    s.design = Design::kGrid;
+  } else if (design == "sobol") {
+    s.design = Design::kSobol;
+  } else {
+    throw InputError(file, line_of(root["design"]), "design",
+                     "'" + design + "' is not a design; expected grid or sobol");
+  }
+  const bool sobol = s.design == Design::kSobol;
+  if (sobol) {
+    if (!root["points"])
+      throw InputError(file, line_of(root), "points", "missing; a sobol design needs a count");
+    s.points = count(root["points"], file, "points", 1);
+    if (root["design_seed"]) s.design_seed = count(root["design_seed"], file, "design_seed", 0);
+  } else {
+    // A grid's size is the product of its steps; a second source of truth would only disagree.
+    for (const char* k : {"points", "design_seed"})
+      if (root[k])
+        throw InputError(file, line_of(root[k]), k,
+                         "only for design: sobol (a grid has steps per parameter)");
+  }
+
+  const YAML::Node params = root["parameters"];
+  if (!params || !params.IsSequence() || params.size() == 0)
+    throw InputError(
+        file, params ? line_of(params) : line_of(root), "parameters",
+        "expected a non-empty list of {path, min, max" + std::string(sobol ? "}" : ", steps}"));
+  std::set<std::string> paths;
+  uint64_t grid_points = 1;
+  for (size_t i = 0; i < params.size(); ++i) {
+    const YAML::Node p = params[i];
+    const std::string key = "parameters[" + std::to_string(i) + "]";
+    if (!p.IsMap())
+      throw InputError(file, line_of(p), key, "expected a mapping {path, min, max, steps}");
+    check_keys(p, file, key,
+               sobol ? std::vector<std::string>{"path", "min", "max"}
+                     : std::vector<std::string>{"path", "min", "max", "steps"});
+    SweepParameter sp;
+    sp.line = line_of(p);
+    for (const char* k : {"path", "min", "max"})
+      if (!p[k]) throw InputError(file, sp.line, key + "." + k, "missing");
+    if (!p["path"].IsScalar())
+      throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
+    sp.path = p["path"].Scalar();
+    // Checked against the hand now, not at the first point: a typo must not cost a shard's run.
+    model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));
+    if (!paths.insert(sp.path).second)
+      throw InputError(file, line_of(p["path"]), key + ".path", "'" + sp.path + "' is swept twice");
+    sp.min = number(p["min"], file, key + ".min");
+    sp.max = number(p["max"], file, key + ".max");
+    if (!(sp.min < sp.max))
+      throw InputError(file, line_of(p["max"]), key + ".max",
+                       "must be greater than min (fix a parameter in the hand file instead)");
+    if (!sobol) {
+      if (!p["steps"])
+        throw InputError(file, sp.line, key + ".steps", "missing (grid levels, ≥ 1)");
+      const uint64_t steps = count(p["steps"], file, key + ".steps", 1);
+      if (steps > 1000000)
+        throw InputError(file, line_of(p["steps"]), key + ".steps", "more than 10^6 levels");
+      sp.steps = static_cast<int>(steps);
+      if (grid_points > std::numeric_limits<uint32_t>::max() / steps)
+        throw InputError(file, line_of(p["steps"]), key + ".steps",
+                         "the grid would have more than 2^32 points");
+      grid_points *= steps;
+    }
+    s.parameters.push_back(sp);
+  }
+  if (!sobol) s.points = grid_points;
+
+  const YAML::Node metrics = root["metrics"];
+  if (!metrics || !metrics.IsSequence() || metrics.size() == 0)
+    throw InputError(file, metrics ? line_of(metrics) : line_of(root), "metrics",
+                     "expected a non-empty list of {metric, config, palm}");
+  std::set<std::string> labels;
+  for (size_t i = 0; i < metrics.size(); ++i) {
+    const std::string key = "metrics[" + std::to_string(i) + "]";
+    s.metrics.push_back(optimize::parse_metric(metrics[i], hand, file, key));
+    if (!labels.insert(optimize::metric_label(s.metrics.back())).second)
+      throw InputError(file, line_of(metrics[i]), key,
+                       optimize::metric_label(s.metrics.back()) + " is listed twice");
+  }
+
+  if (root["samples"]) s.samples = count(root["samples"], file, "samples", 1);
+  if (root["seed"]) s.seed = count(root["seed"], file, "seed", 0);
+  if (root["replicates"])
+    s.replicates = static_cast<int>(count(root["replicates"], file, "replicates", 1));
+  if (s.replicates > 1024)
+    throw InputError(file, line_of(root["replicates"]), "replicates", "at most 1024");
+  if (s.samples < static_cast<uint64_t>(s.replicates))
+    throw InputError(file, root["samples"] ? line_of(root["samples"]) : line_of(root), "samples",
+                     "fewer postures than replicates (" + std::to_string(s.replicates) + ")");
+  return s;
+}
+
+SweepSpec load_sweep_spec(const std::string& path, const model::Hand& hand) {
+  return parse_sweep_spec(io::read_file(path), path, hand);
+}
+
+nlohmann::ordered_json spec_canonical_json(const SweepSpec& s) {
+  nlohmann::ordered_json j;
+  j["design"] = design_name(s.design);
+  j["points"] = s.points;
+  if (s.design == Design::kSobol) j["design_seed"] = s.design_seed;
+  j["parameters"] = nlohmann::ordered_json::array();
+  for (const auto& p : s.parameters) {
+    nlohmann::ordered_json e;
+    e["path"] = p.path;
+    e["min"] = p.min;
+    e["max"] = p.max;
+    if (s.design == Design::kGrid) e["steps"] = p.steps;
+    j["parameters"].push_back(e);
+  }
+  j["metrics"] = nlohmann::ordered_json::array();
+  for (const auto& m : s.metrics) {
+    std::vector<int> config;
+    for (int f : m.config.fingers) config.push_back(f + 1);
+    j["metrics"].push_back({{"label", optimize::metric_label(m)},
+                            {"metric", optimize::metric_name(m.metric)},
+                            {"config", config},
+                            {"palm", model::grasp::palm_mode_name(m.config.palm)}});
+  }
+  j["samples"] = s.samples;
+  j["seed"] = s.seed;
+  j["replicates"] = s.replicates;
+  return j;
+}
+
+std::string spec_sha256(const SweepSpec& spec) {
+  return io::sha256_hex(spec_canonical_json(spec).dump());
+}
+
+uint64_t design_size(const SweepSpec& spec) {
+  return spec.points;
+}
+
+std::vector<double> design_point(const SweepSpec& spec, uint64_t index) {
+  if (index >= spec.points) throw std::out_of_range("sweep: point index beyond the design");
+  const size_t d = spec.parameters.size();
+  std::vector<double> v(d);
+  if (spec.design == Design::kGrid) {
+    uint64_t rest = index;
+    for (size_t k = d; k-- > 0;) {  // last parameter fastest
+      const auto& p = spec.parameters[k];
+      const uint64_t n = static_cast<uint64_t>(p.steps);
+      const uint64_t level = rest % n;
+      rest /= n;
+      v[k] = n == 1 ? p.min
+                    : p.min +
+                          (p.max - p.min) * static_cast<double>(level) / static_cast<double>(n - 1);
+      if (level + 1 == n && n > 1) v[k] = p.max;  // exactly the bound written, no rounding
+    }
+  } else {
+    const model::UnitCubeSampler sampler(model::SamplerKind::kSobol, static_cast<int>(d),
+                                         spec.design_seed, kDesignStream);
+    sampler.fill(index, 1, v.data());
+    for (size_t k = 0; k < d; ++k) {
+      const auto& p = spec.parameters[k];
+      v[k] = p.min + (p.max - p.min) * v[k];
+    }
+  }
+  return v;
+}
+
+}  // namespace foldhand::studies::sweep

@@ -1,8 +1,7 @@
 #include "model/statics/finger_statics.hpp"
 
-#include <Eigen/LU>
+#include <cmath>
 
-#include "model/kinematics/jacobian.hpp"
 #include "model/statics/dorsal_spring.hpp"
 
 namespace foldhand::model {
@@ -13,36 +12,36 @@ FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, con
   FingerStatics s;
   const int n = chain.n;
   s.n = n;
-  Eigen::Matrix<double, kMaxPhalanges, kMaxPhalanges> jc =
-      Eigen::Matrix<double, kMaxPhalanges, kMaxPhalanges>::Zero();
-  Eigen::Matrix<double, kMaxPhalanges, 1> tau = Eigen::Matrix<double, kMaxPhalanges, 1>::Zero();
-  // One Jet pass gives every contact's Jacobian (autodiff through finger_pose).
-  std::array<ChainJet, kMaxDofs> qj;
-  for (int i = 0; i < kMaxDofs; ++i) qj[i] = ChainJet(i < chain.dofs() ? q[i] : 0.0, i);
-  const FingerPose<ChainJet> pj = finger_pose(chain, qj.data());
+  // J_c(k, j) = n_k · ∂c_k/∂θ_j = n_k · (x × (c_k − J_j)) for j ≤ k, 0 for j > k: every flexion
+  // joint turns about the same axis x (the finger base frame's, rotated with the phalanges), and
+  // the triple product n_k · (x × d) = d · (n_k × x) = y_k · d with y_k the phalanx direction
+  // (x, y, z right-handed). So the Jacobian is read off the pose in double — the same numbers the
+  // former one-pass ceres::Jet autodiff through finger_pose produced, up to rounding, at a
+  // fraction of the cost (this runs for every finger of every sampled posture of Table I).
+  // J_c is lower triangular (contact k moves with joints 1…k only), so J_cᵀ f = τ is solved by
+  // back substitution from the distal phalanx: f_k = (τ_k − Σ_{m>k} J_c(m,k) f_m) / J_c(k,k).
+  std::array<std::array<double, kMaxPhalanges>, kMaxPhalanges> jc{};  // jc[k][j]
+  std::array<double, kMaxPhalanges> tau{};
+  double det = 1;
   for (int k = 0; k < n; ++k) {
     const Phalanx& p = finger.phalanges[static_cast<size_t>(k)];
-    tau(k) = tendon_tension_n * p.tendon_moment_arm_m + dorsal_spring_torque(p.dorsal, q[2 + k]);
-    s.joint_torque[k] = tau(k);
-    // Row k of J_c: n_kᵀ ∂c_k/∂θ_j, flexion columns only.
-    for (int col = 0; col < n; ++col) {
-      double v = 0;
-      for (int r = 0; r < 3; ++r) v += pose.contact_normal[k][r] * pj.contact[k][r].v[2 + col];
-      jc(k, col) = v;
-    }
+    tau[k] = tendon_tension_n * p.tendon_moment_arm_m + dorsal_spring_torque(p.dorsal, q[2 + k]);
+    s.joint_torque[k] = tau[k];
+    const Eigen::Vector3d along = pose.rotation[k].col(1);
+    for (int j = 0; j <= k; ++j) jc[k][j] = along.dot(pose.contact[k] - pose.joint[j]);
+    det *= jc[k][k];
   }
-  // J_c is lower triangular (contact k moves with joints 1…k only): solve J_cᵀ f = τ.
-  const auto jt = jc.topLeftCorner(n, n).transpose();
-  const double det = jt.determinant();
+  // det(J_c) is the product of the diagonal (the LU determinant the former check used).
   if (!(std::abs(det) > 1e-18)) {
     s.solvable = false;
     return s;
   }
-  const Eigen::VectorXd f = jt.partialPivLu().solve(tau.head(n));
-  for (int k = 0; k < n; ++k) {
-    s.contact_force[k] = f(k);
-    s.in_contact[k] = f(k) > min_force_n;
+  for (int k = n - 1; k >= 0; --k) {
+    double r = tau[k];
+    for (int m = k + 1; m < n; ++m) r -= jc[m][k] * s.contact_force[m];
+    s.contact_force[k] = r / jc[k][k];
   }
+  for (int k = 0; k < n; ++k) s.in_contact[k] = s.contact_force[k] > min_force_n;
   const double beta0 = finger.base.spring.unloaded_angle_rad;
   s.base_torque = -finger.base.spring.rate_nm_per_rad * (q[1] - beta0);
   return s;

@@ -1,6 +1,7 @@
 #include "model/grasp/grasp_feasibility.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 namespace foldhand::model::grasp {
@@ -15,6 +16,83 @@ void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3
 }
 
 }  // namespace
+
+// Proof that this bounds wrench_balance's residual from below (so rejecting on it removes only
+// postures wrench_balance would reject). For t inside the cones write F_n = f_n n_n + t_n. The
+// residual A t − w stacks three blocks of rows: the force rows Σ F_n, the torque rows, and one row
+// per base, (Σ_{n ∈ i} a_i · ((c_n − b_i) × F_n) − τ_base,i) / L. Hence
+//   ‖A t − w‖² = ‖Σ F_n‖² + ‖Σ (c_n − o) × F_n‖² / L² + Σ_i row_i²
+// (1) For any unit d, d · ΣF_n ≤ Σ max_{‖t‖≤μ f_n, t ⊥ n_n} d · (f_n n_n + t) = Σ h_n(d), with
+//     h_n(d) = f_n d·n_n + μ f_n ‖d − (d·n_n) n_n‖; so ‖ΣF_n‖ ≥ −d·ΣF_n ≥ −Σ h_n(d). We take d
+//     against the net normal force, −Σ f_n n_n / ‖·‖, the direction friction has to cancel.
+// (2) a_i · ((c − b_i) × F) = F · m with m = a_i × (c − b_i): over the cone it spans
+//     f (n·m) ± μ f ‖m − (n·m) n‖, so row_i is at least the distance of τ_base,i from the sum of
+//     these intervals over finger i's contacts, divided by L.
+// (3) The torque rows likewise: for a unit d, d · Σ (c_n − o) × F_n = Σ F_n · (d × (c_n − o)),
+//     whose smallest value over the cones is Σ lo_n; if it is positive the torque block's norm is
+//     at least that divided by L.
+// Each bound holds for every t in the cones at once, so their root-sum-square bounds the minimum.
+// wrench_balance reports feasible only for a t in the cones (t* is checked with inside_cones,
+// FISTA's iterates are projected) whose residual is ≤ tolerance·Σ f_n: bound > that ⇒ infeasible.
+double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
+                                   const std::vector<BaseJoint>& bases,
+                                   const Eigen::Vector3d& center, const FeasibilityOptions& opt) {
+  double L = 0;
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (const auto& c : contacts) {
+    L = std::max(L, (c.position_m - center).norm());
+    net += c.normal_force_n * c.normal;
+  }
+  if (contacts.empty() || !(L > 0)) return 0;
+  const double mu = opt.friction_mu;
+  double force_gap = 0;
+  const double net_norm = net.norm();
+  if (net_norm > 0) {
+    const Eigen::Vector3d d = -net / net_norm;
+    double h = 0;
+    for (const auto& c : contacts) {
+      const double dn = d.dot(c.normal);
+      h += c.normal_force_n * dn +
+           mu * std::max(0.0, c.normal_force_n) * std::sqrt(std::max(0.0, 1 - dn * dn));
+    }
+    force_gap = std::max(0.0, -h);
+  }
+  double sq = force_gap * force_gap;
+  // (3) Torque rows, as (2) about the object centre: d · Σ r_n × F_n = Σ F_n · (d × r_n), with d
+  //     along the net torque of the normal forces, which friction has to cancel.
+  Eigen::Vector3d net_torque = Eigen::Vector3d::Zero();
+  for (const auto& c : contacts)
+    net_torque += (c.position_m - center).cross(c.normal_force_n * c.normal);
+  const double torque_norm = net_torque.norm();
+  if (torque_norm > 0) {
+    const Eigen::Vector3d d = net_torque / torque_norm;
+    double lo = 0;
+    for (const auto& c : contacts) {
+      const Eigen::Vector3d m = d.cross(c.position_m - center);
+      const double nm = c.normal.dot(m);
+      lo += c.normal_force_n * nm - mu * std::max(0.0, c.normal_force_n) *
+                                        std::sqrt(std::max(0.0, m.squaredNorm() - nm * nm));
+    }
+    const double gap = std::max(0.0, lo) / L;
+    sq += gap * gap;
+  }
+  for (int b = 0; b < static_cast<int>(bases.size()); ++b) {
+    const BaseJoint& bj = bases[static_cast<size_t>(b)];
+    double lo = 0, hi = 0;
+    for (const auto& c : contacts) {
+      if (c.finger != b) continue;
+      const Eigen::Vector3d m = bj.axis.cross(c.position_m - bj.point_m);
+      const double nm = c.normal.dot(m);
+      const double spread = mu * std::max(0.0, c.normal_force_n) *
+                            std::sqrt(std::max(0.0, m.squaredNorm() - nm * nm));
+      lo += c.normal_force_n * nm - spread;
+      hi += c.normal_force_n * nm + spread;
+    }
+    const double gap = std::max({0.0, lo - bj.torque_nm, bj.torque_nm - hi}) / L;
+    sq += gap * gap;
+  }
+  return std::sqrt(sq);
+}
 
 Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
                            const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
@@ -86,24 +164,56 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
       residual = (A * t - w).norm();
     }
   }
+  // Weak duality: for any λ ≠ 0 and any t in the cones,
+  //   ‖A t − w‖ ≥ λ·(w − A t)/‖λ‖ ≥ (λ·w − Σ_k μ f_k ‖(Aᵀλ)_k‖)/‖λ‖,
+  // since (Aᵀλ)_k · t_k ≤ μ f_k ‖(Aᵀλ)_k‖ in cone k. With λ = w − A t at FISTA's iterates the bound
+  // tends to the minimum residual, so a hopeless balance is proved hopeless within a few steps
+  // instead of running to the stall stop. When the bound exceeds the target (with a 1e-9 margin
+  // for rounding) the verdict "infeasible" is already final: stopping changes no verdict.
+  Eigen::VectorXd g(2 * nc);
+  auto certified = [&](const Eigen::VectorXd& lambda) {
+    if (!opt.stop_when_certified_infeasible) return false;
+    const double ln = lambda.norm();
+    if (!(ln > 0)) return false;
+    g.noalias() = A.transpose() * lambda;
+    double bound = lambda.dot(w);
+    for (int k = 0; k < nc; ++k)
+      bound -=
+          opt.friction_mu * std::max(0.0, contacts[k].normal_force_n) * g.segment<2>(2 * k).norm();
+    return bound / ln > target * (1 + 1e-9);
+  };
   if (lip > 0 && residual > target) {
     t.setZero();
-    Eigen::VectorXd y = t, t_prev = t;
+    Eigen::VectorXd y = t, t_prev = t, r(rows), lambda(rows);
     double momentum = 1;
     double checkpoint = residual;
     constexpr int kCheckEvery = 5, kStallWindow = 25;
-    for (; it < opt.max_iterations && residual > target; ++it) {
-      t_prev = t;
-      t = y - A.transpose() * (A * y - w) / lip;
-      project(t);
-      const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
-      y = t + ((momentum - 1) / next) * (t - t_prev);
-      momentum = next;
-      if ((it + 1) % kCheckEvery == 0) residual = (A * t - w).norm();
-      // Stalled far above the target: the residual's floor is set by the cones, stop.
-      if ((it + 1) % kStallWindow == 0) {
-        if (residual > 2 * target && residual > 0.995 * checkpoint) break;
-        checkpoint = residual;
+    if (certified(w)) {  // t = 0: λ = w
+      out.certified_infeasible = true;
+    } else {
+      for (; it < opt.max_iterations && residual > target; ++it) {
+        t_prev = t;
+        t = y - A.transpose() * (A * y - w) / lip;
+        project(t);
+        const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
+        y = t + ((momentum - 1) / next) * (t - t_prev);
+        momentum = next;
+        if ((it + 1) % kCheckEvery == 0) {
+          r.noalias() = A * t;
+          r -= w;
+          residual = r.norm();
+          lambda = -r;
+          if (residual > target && certified(lambda)) {
+            out.certified_infeasible = true;
+            ++it;
+            break;
+          }
+        }
+        // Stalled far above the target: the residual's floor is set by the cones, stop.
+        if ((it + 1) % kStallWindow == 0) {
+          if (residual > 2 * target && residual > 0.995 * checkpoint) break;
+          checkpoint = residual;
+        }
       }
     }
     residual = (A * t - w).norm();

@@ -34,6 +34,10 @@ struct FeasibilityOptions {
   double friction_mu = 0.8;
   double tolerance = 1e-3;
   int max_iterations = 400;
+  // Stop as soon as a dual certificate proves the minimum residual is above the target (the
+  // verdict cannot change; residual_n and tangential_n are then those of the last iterate, not
+  // converged). Off by default so residual_n keeps its meaning for callers that report it.
+  bool stop_when_certified_infeasible = false;
 };
 
 struct Feasibility {
@@ -41,11 +45,27 @@ struct Feasibility {
   double residual_n = 0;      // ‖residual‖ at the returned t
   double total_normal_n = 0;  // Σ f_n
   int iterations = 0;
+  bool certified_infeasible = false;          // stopped on the dual certificate
   std::vector<Eigen::Vector3d> tangential_n;  // t_n
 };
 
 Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
                            const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
                            const FeasibilityOptions& options);
+
+// A lower bound on ‖residual(t)‖ over every t inside the cones (the quantity wrench_balance
+// minimises), in closed form and without iterating: when it exceeds options.tolerance × Σ f_n the
+// balance is infeasible, and wrench_balance would say so too. Built from row blocks that bound the
+// residual independently (proof in the .cpp):
+//  - force rows: for a unit direction d, every force the cone allows at contact n has
+//    d · F_n ≤ h_n(d) = f_n (d·n_n + μ √(1 − (d·n_n)²)), so ‖Σ F_n‖ ≥ −Σ h_n(d);
+//  - torque rows: likewise, along the net torque of the normal forces about the object centre;
+//  - base row of finger i: a_i · ((c_n − b_i) × F_n) ranges over an interval per contact, so the
+//    row is at least the distance of τ_base,i from the sum of those intervals (÷ L).
+// Cheap necessary conditions first: the Monte Carlo workspace rejects most postures here.
+double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
+                                   const std::vector<BaseJoint>& bases,
+                                   const Eigen::Vector3d& center,
+                                   const FeasibilityOptions& options);
 
 }  // namespace foldhand::model::grasp

@@ -141,3 +141,86 @@ TEST(WrenchBalance, FrictionBalancesAnUnevenTriangleOnlyWhenLargeEnough) {
   EXPECT_FALSE(wrench_balance(contacts, {}, Eigen::Vector3d::Zero(), lo).feasible);
   EXPECT_TRUE(wrench_balance(contacts, {}, Eigen::Vector3d::Zero(), hi).feasible);
 }
+
+namespace {
+// Random contact sets around an object at the origin, normals roughly inwards, with a base joint
+// per "finger" carrying a random spring torque: a mix of feasible and infeasible balances.
+struct RandomBalance {
+  std::vector<LoadedContact> contacts;
+  std::vector<BaseJoint> bases;
+};
+RandomBalance random_balance(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1), f(0.1, 3);
+  RandomBalance rb;
+  const int fingers = 2 + static_cast<int>(rng() % 4);
+  for (int i = 0; i < fingers; ++i) {
+    rb.bases.push_back({Eigen::Vector3d(u(rng), u(rng), -1) * 0.05,
+                        Eigen::Vector3d(u(rng), u(rng), 1).normalized(), 0.002 * u(rng)});
+    const int n = 1 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d p = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 0.03;
+      const Eigen::Vector3d nrm =
+          (-p.normalized() + 0.5 * Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
+      rb.contacts.push_back({p, nrm, f(rng), i});
+    }
+  }
+  return rb;
+}
+}  // namespace
+
+TEST(WrenchBalance, ClosedFormBoundNeverExceedsTheResidual) {
+  // wrench_residual_lower_bound is a necessary condition for feasibility (the grasp workspace
+  // rejects on it): it must never exceed the residual wrench_balance reaches, and in particular
+  // never reject a balance wrench_balance accepts.
+  std::mt19937 rng(21);
+  FeasibilityOptions o;
+  o.friction_mu = 0.5;
+  int rejected = 0, feasible = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const RandomBalance rb = random_balance(rng);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& lc : rb.contacts) c += lc.position_m;
+    c /= static_cast<double>(rb.contacts.size());
+    const auto fz = wrench_balance(rb.contacts, rb.bases, c, o);
+    const double bound = wrench_residual_lower_bound(rb.contacts, rb.bases, c, o);
+    EXPECT_LE(bound, fz.residual_n * (1 + 1e-9) + 1e-15) << "trial " << trial;
+    if (bound > o.tolerance * fz.total_normal_n) {
+      ++rejected;
+      EXPECT_FALSE(fz.feasible);
+    }
+    feasible += fz.feasible;
+  }
+  EXPECT_GT(rejected, 300);  // the bound does reject
+  EXPECT_GT(feasible, 10);   // and the set is not all hopeless
+  // Antipodal 3 N vs 1 N: the force surplus is along the normals, the bound is exact.
+  o.friction_mu = 2.0;
+  EXPECT_NEAR(wrench_residual_lower_bound(disc(2, 0.03, {3, 1}), {}, Eigen::Vector3d::Zero(), o),
+              2.0, 1e-12);
+}
+
+TEST(WrenchBalance, DualCertificateStopKeepsEveryVerdict) {
+  std::mt19937 rng(22);
+  FeasibilityOptions full, fast;
+  full.friction_mu = fast.friction_mu = 0.5;
+  fast.stop_when_certified_infeasible = true;
+  int certified = 0, iterations_full = 0, iterations_fast = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const RandomBalance rb = random_balance(rng);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& lc : rb.contacts) c += lc.position_m;
+    c /= static_cast<double>(rb.contacts.size());
+    const auto a = wrench_balance(rb.contacts, rb.bases, c, full);
+    const auto b = wrench_balance(rb.contacts, rb.bases, c, fast);
+    EXPECT_EQ(a.feasible, b.feasible) << "trial " << trial;
+    if (b.certified_infeasible) {
+      ++certified;
+      EXPECT_FALSE(a.feasible);
+    } else {
+      EXPECT_EQ(a.residual_n, b.residual_n);  // same iterates until a certificate
+    }
+    iterations_full += a.iterations;
+    iterations_fast += b.iterations;
+  }
+  EXPECT_GT(certified, 100);
+  EXPECT_LT(iterations_fast, iterations_full);
+}

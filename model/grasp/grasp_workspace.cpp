@@ -1,6 +1,7 @@
 #include "model/grasp/grasp_workspace.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -28,10 +29,70 @@ struct BlockResult {
   uint64_t instances = 0;
 };
 
+// Akl–Toussaint pre-filter for Quickhull: the extreme points along 26 directions span a polytope
+// Q inside the hull H of the set. A point strictly inside Q is strictly inside H, so it is no
+// vertex of H and dropping it changes neither H nor its vertices. Q's facets come from a brute
+// force over the ≤ 26 extreme points (≤ 2600 triples); the margin keeps points within rounding of
+// a facet of Q. Most contact candidates of a block fall inside Q, and Qhull's cost follows the
+// points it is given (it was the largest cost of the workspace loop after the wrench balance).
+void drop_interior_points(std::vector<Eigen::Vector3d>& pts) {
+  std::vector<Eigen::Vector3d> ext;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const Eigen::Vector3d d(a, b, c);
+        size_t best = 0;
+        double bv = d.dot(pts[0]);
+        for (size_t i = 1; i < pts.size(); ++i) {
+          const double v = d.dot(pts[i]);
+          if (v > bv) bv = v, best = i;
+        }
+        if (std::find(ext.begin(), ext.end(), pts[best]) == ext.end()) ext.push_back(pts[best]);
+      }
+  double scale = 0;
+  for (const auto& p : ext) scale = std::max(scale, (p - ext[0]).norm());
+  if (!(scale > 0)) return;
+  const double eps = 1e-9 * scale;
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;  // outward unit normal, offset
+  const size_t m = ext.size();
+  for (size_t i = 0; i < m; ++i)
+    for (size_t j = i + 1; j < m; ++j)
+      for (size_t k = j + 1; k < m; ++k) {
+        Eigen::Vector3d nrm = (ext[j] - ext[i]).cross(ext[k] - ext[i]);
+        const double len = nrm.norm();
+        if (!(len > 1e-6 * scale * scale)) continue;
+        nrm /= len;
+        bool above = false, below = false;
+        for (size_t l = 0; l < m && !(above && below); ++l) {
+          const double v = nrm.dot(ext[l] - ext[i]);
+          above = above || v > eps;
+          below = below || v < -eps;
+        }
+        if (above && below) continue;  // not a supporting plane
+        if (above) nrm = -nrm;
+        planes.emplace_back(nrm, nrm.dot(ext[i]));
+      }
+  if (planes.size() < 4) return;  // Q flat: keep everything
+  size_t kept = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    bool inside = true;
+    for (const auto& [nrm, off] : planes)
+      if (nrm.dot(pts[i]) > off - eps) {
+        inside = false;
+        break;
+      }
+    if (!inside) pts[kept++] = pts[i];
+  }
+  pts.resize(kept);
+}
+
 // Hull vertices only: the hull of a union is the hull of its parts' hull vertices.
 void reduce_to_hull(std::vector<Eigen::Vector3d>& pts) {
   if (pts.size() < 64) return;
-  const ConvexHull3 h = convex_hull_3d(pts);
+  std::vector<Eigen::Vector3d> candidates = pts;
+  drop_interior_points(candidates);
+  const ConvexHull3 h = convex_hull_3d(candidates.size() >= 4 ? candidates : pts);
   if (!h.degenerate) pts = h.vertices;
 }
 
@@ -100,6 +161,7 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   FeasibilityOptions fopt;
   fopt.friction_mu = mu;
   fopt.tolerance = opt.feasibility_tolerance;
+  fopt.stop_when_certified_infeasible = true;  // only the verdict is used here
   GraspQualityOptions qopt;
   qopt.wrench.mu = mu;
 
@@ -113,6 +175,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
     BlockResult& out = blocks[static_cast<size_t>(b)];
     std::vector<LoadedContact> contacts;
     std::vector<BaseJoint> bases(chains.size());
+    std::vector<std::array<double, kMaxPhalanges + 2>> qs(chains.size());
+    std::vector<FingerPose<double>> poses(chains.size());
     ContactSet cs;
     for (uint64_t i = 0; i < count; ++i) {
       const double* ui = &u[i * static_cast<uint64_t>(dims)];
@@ -120,28 +184,38 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       const double servo =
           cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
       contacts.clear();
-      bool every_finger_touches = true;
+      // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the
+      // poses come first; the statics and the wrench balance only decide grasp instances.
       for (size_t fi = 0; fi < chains.size(); ++fi) {
         const FingerChain& c = chains[fi];
-        const Finger& finger = hand.fingers[static_cast<size_t>(cfg.fingers[fi])];
-        double q[kMaxPhalanges + 2];
+        double* q = qs[fi].data();
         q[0] = interp ? interp->frame_angle(c.frame, servo)
                       : closed.frame_angles[static_cast<size_t>(c.frame)];
         q[1] = c.base_min + ui[d++] * (c.base_max - c.base_min);
         for (int k = 0; k < c.n; ++k)
           q[2 + k] = c.joint_min[k] + ui[d++] * (c.joint_max[k] - c.joint_min[k]);
-        const FingerPose<double> pose = finger_pose(c, q);
+        poses[fi] = finger_pose(c, q);
+        for (int k = 0; k < c.n; ++k) out.reach_points.push_back(poses[fi].contact[k]);
+      }
+      // A posture is an instance only if every finger of Ω touches (C_i ≠ 0) and the balance is
+      // feasible. A finger's statics depend on that finger alone, so stopping at the first finger
+      // without a contact rejects exactly the postures the all-fingers test rejected.
+      bool every_finger_touches = true;
+      for (size_t fi = 0; fi < chains.size() && every_finger_touches; ++fi) {
+        const FingerChain& c = chains[fi];
+        const Finger& finger = hand.fingers[static_cast<size_t>(cfg.fingers[fi])];
+        const double* q = qs[fi].data();
+        const FingerPose<double>& pose = poses[fi];
         const FingerStatics st = finger_statics(finger, c, q, pose, opt.tendon_tension_n);
         bool touches = false;
         for (int k = 0; k < c.n; ++k) {
-          out.reach_points.push_back(pose.contact[k]);
           if (st.solvable && st.in_contact[k]) {
             contacts.push_back({pose.contact[k], pose.contact_normal[k], st.contact_force[k],
                                 static_cast<int>(fi)});
             touches = true;
           }
         }
-        every_finger_touches = every_finger_touches && touches;
+        every_finger_touches = touches;
         // Base joint: mount point and axis in the palm frame at this posture.
         const double a = c.side == 0 ? 0.0 : -double(c.side) * q[0];
         const Eigen::Matrix3d rz =
@@ -150,8 +224,18 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       }
       if (!every_finger_touches || contacts.size() < 2) continue;
       Eigen::Vector3d center = Eigen::Vector3d::Zero();
-      for (const auto& lc : contacts) center += lc.position_m;
+      double total_normal = 0;  // summed in wrench_balance's order: the same target
+      for (const auto& lc : contacts) {
+        center += lc.position_m;
+        total_normal += lc.normal_force_n;
+      }
       center /= static_cast<double>(contacts.size());
+      // Necessary condition in closed form (proof in grasp_feasibility.cpp): a residual bound
+      // above the target means wrench_balance would reject too. The 1e-9 margin absorbs rounding
+      // between the two computations, so no posture wrench_balance accepts is rejected here.
+      if (wrench_residual_lower_bound(contacts, bases, center, fopt) >
+          fopt.tolerance * total_normal * (1 + 1e-9))
+        continue;
       if (!wrench_balance(contacts, bases, center, fopt).feasible) continue;
       ++out.instances;
       cs.clear();

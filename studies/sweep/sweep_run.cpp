@@ -96,7 +96,20 @@ std::string design_csv(const SweepSpec& spec, const Shard& shard) {
   return csv;
 }
 
-PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads) {
+std::optional<model::PalmTable> shared_palm_table(const SweepInput& in) {
+  bool folding = false;
+  for (const auto& m : in.spec.metrics)
+    folding = folding || m.config.palm == model::grasp::PalmMode::kFolding;
+  if (!folding) return std::nullopt;
+  for (const auto& p : in.spec.parameters) {
+    const std::string top = p.path.substr(0, p.path.find_first_of(".["));
+    if (top == "palm" || top == "servos") return std::nullopt;  // the table may change
+  }
+  return model::palm_fold_table(in.hand, model::grasp::GraspOptions{}.palm_table_rows);
+}
+
+PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads,
+                           const model::PalmTable* palm_table) {
   const auto t0 = Clock::now();
   PointRecord p;
   p.index = index;
@@ -115,7 +128,9 @@ PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads) {
     go.seed = in.spec.seed;
     go.replicates = in.spec.replicates;
     go.threads = threads;
-    const std::vector<double> m = optimize::evaluate_metrics(hand, in.spec.metrics, go);
+    const std::vector<double> m =
+        palm_table ? optimize::evaluate_metrics(hand, in.spec.metrics, go, palm_table)
+                   : optimize::evaluate_metrics(hand, in.spec.metrics, go);
     for (size_t k = 0; k < m.size() && k < p.metrics.size(); ++k)
       if (std::isfinite(m[k])) p.metrics[k] = m[k];
     p.ok = true;
@@ -156,9 +171,19 @@ SweepRunSummary run_sweep(const SweepInput& in, const SweepRunOptions& opt) {
   std::cerr << who << ": " << total << " design points, " << sum.owned << " in this shard, "
             << sum.resumed << " already done in " << opt.out_dir << "\n";
 
+  std::optional<model::PalmTable> table;
+  if (!todo.empty()) {
+    try {
+      table = shared_palm_table(in);
+    } catch (const std::exception& e) {
+      // The base hand's palm has no equilibrium: every folding point fails, with this reason.
+      std::cerr << who << ": palm fold table of the base hand failed (" << e.what() << ")\n";
+    }
+    if (table) std::cerr << who << ": one palm fold table for every point (no palm parameter)\n";
+  }
   double computing = 0;  // seconds spent on points of this run, for the ETA
   for (uint64_t i : todo) {
-    const PointRecord p = evaluate_point(in, i, opt.threads);
+    const PointRecord p = evaluate_point(in, i, opt.threads, table ? &*table : nullptr);
     io::write_file_atomic(point_path(opt.out_dir, i), point_to_json(p, manifest).dump(2) + "\n");
     ++sum.computed;
     if (!p.ok) ++sum.failed;

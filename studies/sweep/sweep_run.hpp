@@ -7,10 +7,12 @@
 // about the same, so the shards finish together). Because point i depends only on (spec, i), the
 // merged results of N shards are byte-identical to one unsharded run.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/hand/hand.hpp"
+#include "model/palm/palm_table.hpp"
 #include "studies/sweep/sweep_spec.hpp"
 #include "studies/sweep/sweep_store.hpp"
 
@@ -49,7 +51,17 @@ struct SweepRunSummary {
 // Evaluates point `index`: the design values applied to the hand (set_hand_parameters), then the
 // spec's metrics. A hand the values make invalid, or a model failure, gives ok = false and the
 // reason; it never throws for that.
-PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads = 0);
+// `palm_table`, if given, is used for every folding metric instead of computing the fold table of
+// the point's hand: pass shared_palm_table(in) (the caller keeps it alive).
+PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads = 0,
+                           const model::PalmTable* palm_table = nullptr);
+
+// The palm fold table depends only on the hand's `palm` section and the servos (palm geometry,
+// springs, tendons, servo travel). When no swept path is there and a metric is a folding one,
+// every point has the base hand's table: computed once here, it is the same table each point
+// would compute (deterministic), so results do not change, only the time (~1 s of Ipopt per
+// point). nullopt when points must compute their own.
+std::optional<model::PalmTable> shared_palm_table(const SweepInput& in);
 
 // The design points a shard owns as CSV (index and parameter values), without evaluating them:
 // `study sweep --dry-run`, to check a spec before a cluster job is submitted.

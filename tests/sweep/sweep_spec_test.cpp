@@ -209,6 +209,35 @@ samples: 256
   EXPECT_EQ(good.metrics, good2.metrics);
 }
 
+TEST(SweepPoint, SharedFoldTableGivesTheSameValues) {
+  const std::string text = R"(design: grid
+parameters:
+  - {path: "fingers[index].phalanges[0].length_mm", min: 40, max: 46, steps: 2}
+metrics:
+  - {metric: eta, config: [1, 2], palm: folding}
+  - {metric: mssv, config: [1, 2], palm: folding}
+samples: 256
+)";
+  SweepInput in;
+  in.hand = model::default_hand();
+  in.spec = parse_sweep_spec(text, "spec.yaml", in.hand);
+  const auto table = shared_palm_table(in);
+  ASSERT_TRUE(table.has_value());
+  const PointRecord own = evaluate_point(in, 1);
+  const PointRecord shared = evaluate_point(in, 1, 0, &*table);
+  ASSERT_TRUE(own.ok) << own.reason;
+  EXPECT_EQ(own.metrics, shared.metrics);
+  // A palm parameter changes the table: every point computes its own.
+  const std::string palm_text = R"(design: grid
+parameters:
+  - {path: palm.layer_offset_d_mm, min: 4, max: 7, steps: 2}
+metrics:
+  - {metric: eta, config: [1, 2], palm: folding}
+)";
+  in.spec = parse_sweep_spec(palm_text, "spec.yaml", in.hand);
+  EXPECT_FALSE(shared_palm_table(in).has_value());
+}
+
 TEST(SweepShard, ParsesAndOwnsRoundRobin) {
   const Shard s = parse_shard("2/3");
   EXPECT_EQ(s.k, 2);

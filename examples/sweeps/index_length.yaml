@@ -1,0 +1,15 @@
+# Index finger proximal phalanx length against the palm's layer offset d: how η and MSSV of the
+# index-thumb-middle grasp (1,2,3) with the folding palm respond.
+#   foldhand study sweep examples/sweeps/index_length.yaml --out out/sweep/index_length
+# Values are in the unit the key names (mm here). Design and outputs: studies/README.md.
+design: grid
+parameters:
+  - {path: "fingers[index].phalanges[0].length_mm", min: 35, max: 50, steps: 4}
+  - {path: "palm.layer_offset_d_mm", min: 4, max: 7, steps: 3}
+metrics:
+  - {metric: eta, config: [1, 2, 3], palm: folding}
+  - {metric: mssv, config: [1, 2, 3], palm: folding}
+  - {metric: mvm, config: [1, 2, 3], palm: folding}
+  - {metric: eta, config: [1, 2, 3], palm: adducted}
+samples: 16384   # grasp postures per (Ω, palm) analysis
+seed: 1

@@ -1,8 +1,10 @@
 // `foldhand table1`: the paper's Table I (five configurations, U and F) on a hand, beside the
 // published values, with each trend the paper states checked.
 #include <cstdio>
+#include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/command.hpp"
 #include "cli/grasp_json.hpp"
@@ -33,18 +35,26 @@ void run(const Table1Cli& o) {
   const cli::HandInput in = cli::load_hand_input(o.hand);
   if (in.hand.fingers.size() < 5)
     throw foldhand::InputError(in.source, 0, "fingers", "Table I needs a hand with five fingers");
-  const model::PalmTable table = model::palm_fold_table(in.hand, o.options.palm_table_rows);
+  // One palm fold table (65 Ipopt solves, ~1 s) serves every folding cell. Only the F cells need
+  // it, so it is solved on its own thread while the U cells run, and the F cells follow; each cell
+  // is deterministic, so the order changes no result.
+  std::future<model::PalmTable> table_future = std::async(std::launch::async, [&] {
+    return model::palm_fold_table(in.hand, o.options.palm_table_rows);
+  });
   const auto& paper = model::grasp::paper_table1();
   std::vector<GraspResult> u, f;
-  for (const auto& row : paper) {
-    model::grasp::GraspConfiguration cfg;
-    for (int n : row.config) cfg.fingers.push_back(n - 1);
-    for (auto mode : {model::grasp::PalmMode::kAdducted, model::grasp::PalmMode::kFolding}) {
+  std::optional<model::PalmTable> table;
+  for (auto mode : {model::grasp::PalmMode::kAdducted, model::grasp::PalmMode::kFolding}) {
+    if (mode == model::grasp::PalmMode::kFolding) table = table_future.get();
+    for (const auto& row : paper) {
+      model::grasp::GraspConfiguration cfg;
+      for (int n : row.config) cfg.fingers.push_back(n - 1);
       cfg.palm = mode;
       std::cerr << "foldhand table1: " << config_text(row.config) << " "
                 << model::grasp::palm_mode_name(mode) << " ..." << std::endl;
       (mode == model::grasp::PalmMode::kAdducted ? u : f)
-          .push_back(model::grasp::grasp_analysis(in.hand, cfg, o.options, &table));
+          .push_back(
+              model::grasp::grasp_analysis(in.hand, cfg, o.options, table ? &*table : nullptr));
     }
   }
   // Trends the paper states (Sec. III.B): folding raises η in every configuration; more fingers

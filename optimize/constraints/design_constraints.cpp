@@ -22,10 +22,31 @@ ConstraintValue stress(const std::string& name, const model::TorsionSpringGeomet
 
 }  // namespace
 
+std::vector<ConstraintValue> palm_constraints(const model::Hand& hand, const ConstraintSpec& spec) {
+  std::vector<ConstraintValue> out;
+  if (spec.palm_excursion || spec.palm_servo_torque) {
+    const model::PalmGeometry g = model::make_palm_geometry(hand);
+    const model::Servo& s = hand.servos[static_cast<size_t>(hand.servo_index(hand.palm.servo))];
+    if (spec.palm_excursion) {
+      const double release = model::full_release(g);
+      const double avail = hand.palm.pulley_radius_m * s.travel_rad;
+      out.push_back({"palm_excursion", release / avail - 1, release, avail, "m"});
+    }
+    if (spec.palm_servo_torque) {
+      // The closed palm winds every spring furthest: the largest holding torque of the travel.
+      const model::PalmEquilibrium eq = model::solve_palm_equilibrium(g, 0.0);
+      out.push_back({"palm_servo_torque", eq.servo_torque_nm / s.stall_torque_nm - 1,
+                     eq.servo_torque_nm, s.stall_torque_nm, "N·m"});
+    }
+  }
+  return out;
+}
+
 std::vector<ConstraintValue> evaluate_constraints(const model::Hand& hand,
                                                   const ConstraintSpec& spec,
                                                   double tendon_tension_n,
-                                                  const std::vector<int>& fingers_in) {
+                                                  const std::vector<int>& fingers_in,
+                                                  const std::vector<ConstraintValue>* palm_values) {
   std::vector<ConstraintValue> out;
   std::vector<int> fingers = fingers_in;
   if (fingers.empty())
@@ -50,20 +71,11 @@ std::vector<ConstraintValue> evaluate_constraints(const model::Hand& hand,
                      tendon_tension_n, limit, "N"});
     }
   }
-  if (spec.palm_excursion || spec.palm_servo_torque) {
-    const model::PalmGeometry g = model::make_palm_geometry(hand);
-    const model::Servo& s = hand.servos[static_cast<size_t>(hand.servo_index(hand.palm.servo))];
-    if (spec.palm_excursion) {
-      const double release = model::full_release(g);
-      const double avail = hand.palm.pulley_radius_m * s.travel_rad;
-      out.push_back({"palm_excursion", release / avail - 1, release, avail, "m"});
-    }
-    if (spec.palm_servo_torque) {
-      // The closed palm winds every spring furthest: the largest holding torque of the travel.
-      const model::PalmEquilibrium eq = model::solve_palm_equilibrium(g, 0.0);
-      out.push_back({"palm_servo_torque", eq.servo_torque_nm / s.stall_torque_nm - 1,
-                     eq.servo_torque_nm, s.stall_torque_nm, "N·m"});
-    }
+  if (palm_values) {
+    out.insert(out.end(), palm_values->begin(), palm_values->end());
+  } else {
+    const auto p = palm_constraints(hand, spec);
+    out.insert(out.end(), p.begin(), p.end());
   }
   if (spec.spring_stress != SpringStressScope::kNone) {
     for (const model::Finger& f : hand.fingers) {

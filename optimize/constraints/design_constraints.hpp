@@ -27,10 +27,15 @@ struct ConstraintValue {
 };
 
 // `fingers`: the fingers whose tendons the objective loads (0-based); empty: all.
-std::vector<ConstraintValue> evaluate_constraints(const model::Hand& hand,
-                                                  const ConstraintSpec& spec,
-                                                  double tendon_tension_n,
-                                                  const std::vector<int>& fingers);
+// `palm_values`: the palm constraints (palm_excursion, palm_servo_torque) computed once by the
+// caller when no design variable touches the palm or its servo (they then cannot change, and the
+// servo torque costs an equilibrium solve); null: computed here.
+std::vector<ConstraintValue> evaluate_constraints(
+    const model::Hand& hand, const ConstraintSpec& spec, double tendon_tension_n,
+    const std::vector<int>& fingers, const std::vector<ConstraintValue>* palm_values = nullptr);
+
+// The palm constraints alone (see above).
+std::vector<ConstraintValue> palm_constraints(const model::Hand& hand, const ConstraintSpec& spec);
 
 // Springs the stress constraint cannot check (given by a rate), for the report.
 std::vector<std::string> unchecked_springs(const model::Hand& hand, const ConstraintSpec& spec);

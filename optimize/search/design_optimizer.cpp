@@ -64,6 +64,10 @@ class Run {
       const OptimizeOptions& opt)
       : start_(start), spec_(spec), metrics_(metrics), opt_(opt), t0_(Clock::now()) {
     fingers_ = objective_fingers(spec);
+    bool touches_palm = false;
+    for (const auto& v : spec.variables)
+      if (v.path.rfind("palm", 0) == 0 || v.path.rfind("servos", 0) == 0) touches_palm = true;
+    if (!touches_palm) palm_values_ = palm_constraints(start, spec.constraints);
     if (!opt.journal_path.empty()) {
       journal_.emplace(opt.journal_path, JournalHeader{spec.text_sha256, opt.hand_sha256, kVersion},
                        opt.resume);
@@ -107,8 +111,8 @@ class Run {
     e.x = x;
     try {
       const model::Hand hand = hand_at(x);
-      e.constraints =
-          evaluate_constraints(hand, spec_.constraints, spec_.sampling.tendon_tension_n, fingers_);
+      e.constraints = evaluate_constraints(hand, spec_.constraints, spec_.sampling.tendon_tension_n,
+                                           fingers_, palm_values_ ? &*palm_values_ : nullptr);
       e.feasible = feasible(e.constraints);
       if (e.feasible || native || always_metrics) {
         e.metrics = metrics_(hand, seed);
@@ -316,7 +320,7 @@ class Run {
       r.start = evaluate(x0, "start", spec_.sampling.seed, true, true);
       std::vector<double> u = to_u(x0);
       nlopt_phase(spec_.algorithm.global, "global", spec_.algorithm.global_evaluations, u);
-      if (spec_.algorithm.local != "none" && spec_.algorithm.global != "GN_MLSL_LDS")
+      if (spec_.algorithm.local != "none")
         nlopt_phase(spec_.algorithm.local, "local", spec_.algorithm.local_evaluations,
                     to_u(history_[best_].x));
       r.stop_reason = "completed";
@@ -399,6 +403,7 @@ class Run {
   const OptimizeOptions& opt_;
   Clock::time_point t0_;
   std::vector<int> fingers_;
+  std::optional<std::vector<ConstraintValue>> palm_values_;  // fixed when no variable moves them
   std::optional<Journal> journal_;
   std::vector<Evaluation> history_;
   std::vector<double> reference_;

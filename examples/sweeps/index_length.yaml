@@ -2,6 +2,9 @@
 # index-thumb-middle grasp (1,2,3) with the folding palm respond.
 #   foldhand study sweep examples/sweeps/index_length.yaml --out out/sweep/index_length
 # Values are in the unit the key names (mm here). Design and outputs: studies/README.md.
+# 12 points × (one fold table, since d changes the palm, + 2 grasp analyses) ≈ 1.7 s CPU a point,
+# ~20 s CPU in all; about 60 % of a point is the serial fold table, so on 2 cores two shard
+# processes (--threads 1) beat one process with --threads 2.
 design: grid
 parameters:
   - {path: "fingers[index].phalanges[0].length_mm", min: 35, max: 50, steps: 4}

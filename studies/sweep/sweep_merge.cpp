@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
@@ -187,19 +188,20 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
     std::string list;
     for (size_t i = 0; i < duplicates.size() && i < 10; ++i)
       list += (i ? "; " : "") + duplicates[i];
-    throw InputError("", 0, "",
-                     format("%zu duplicated point(s) (overlapping shards?): ", duplicates.size()) +
-                         list + (duplicates.size() > 10 ? "; …" : ""));
+    throw std::runtime_error(
+        "study merge: " +
+        format("%zu duplicated point(s) (overlapping shards?): ", duplicates.size()) + list +
+        (duplicates.size() > 10 ? "; …" : ""));
   }
   std::vector<uint64_t> missing;
   for (uint64_t i = 0; i < total; ++i)
     if (!points[i]) missing.push_back(i);
   if (!missing.empty())
-    throw InputError("", 0, "",
-                     format("%zu of %llu points missing: ", missing.size(),
-                            static_cast<unsigned long long>(total)) +
-                         index_ranges(missing) +
-                         " (a shard not finished or not given? rerun it: it resumes)");
+    throw std::runtime_error("study merge: " +
+                             format("%zu of %llu points missing: ", missing.size(),
+                                    static_cast<unsigned long long>(total)) +
+                             index_ranges(missing) +
+                             " (a shard not finished or not given? rerun it: it resumes)");
 
   std::vector<PointRecord> all;
   all.reserve(total);

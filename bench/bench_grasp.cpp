@@ -1,5 +1,13 @@
 // Grasp analysis throughput: postures (statics + wrench balance + metrics) per second, and one
 // Table I cell, on the default hand.
+//
+// Figures (Release, 2 shared cores, load average ≈ 8 from other jobs, so wall times are ~2× an
+// idle machine's; wall time per 2^14-posture cell, before → after the early-rejection work:
+// analytic contact Jacobian, residual bound, dual-certificate stop, hull pre-filter):
+//   five_fingers_F        1 thread 1105 → 346 ms, 2 threads 929 → 277 ms
+//   thumb_index_middle_U  1 thread  796 → 107 ms, 2 threads 598 → 106 ms
+// `foldhand table1 --samples 100000`: 25.7 s → 6.4 s user CPU (55 s → 14.7 s wall at ~1 free
+// core); instances, MSSV and MVM identical, η equal to 2e-16.
 #include <benchmark/benchmark.h>
 
 #include "model/grasp/grasp_workspace.hpp"

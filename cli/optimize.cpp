@@ -60,8 +60,9 @@ void run(const OptimizeCli& o) {
                  r.evaluations, opt.journal_path.c_str());
     std::exit(130);
   }
+  const auto sizing = studies::size_optimized_hand(spec, r, metrics);
   const auto outs =
-      studies::write_optimization_outputs(o.out, spec, in.hand, in.source, in.sha256, r);
+      studies::write_optimization_outputs(o.out, spec, in.hand, in.source, in.sha256, r, sizing);
   if (o.json) {
     cli::emit(io::read_file(outs.result_json));
   } else {

@@ -10,6 +10,7 @@ variables:
 objective:
   - {metric: eta, config: [1, 2, 3], palm: folding, weight: 1}
   - {metric: mssv, config: [1, 2, 3], palm: folding, weight: 1}
+  - {metric: mvm, config: [1, 2, 3], palm: folding, weight: 1}
 constraints:
   envelope: true
   tendon_tension: true

@@ -216,9 +216,14 @@ Hand set_hand_parameters(const Hand& hand, const std::vector<HandParameterValue>
     std::string paths;
     for (const auto& v : values) paths += (paths.empty() ? "" : ", ") + v.path;
     // The re-read names the key that became invalid; say which values caused it.
-    throw InputError(
-        source, line, e.key(),
-        std::string("the values set (") + paths + ") make an invalid hand: " + e.what());
+    // The re-read's own position (a line of the internal canonical text) means nothing to the
+    // user: keep its key and message only.
+    std::string what = e.what();
+    const std::string mark = "'" + e.key() + "': ";
+    const size_t at = e.key().empty() ? std::string::npos : what.find(mark);
+    if (at != std::string::npos) what = what.substr(at + mark.size());
+    throw InputError(source, line, e.key(),
+                     std::string("the values set (") + paths + ") make an invalid hand: " + what);
   }
 }
 

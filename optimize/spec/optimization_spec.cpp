@@ -124,7 +124,7 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
   if (!root || root.IsNull()) throw InputError(source, 1, "", "the spec is empty");
   const Map top(root, source, "",
                 {"hand", "variables", "objective", "normalise", "constraints", "algorithm",
-                 "sampling", "sensitivity", "propose_springs"});
+                 "sampling", "sensitivity", "propose_springs", "sizing"});
   s.hand_file = top.string("hand", "");
 
   // ---- variables ----
@@ -275,6 +275,19 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
                        "expected a fraction of the range in (0, 0.5]");
   }
   s.propose_springs = top.boolean("propose_springs", true);
+  if (top.has("sizing")) {
+    const Map m(top.get("sizing"), source, "sizing",
+                {"enabled", "fingertip_force_n", "closing_margin"});
+    s.sizing.enabled = m.boolean("enabled", true);
+    s.sizing.fingertip_force_n = m.number("fingertip_force_n", s.sizing.fingertip_force_n);
+    if (!(s.sizing.fingertip_force_n > 0))
+      throw InputError(source, line_of(m.get("fingertip_force_n")), "sizing.fingertip_force_n",
+                       "must be > 0");
+    s.sizing.closing_margin = m.number("closing_margin", s.sizing.closing_margin);
+    if (!(s.sizing.closing_margin >= 0))
+      throw InputError(source, line_of(m.get("closing_margin")), "sizing.closing_margin",
+                       "must be ≥ 0");
+  }
   return s;
 }
 

@@ -69,6 +69,14 @@ struct SensitivitySpec {
   double step_fraction = 0.05;  // of each variable's range
 };
 
+// Spring/tendon sizing of the optimised hand by Ipopt (optimize/sizing/sizing.hpp), for the
+// fingers the objective loads.
+struct SizingSpec {
+  bool enabled = true;
+  double fingertip_force_n = 2.0;  // the sizing's fingertip force target
+  double closing_margin = 0.1;     // proximal-first margin
+};
+
 struct OptimizationSpec {
   std::string source;       // file name, for messages
   std::string text_sha256;  // of the spec text: the journal refuses another spec
@@ -81,6 +89,7 @@ struct OptimizationSpec {
   SamplingSpec sampling;
   SensitivitySpec sensitivity;
   bool propose_springs = true;  // name real springs for optimised spring rates
+  SizingSpec sizing;
 };
 
 // Reads `hand:` only (the hand is needed to check paths); empty when absent.

@@ -48,6 +48,27 @@ std::string fmt_g(double v) {
 
 }  // namespace
 
+std::optional<SizingOutcome> size_optimized_hand(const OptimizationSpec& spec,
+                                                 const OptimizationResult& r,
+                                                 const optimize::MetricFunction& metrics) {
+  if (!spec.sizing.enabled) return std::nullopt;
+  SizingOutcome out;
+  try {
+    optimize::sizing::SizingOptions so;
+    so.fingertip_force_target_n = spec.sizing.fingertip_force_n;
+    so.closing_margin = spec.sizing.closing_margin;
+    for (int i : optimize::objective_fingers(spec))
+      so.fingers.push_back(r.best_hand.fingers[static_cast<size_t>(i)].name);
+    out.result = optimize::sizing::size_springs_and_tendons(r.best_hand, so);
+    out.metrics = metrics(out.result.sized_hand, spec.sampling.seed);
+    for (size_t k = 0; k < spec.objective.size(); ++k)
+      out.objective += spec.objective[k].weight * out.metrics[k] / r.reference[k];
+  } catch (const std::exception& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
 std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
                                               const OptimizationSpec& spec,
                                               const OptimizationResult& result) {
@@ -90,7 +111,8 @@ std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
 
 std::string optimization_result_json(const OptimizationSpec& spec, const std::string& hand_source,
                                      const std::string& hand_sha256, const OptimizationResult& r,
-                                     const std::vector<SpringSuggestion>& springs) {
+                                     const std::vector<SpringSuggestion>& springs,
+                                     const std::optional<SizingOutcome>& sizing) {
   Json j;
   j["tool"] = "foldhand optimize";
   j["version"] = kVersion;
@@ -169,6 +191,32 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
                   {"stress_margin", s.stress_margin},
                   {"note", s.note}});
   j["springs"] = sp;
+  if (sizing) {
+    Json sz = {{"status", sizing->result.status},
+               {"converged", sizing->result.converged},
+               {"error", sizing->error},
+               {"fingertip_force_target_n", spec.sizing.fingertip_force_n},
+               {"objective", sizing->objective},
+               {"metrics", sizing->metrics},
+               {"sized_hand_sha256", model::canonical_hand_sha256(sizing->result.sized_hand)}};
+    Json fingers = Json::array();
+    for (const auto& f : sizing->result.fingers)
+      fingers.push_back({{"finger", f.finger},
+                         {"status", f.status},
+                         {"dorsal_rate_n_per_m_before", f.dorsal_rate_before_n_per_m},
+                         {"dorsal_rate_n_per_m", f.dorsal_rate_n_per_m},
+                         {"pulley_radius_m_before", f.pulley_radius_before_m},
+                         {"pulley_radius_m", f.pulley_radius_m},
+                         {"tendon_tension_n_before", f.tendon_tension_before_n},
+                         {"tendon_tension_n", f.tendon_tension_n},
+                         {"servo_torque_nm_before", f.servo_torque_before_nm},
+                         {"servo_torque_nm", f.servo_torque_nm},
+                         {"fingertip_force_n", f.fingertip_force_n},
+                         {"active", f.active},
+                         {"blocking", f.blocking}});
+    sz["fingers"] = fingers;
+    j["sizing"] = sz;
+  }
   j["evaluations"] = r.evaluations;
   j["replayed_from_journal"] = r.replayed;
   j["best_evaluation"] = r.best.index;
@@ -181,15 +229,20 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
                                                const model::Hand& start,
                                                const std::string& hand_source,
                                                const std::string& hand_sha256,
-                                               const OptimizationResult& r) {
+                                               const OptimizationResult& r,
+                                               const std::optional<SizingOutcome>& sizing) {
   OptimizationOutputs o;
   io::make_directories(dir);
   const auto springs = suggest_springs(start, spec, r);
   o.hand_yaml = dir + "/optimized_hand.yaml";
   io::write_file_atomic(o.hand_yaml, model::hand_to_yaml(r.best_hand));
+  if (sizing && sizing->error.empty()) {
+    o.sized_hand_yaml = dir + "/optimized_sized_hand.yaml";
+    io::write_file_atomic(o.sized_hand_yaml, model::hand_to_yaml(sizing->result.sized_hand));
+  }
   o.result_json = dir + "/result.json";
-  io::write_file_atomic(o.result_json,
-                        optimization_result_json(spec, hand_source, hand_sha256, r, springs));
+  io::write_file_atomic(
+      o.result_json, optimization_result_json(spec, hand_source, hand_sha256, r, springs, sizing));
 
   // Convergence: every feasible design's objective, and the best so far.
   std::ostringstream all, best, infeasible;
@@ -206,7 +259,8 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
   }
   o.convergence_png = dir + "/convergence.png";
   std::string script =
-      "set xlabel 'evaluation'\nset ylabel 'objective (1 = start)'\nset grid\nset key bottom "
+      "set xlabel 'evaluation'\nset ylabel 'objective (normalised: the start scores the sum of the "
+      "weights)'\nset grid\nset key bottom "
       "right\n";
   std::vector<io::GnuplotData> data = {{"all.dat", all.str()}, {"best.dat", best.str()}};
   script +=
@@ -313,6 +367,37 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
                       s.spring.empty() ? "" : format("%+.2f %%", 100 * s.rate_error),
                       s.spring.empty() ? "" : format("%.2f", s.stress_margin)});
     d.table({"spring", "rate", "proposal (optimize/springs)", "rate error", "stress margin"}, rows);
+  }
+  if (sizing) {
+    d.heading(2, "Spring and tendon sizing (Ipopt)");
+    if (!sizing->error.empty()) {
+      d.paragraph("The sizing failed: " + sizing->error);
+    } else {
+      d.paragraph(format(
+          "Dorsal spring rates and pulley radii of the optimised hand sized so that each finger "
+          "closes proximal-first (margin %.0f %%) and reaches %.3g N at the fingertip with the "
+          "least servo torque (optimize/sizing/README.md). Status: %s. Written as "
+          "`optimized_sized_hand.yaml`; on the same point set its objective is %.5g (the "
+          "optimised hand: %.5g) — the search itself ran at the start's rates and radii.",
+          100 * spec.sizing.closing_margin, spec.sizing.fingertip_force_n,
+          sizing->result.status.c_str(), sizing->objective, r.best.objective));
+      rows.clear();
+      for (const auto& f : sizing->result.fingers) {
+        std::string before, after;
+        for (double k : f.dorsal_rate_before_n_per_m)
+          before += (before.empty() ? "" : ", ") + fmt_g(k * 1e-3);
+        for (double k : f.dorsal_rate_n_per_m)
+          after += (after.empty() ? "" : ", ") + fmt_g(k * 1e-3);
+        rows.push_back(
+            {f.finger, before + " → " + after,
+             format("%.2f → %.2f", f.pulley_radius_before_m * 1e3, f.pulley_radius_m * 1e3),
+             format("%.2f → %.2f", f.tendon_tension_before_n, f.tendon_tension_n),
+             format("%.3f → %.3f", f.servo_torque_before_nm, f.servo_torque_nm), f.status});
+      }
+      d.table({"finger", "dorsal rates (N/mm)", "pulley radius (mm)", "tension (N)",
+               "servo torque (N·m)", "status"},
+              rows);
+    }
   }
   o.report_md = dir + "/report.md";
   o.report_html = dir + "/report.html";

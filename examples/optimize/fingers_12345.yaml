@@ -1,0 +1,35 @@
+# Optimise finger geometry and a base spring for the five-finger grasp Ω = (1,2,3,4,5) on the
+# folding palm. Values in the keys' own units (mm, deg, N·mm/rad). Paths are quoted: inside { } YAML
+# reads [ as a list.
+variables:
+  - {path: "fingers[index].phalanges[0].length_mm", min: 35, max: 55}
+  - {path: "fingers[index].phalanges[1].length_mm", min: 25, max: 45}
+  - {path: "fingers[middle].phalanges[0].length_mm", min: 35, max: 60}
+  - {path: "fingers[middle].phalanges[1].length_mm", min: 25, max: 45}
+  - {path: "fingers[thumb].phalanges[2].length_mm", min: 15, max: 35}
+  - {path: "fingers[index].base.spring.rate_nmm_per_rad", min: 2, max: 20}
+objective:
+  - {metric: eta, config: [1, 2, 3, 4, 5], palm: folding, weight: 1}
+  - {metric: mssv, config: [1, 2, 3, 4, 5], palm: folding, weight: 1}
+  - {metric: mvm, config: [1, 2, 3, 4, 5], palm: folding, weight: 1}
+constraints:
+  envelope: true
+  tendon_tension: true
+  palm_excursion: true
+  palm_servo_torque: true
+  # The default palm springs (0.7 x 4 x 3, unloaded 60 deg) exceed the allowable stress when the
+  # palm is closed (README: model section), so only the finger springs are checked here.
+  spring_stress: fingers
+  relations:
+    - {left: "fingers[index].phalanges[1].length_mm", right: "fingers[index].phalanges[0].length_mm"}
+    - {left: "fingers[middle].phalanges[1].length_mm", right: "fingers[middle].phalanges[0].length_mm"}
+algorithm:
+  global: GN_ISRES
+  local: LN_COBYLA
+  global_evaluations: 60
+  local_evaluations: 30
+  seed: 1
+sampling:
+  samples: 16384
+  seed: 1
+  replicates: 4

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/paper_table1.hpp"
@@ -73,6 +75,17 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
   results["hand_file"] = in.hand_source;
   results["hand_sha256"] = in.hand_sha256;
 
+  // One 65-row fold table for every folding computation of the study (workspace, Table I,
+  // Fig. 3e), solved only when a section is not cached.
+  std::optional<model::PalmTable> fold_table;
+  const auto table = [&]() -> const model::PalmTable& {
+    if (!fold_table) {
+      progress("palm fold table (65 rows) ...");
+      fold_table = model::palm_fold_table(in.hand, 65);
+    }
+    return *fold_table;
+  };
+
   ReportDocument doc;
   doc.heading(1, "Folding Hand: paper study");
   doc.paragraph("Hand **" + in.hand.name + "** (`" + in.hand_source + "`, canonical sha256 `" +
@@ -110,7 +123,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
       w.seed = opt.seed;
       w.replicates = opt.replicates;
       w.keep_points = true;
-      const auto r = model::reachable_workspace(in.hand, w);
+      const auto r = model::reachable_workspace(
+          in.hand, w, w.state == model::HandState::kFolding ? &table() : nullptr);
       model::plot_workspace(r, opt.out_dir + "/" + png,
                             std::string("Reachable workspace, ") + state);
       j = model::workspace_to_json(r, {in.hand_source, in.hand_sha256});
@@ -189,7 +203,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
 
   // ---- Table I: grasp metrics per configuration, U and F ----
   const uint64_t grasp_samples =
-      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 17));
+      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 19));
   doc.heading(2, "Grasp capability: Table I");
   {
     const std::string key =
@@ -199,7 +213,6 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     if (cache.load("table1", key, j)) {
       progress("Table I: cached");
     } else {
-      const model::PalmTable table = model::palm_fold_table(in.hand, 65);
       j = Json::array();
       for (const auto& row : model::grasp::paper_table1()) {
         for (auto mode : {model::grasp::PalmMode::kAdducted, model::grasp::PalmMode::kFolding}) {
@@ -210,7 +223,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
           go.samples = grasp_samples;
           go.seed = opt.seed;
           progress("Table I " + std::string(model::grasp::palm_mode_name(mode)) + " ...");
-          const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table);
+          const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table());
           const bool f = mode == model::grasp::PalmMode::kFolding;
           j.push_back({{"config", row.config},
                        {"palm", model::grasp::palm_mode_name(mode)},
@@ -268,6 +281,58 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     results["table1"] = j;
     results["table1_folding_raises_eta"] = eta_up;
     results["table1_more_fingers_higher_metrics"] = more;
+  }
+
+  // ---- Grasping workspace, Fig. 3e ----
+  doc.heading(2, "Grasping workspace (Fig. 3e)");
+  {
+    const std::string key =
+        base_key + format("|fig3e|%llu|%llu", static_cast<unsigned long long>(grasp_samples),
+                          static_cast<unsigned long long>(opt.seed));
+    const std::string png = "grasping_workspace.png";
+    Json j;
+    if (cache.load("fig3e", key, j) && fs::exists(opt.out_dir + "/" + png)) {
+      progress("Fig. 3e: cached");
+    } else {
+      progress("Fig. 3e grasping workspace ...");
+      model::grasp::GraspConfiguration cfg;
+      for (size_t i = 0; i < in.hand.fingers.size(); ++i)
+        cfg.fingers.push_back(static_cast<int>(i));
+      cfg.palm = model::grasp::PalmMode::kFolding;
+      model::grasp::GraspOptions go;
+      go.samples = grasp_samples;
+      go.seed = opt.seed;
+      go.keep_points = true;
+      const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table());
+      std::ostringstream d;
+      for (const auto& p : r.grasp_points)
+        d << p.x() * 1e3 << ' ' << p.y() * 1e3 << ' ' << p.z() * 1e3 << '\n';
+      const std::string script = format(
+          "set title 'Grasping workspace P (Eq. 2), all fingers, folding palm: %llu instances, "
+          "hull %.1f cm^3, eta = %.3f'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z "
+          "[mm]'\nset view 60,30\nset view equal xyz\nsplot 'p.dat' with points pt 7 ps 0.3 lc "
+          "rgb '#cc3311' title 'contact points of grasp instances'\n",
+          static_cast<unsigned long long>(r.instances), r.grasp_hull_m3 * 1e6, r.eta);
+      io::render_png(opt.out_dir + "/" + png, script, {{"p.dat", d.str()}});
+      j = {{"config", cfg.fingers.size()},
+           {"instances", r.instances},
+           {"points", r.grasp_points.size()},
+           {"grasp_hull_m3", r.grasp_hull_m3},
+           {"reach_hull_m3", r.reach_hull_m3},
+           {"eta", r.eta},
+           {"eta_se", r.eta_se}};
+      cache.store("fig3e", key, j);
+    }
+    doc.paragraph(format(
+        "Every finger, folding palm and compliant bases, %llu postures (seed %llu): the contact "
+        "points of the %llu grasp instances, %.1f cm³ by Quickhull against %.1f cm³ for all "
+        "contact candidates (η = %.3f ± %.3f).",
+        static_cast<unsigned long long>(grasp_samples), static_cast<unsigned long long>(opt.seed),
+        static_cast<unsigned long long>(j["instances"].get<uint64_t>()),
+        j["grasp_hull_m3"].get<double>() * 1e6, j["reach_hull_m3"].get<double>() * 1e6,
+        j["eta"].get<double>(), j["eta_se"].get<double>()));
+    doc.image(png, "Grasping workspace of the five-finger configuration (Fig. 3e style)");
+    results["grasping_workspace"] = j;
   }
 
   // ---- Provenance ----

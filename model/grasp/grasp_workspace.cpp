@@ -271,6 +271,7 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
     reach_vox.push_back(voxel_keys(rp, opt.voxel_size_m));
     const double vr = hull_volume(rp);
     res.eta_replicates.push_back(vr > 0 ? hull_volume(gp) / vr : 0.0);
+    if (opt.keep_points) res.grasp_points.insert(res.grasp_points.end(), gp.begin(), gp.end());
     reduce_to_hull(gp);
     reduce_to_hull(rp);
     grasp_all.insert(grasp_all.end(), gp.begin(), gp.end());

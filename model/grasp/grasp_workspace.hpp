@@ -44,6 +44,7 @@ struct GraspOptions {
   double voxel_size_m = 2e-3;
   int palm_table_rows = 65;
   int threads = 0;
+  bool keep_points = false;  // return the grasping workspace's points (Fig. 3e plots)
 };
 
 struct GraspResult {
@@ -56,7 +57,9 @@ struct GraspResult {
   double grasp_hull_m3 = 0, reach_hull_m3 = 0;
   double grasp_voxel_m3 = 0, reach_voxel_m3 = 0;
   std::vector<double> eta_replicates;
-  QualityAggregate quality;  // quality.ssv.mean = MSSV, quality.vm.mean = MVM
+  QualityAggregate quality;                   // quality.ssv.mean = MSSV, quality.vm.mean = MVM
+  std::vector<Eigen::Vector3d> grasp_points;  // P (Eq. 2), with keep_points: every instance's
+                                              // contacts, replicate by replicate
 };
 
 GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& config,

@@ -10,11 +10,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/grasp/grasp_feasibility.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_table.hpp"
-#include "model/solvers/jet_nlp.hpp"
 #include "model/statics/dorsal_spring.hpp"
 
 namespace foldhand::model::inhand {
@@ -26,7 +26,7 @@ constexpr int kF = kInHandFingers;
 constexpr int kThumbTheta = 6 + kF;
 constexpr int kTension = kThumbTheta + kMaxPhalanges;
 constexpr int kEqVars = kTension + 1;
-constexpr int kGraspVars = 6 + kF * kMaxPhalanges + kF + 1;
+constexpr double kNoExcursionLimit = 1e30;
 
 // Everything the equilibrium of one instant needs that does not change within a solve.
 struct FingerModel {
@@ -43,6 +43,11 @@ struct Instant {
   std::array<Eigen::Vector3d, kF> anchor_body;                // a_i − o in the object frame
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();  // object frame at w = 0
   Eigen::Vector3d gravity_force = Eigen::Vector3d::Zero();    // m g ĝ
+  // Thumb held on its free closing path at the commanded excursion (InHandOptions::
+  // thumb_on_free_path): the joint angles and tension the path gives, pinned in the solve.
+  bool thumb_pinned = false;
+  std::array<double, kMaxPhalanges> thumb_theta{};
+  double thumb_tension = 0;
 };
 
 struct Params {
@@ -112,6 +117,16 @@ ContactEval<T> eval_contact(const Params& P, const Vec3<T>& o, const T* w,
   e.pad = t;
   const Vec3<T> d = t - o;
   const T dist = d.norm();
+  e.f_n = T(0);
+  e.f_t = Vec3<T>::Zero();
+  e.force = Vec3<T>::Zero();
+  // Guard: a pad at the sphere's centre has no outward direction (and ‖d‖'s derivative is NaN).
+  if (!(dist > T(1e-12 * P.r))) {
+    e.outward = Vec3<T>::UnitZ();
+    e.point = o + e.outward * T(P.r);
+    e.delta = T(P.r) - dist;
+    return e;
+  }
   e.outward = d / dist;
   e.point = o + e.outward * T(P.r);  // Eq. 10: ‖c − o‖ = r exactly
   e.delta = T(P.r) - dist;
@@ -163,7 +178,11 @@ struct EquilibriumResidual {
       tau -= T(fm.k_beta) * (beta - T(fm.beta0));
       tau += stop_torque(P->k_stop, fm.chain.base_min, fm.chain.base_max, beta);
       res[6 + i] = tau / T(fm.lever_m);
-      if (i == 0) {
+      if (i == 0 && s->thumb_pinned) {
+        for (int k = 0; k < kMaxPhalanges; ++k)
+          res[kThumbTheta + k] = (x[kThumbTheta + k] - T(s->thumb_theta[k])) * T(P->k_n * P->r);
+        res[kTension] = x[kTension] - T(s->thumb_tension);
+      } else if (i == 0) {
         // Underactuated thumb (MODEL-NOTES §2, J_cᵀ f = τ): at each joint the tendon torque T r_j
         // and the dorsal spring balance the pad's reaction; the servo fixes the tendon length.
         T excursion = T(0);
@@ -192,112 +211,124 @@ struct EquilibriumResidual {
   }
 };
 
-// Item 1: the grasp. Variables x = [o, β_1..3, θ (all fingers), λ_1..3]. Constraints:
-//   ‖t_i − o‖ = r                                   (Eq. 10: pads on the sphere)         3
-//   a_i·((t_i − b_i) × f_i u_i) = k_β (β_i − β_0)   (bases balanced at the squeeze)      3
-//   Σ λ_i u_i = 0, Σ λ_i = 1, λ_i ≥ λ_min           (squeeze balanced without friction)  4
-//   o_z ≥ r                                          (clear of the palm plane z = 0)      1
-//   n_i·u_i ≥ cos(pad half-angle)                    (the contact is on the pad)          3
-// with u_i = (o − t_i)/r the inward normal and f_i = F_set λ_i/λ_1 the squeeze forces (thumb at
-// its setpoint). Objective: Σ (normalised distance from mid-range)² + w Σ (1 − n_i·u_i)²
-// (closest to normal contact, Sec. III.C).
-struct GraspNlp {
+// Item 1: the grasp search. Of the tripod postures that touch the sphere with all three pads, the
+// one nearest the middle of every joint's range that is balanced within the friction cones is
+// taken (the grasp criterion of model/grasp/grasp_feasibility.hpp, used by the grasp workspace).
+// The earlier Ipopt formulation demanded a squeeze balanced by normal forces alone, which the
+// default thumb (pointing along +y like the other fingers) reaches only curled past 180°; it also
+// normalised the free-path step t2 − t, which vanishes when a dorsal spring has no stiffness
+// (kd = 0 → division by zero → Ipopt's Invalid_Number_Detected). The search below is a small
+// deterministic grid and has neither.
+struct GraspCandidate {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  std::array<double, kF> beta{};
+  std::array<std::array<double, kMaxPhalanges>, kF> theta{};
+  double tension = 0;  // thumb tendon tension on its free closing path
+  double score = 0;    // Σ (normalised distance from mid-range)² + w Σ (1 − n_i·u_i)²
+};
+
+// The thumb's free closing path (Sec. III.A, Eq. 3): before contact the tendon torque T r_j
+// balances the dorsal spring at every joint; a joint whose spring is weaker than T r_j at its
+// limit rests on the stop.
+std::array<double, kMaxPhalanges> free_path(const FingerModel& fm, double tension) {
+  std::array<double, kMaxPhalanges> th{};
+  const FingerChain& c = fm.chain;
+  for (int k = 0; k < c.n; ++k) {
+    const Phalanx& ph = fm.finger->phalanges[static_cast<size_t>(k)];
+    auto f = [&](double a) {
+      return tension * ph.tendon_moment_arm_m + dorsal_torque(ph.dorsal, a);
+    };
+    double lo = c.joint_min[k], hi = c.joint_max[k];
+    if (f(lo) <= 0) {
+      th[k] = lo;
+    } else if (f(hi) >= 0) {
+      th[k] = hi;
+    } else {
+      for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (lo + hi);
+        (f(m) > 0 ? lo : hi) = m;
+      }
+      th[k] = 0.5 * (lo + hi);
+    }
+  }
+  return th;
+}
+
+// Sphere of radius r through three points: the two centres, or none when the points are
+// collinear or their circumcircle is wider than the sphere.
+int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   double r, Eigen::Vector3d out[2]) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 1e-18)) return 0;
+  const Eigen::Vector3d cc =
+      a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n2);
+  const double rho2 = (cc - a).squaredNorm();
+  if (rho2 > r * r) return 0;
+  const double h = std::sqrt(r * r - rho2);
+  const Eigen::Vector3d nh = n / std::sqrt(n2);
+  out[0] = cc + h * nh;
+  out[1] = cc - h * nh;
+  return 2;
+}
+
+// Refinement of one grid start towards normal contact (Sec. III.C: "in the initial state … the
+// fingertips of all three fingers are in normal contact with the object"): least squares of
+//   (o − t_i − r n_i)/r                      normal contact of every pad, 9 rows
+//   w (q − q_mid)/q_half                     mid-range joints and bases (Liégeois), 3 + 3·4 rows
+//   (T r_j + τ_dorsal,j(θ_j))/τ_scale        the thumb on its free closing path, 4 rows
+// over x = [o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0), T]. Joint limits are
+// parameter bounds. Exact normal contact may not exist; the pads are then put on the sphere
+// afterwards (Eq. 10) and the candidate judged by the criteria of grasp_candidates.
+constexpr int kRefVars = 3 + kF + kF * kMaxPhalanges + 1;
+constexpr int kRefRes = 3 * kF + kF + kF * kMaxPhalanges + kMaxPhalanges;
+struct GraspRefineResidual {
   const std::array<FingerModel, kF>* fingers;
   std::array<double, kF> phi{};
-  double r = 0, f_set = 0, cos_pad = 0, w_normal = 0;
-  std::array<Eigen::Vector3d, kF> axis_point, axis_dir;
-  int nv = 6;
-
-  int nt = 0;  // thumb joints
-
-  // Equalities first: sphere (kF), bases (kF), balance (3), Σλ (1), thumb free closing (nt);
-  // then the inequalities: palm plane (1), pad facing (kF).
-  int num_equalities() const { return 3 * kF + 4 + nt; }
-  int num_variables() const { return nv; }
-  int num_constraints() const { return num_equalities() + 1 + kF + 2; }
-  double cos_close = 0;
-  double max_excursion = kNoBound;  // thumb tendon excursion the servo can reach, with margin
+  double r = 0, w_mid = 0, tau_scale = 1;
 
   template <typename T>
-  void evaluate(const T* x, T* f, T* g) const {
+  bool operator()(const T* x, T* res) const {
     const Vec3<T> o(x[0], x[1], x[2]);
-    T obj = T(0);
-    int off = 6;
-    const int lam = nv - kF - 1;
-    const T tension = x[nv - 1];
-    const int eq = num_equalities();
-    Vec3<T> balance = Vec3<T>::Zero();
-    T lam_sum = T(0);
+    int row = 0;
     for (int i = 0; i < kF; ++i) {
       const FingerModel& fm = (*fingers)[i];
       const FingerChain& c = fm.chain;
       std::array<T, kMaxDofs> q{};
       for (auto& v : q) v = T(0);
       q[0] = T(phi[i]);
-      q[1] = x[3 + i];
-      const double bh = 0.5 * (c.base_max - c.base_min);
-      if (bh > 0) {
-        const T v = (x[3 + i] - T(fm.beta0)) / T(bh);
-        obj += v * v;
-      }
-      for (int k = 0; k < c.n; ++k) {
-        q[2 + k] = x[off + k];
-        const double mid = 0.5 * (c.joint_max[k] + c.joint_min[k]);
-        const double half = 0.5 * (c.joint_max[k] - c.joint_min[k]);
-        if (half > 0) {
-          const T v = (x[off + k] - T(mid)) / T(half);
-          obj += v * v;
-        }
-      }
-      off += c.n;
+      // At first touch no force loads the compliant bases: they rest at their unloaded angle.
+      q[1] = T(std::clamp(fm.beta0, c.base_min, c.base_max));
+      const T* th = x + 3 + kF + i * kMaxPhalanges;
+      for (int k = 0; k < c.n; ++k) q[2 + k] = th[k];
       Vec3<T> t, n;
       pad(c, q.data(), t, n);
-      const Vec3<T> d = o - t;
-      const T dist = d.norm();
-      const Vec3<T> u = d / dist;
-      g[i] = (dist - T(r)) / T(r);
-      const T force = T(f_set) * x[lam + i] / x[lam];
-      const T tau = axis_dir[i].cast<T>().dot((t - axis_point[i].cast<T>()).cross(u * force));
-      g[kF + i] = (tau - T(fm.k_beta) * (x[3 + i] - T(fm.beta0))) / T(f_set * r);
-      if (i == 0) {
-        // The thumb reaches the sphere along its free closing path (Sec. III.A): before contact
-        // the tendon torque balances the dorsal springs at every joint.
-        for (int k = 0; k < c.n; ++k) {
-          const Phalanx& ph = fm.finger->phalanges[static_cast<size_t>(k)];
-          g[3 * kF + 4 + k] =
-              (tension * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, q[2 + k])) /
-              T(f_set * r);
+      const Vec3<T> e = (o - t - n * T(r)) / T(r);
+      for (int j = 0; j < 3; ++j) res[row++] = e[j];
+      const double bh = 0.5 * (c.base_max - c.base_min);
+      res[row++] = bh > 0 ? x[3 + i] - q[1] : T(0);  // β pinned (see above)
+      for (int k = 0; k < kMaxPhalanges; ++k) {
+        if (k >= c.n) {
+          res[row++] = th[k];
+          continue;
         }
-        // Pulling the tendon further moves the pad along the free path, dθ_j ∝ −r_j/τ_d'(θ_j);
-        // that motion must press into the sphere or the thumb cannot control its force.
-        constexpr double h = 1e-6;
-        std::array<T, kMaxDofs> q2 = q;
-        for (int k = 0; k < c.n; ++k) {
-          const Phalanx& ph = fm.finger->phalanges[static_cast<size_t>(k)];
-          const T kd =
-              (dorsal_torque(ph.dorsal, q[2 + k] + T(h)) - dorsal_torque(ph.dorsal, q[2 + k])) /
-              T(h);
-          q2[2 + k] = q[2 + k] - T(h * ph.tendon_moment_arm_m) / kd;
-        }
-        Vec3<T> t2, n2;
-        pad(c, q2.data(), t2, n2);
-        const Vec3<T> v = t2 - t;
-        g[num_constraints() - 2] = v.dot(u) / v.norm() - T(cos_close);
-        T exc = T(0);
-        for (int k = 0; k < c.n; ++k)
-          exc += T(fm.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m) * q[2 + k];
-        g[num_constraints() - 1] = (T(max_excursion) - exc) / T(r);
+        const double mid = 0.5 * (c.joint_max[k] + c.joint_min[k]);
+        const double half = 0.5 * (c.joint_max[k] - c.joint_min[k]);
+        res[row++] = half > 0 ? T(w_mid) * (th[k] - T(mid)) / T(half) : T(0);
       }
-      const T facing = n.dot(u);
-      g[eq + 1 + i] = facing - T(cos_pad);
-      obj += T(w_normal) * (T(1) - facing) * (T(1) - facing);
-      balance += u * x[lam + i];
-      lam_sum += x[lam + i];
     }
-    for (int j = 0; j < 3; ++j) g[2 * kF + j] = balance[j];
-    g[3 * kF] = lam_sum - T(1);
-    g[eq] = (o.z() - T(r)) / T(r);
-    *f = obj;
+    const FingerModel& tm = (*fingers)[0];
+    const T* th = x + 3 + kF;
+    for (int k = 0; k < kMaxPhalanges; ++k) {
+      if (k >= tm.chain.n) {
+        res[row++] = T(0);
+        continue;
+      }
+      const Phalanx& ph = tm.finger->phalanges[static_cast<size_t>(k)];
+      res[row++] = (x[kRefVars - 1] * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, th[k])) /
+                   T(tau_scale / 100.0);  // near-hard: the thumb stays on its path
+    }
+    return true;
   }
 };
 
@@ -332,18 +363,52 @@ class Simulator {
   InHandResult run();
 
  private:
+  // Palm at table row `row` scaled by palm_travel_fraction: the frame angles are interpolated
+  // linearly between the rows of the quasi-static fold table (exact at fractions 0 and 1).
   void set_palm_row(int row) {
-    for (int i = 0; i < kF; ++i)
-      s_.phi[i] = table_.rows[static_cast<size_t>(row)]
-                      .frame_angles_rad[static_cast<size_t>(fingers_[i].chain.frame)];
+    const double s = opt_.palm_travel_fraction * row;
+    const int last = static_cast<int>(table_.rows.size()) - 1;
+    const int lo = std::clamp(static_cast<int>(std::floor(s)), 0, last);
+    const int hi = std::min(lo + 1, last);
+    const double a = std::clamp(s - lo, 0.0, 1.0);
+    const PalmTableRow& r0 = table_.rows[static_cast<size_t>(lo)];
+    const PalmTableRow& r1 = table_.rows[static_cast<size_t>(hi)];
+    for (int i = 0; i < kF; ++i) {
+      const size_t f = static_cast<size_t>(fingers_[i].chain.frame);
+      s_.phi[i] = (1 - a) * r0.frame_angles_rad[f] + a * r1.frame_angles_rad[f];
+    }
+    palm_servo_ = (1 - a) * r0.servo_angle_rad + a * r1.servo_angle_rad;
   }
-  void grasp();
+  std::vector<GraspCandidate> grasp_candidates(std::string& summary);
+  bool try_grasp(const GraspCandidate& c);
+  void refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
+              std::array<Eigen::Vector3d, kF>& n) const;
   bool solve();  // equilibrium with stick/slip (item 2–3); false when the grasp is lost
   bool solve_fixed_anchors();
   void evaluate_state();
   bool pd_period();
   void apply_thumb_command() {
     s_.thumb_excursion = fingers_[0].finger->tendon_pulley_radius_m * u_;
+    if (!s_.thumb_pinned) return;
+    // Free-path posture with this excursion: Σ r_j θ_j(T) rises with T; bisection on T.
+    const FingerModel& th = fingers_[0];
+    auto excursion = [&](double T) {
+      const auto q = free_path(th, T);
+      double e = 0;
+      for (int k = 0; k < th.chain.n; ++k)
+        e += th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * q[k];
+      return e;
+    };
+    double lo = 0, hi = 1;
+    for (int it = 0; it < 60 && excursion(hi) < s_.thumb_excursion; ++it) hi *= 2;
+    for (int it = 0; it < 80; ++it) {
+      const double m = 0.5 * (lo + hi);
+      (excursion(m) < s_.thumb_excursion ? lo : hi) = m;
+    }
+    s_.thumb_tension = 0.5 * (lo + hi);
+    s_.thumb_theta = free_path(th, s_.thumb_tension);
+    for (int k = 0; k < th.chain.n; ++k) x_[kThumbTheta + k] = s_.theta[0][k] = s_.thumb_theta[k];
+    x_[kTension] = s_.thumb_tension;
   }
   InHandStep record(int step, int row) const;
 
@@ -366,127 +431,291 @@ class Simulator {
   double residual_ = 0, max_residual_ = 0, cone_ = 0;
   int solves_ = 0;
   std::string lost_;
+  double palm_servo_ = 0;
   InHandResult result_;
 };
 
-void Simulator::grasp() {
-  set_palm_row(0);
-  GraspNlp nlp;
-  nlp.fingers = &fingers_;
-  nlp.phi = s_.phi;
-  nlp.r = P_.r;
-  nlp.f_set = std::max(1e-3, hand_.control.thumb_force_setpoint_n);
-  nlp.cos_pad = std::cos(opt_.pad_half_angle_deg * kDeg);
-  nlp.w_normal = opt_.normal_contact_weight;
-  nlp.cos_close = std::cos(opt_.thumb_closing_max_angle_deg * kDeg);
-  {
-    const int si = hand_.servo_index(fingers_[0].finger->servo);
-    if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
-      nlp.max_excursion =
-          fingers_[0].finger->tendon_pulley_radius_m *
-          (hand_.servos[static_cast<size_t>(si)].travel_rad - opt_.thumb_command_margin_deg * kDeg);
-    else
-      nlp.max_excursion = 1.0;
-  }
-  int nv = 6 + kF + 1;
-  for (const auto& fm : fingers_) nv += fm.chain.n;
-  nlp.nv = nv;
-  nlp.nt = fingers_[0].chain.n;
-  JetNlpBounds b;
-  b.x_lower.assign(static_cast<size_t>(nv), -kNoBound);
-  b.x_upper.assign(static_cast<size_t>(nv), kNoBound);
-  std::vector<double> x0(static_cast<size_t>(nv), 0.0);
-  int off = 6;
+void Simulator::refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
+                       std::array<Eigen::Vector3d, kF>& n) const {
+  std::array<double, kRefVars> x{};
   Eigen::Vector3d o0 = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kF; ++i) o0 += (t[i] + P_.r * n[i]) / kF;
+  for (int j = 0; j < 3; ++j) x[j] = o0[j];
+  double tau_scale = 1e-6;
   for (int i = 0; i < kF; ++i) {
-    const FingerChain& c = fingers_[i].chain;
-    b.x_lower[3 + i] = c.base_min;
-    b.x_upper[3 + i] = c.base_max;
-    x0[3 + i] = std::clamp(fingers_[i].beta0, c.base_min, c.base_max);
-    std::array<double, kMaxPhalanges> th{};
-    // The thumb keeps a margin to its limits so the force loop can act both ways.
-    const double margin = 0.0;
-    for (int k = 0; k < c.n; ++k) {
-      b.x_lower[off + k] = c.joint_min[k] + margin;
-      b.x_upper[off + k] = c.joint_max[k] - margin;
-      th[k] = x0[off + k] = 0.5 * (c.joint_min[k] + c.joint_max[k]);
+    x[3 + i] = c.beta[i];
+    for (int k = 0; k < fingers_[i].chain.n; ++k) x[3 + kF + i * kMaxPhalanges + k] = c.theta[i][k];
+  }
+  for (int k = 0; k < fingers_[0].chain.n; ++k)
+    tau_scale = std::max(tau_scale, std::abs(dorsal_torque(fingers_[0].finger->phalanges[k].dorsal,
+                                                           fingers_[0].chain.joint_max[k])));
+  x[kRefVars - 1] = c.tension;
+  auto* fn = new GraspRefineResidual;
+  fn->fingers = &fingers_;
+  fn->phi = s_.phi;
+  fn->r = P_.r;
+  fn->w_mid = opt_.grasp_mid_range_weight;
+  fn->tau_scale = tau_scale;
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<GraspRefineResidual, kRefRes, kRefVars>(fn), nullptr,
+      x.data());
+  for (int i = 0; i < kF; ++i) {
+    const FingerChain& ch = fingers_[i].chain;
+    problem.SetParameterLowerBound(x.data(), 3 + i, ch.base_min);
+    problem.SetParameterUpperBound(x.data(), 3 + i, ch.base_max);
+    for (int k = 0; k < ch.n; ++k) {
+      problem.SetParameterLowerBound(x.data(), 3 + kF + i * kMaxPhalanges + k, ch.joint_min[k]);
+      problem.SetParameterUpperBound(x.data(), 3 + kF + i * kMaxPhalanges + k, ch.joint_max[k]);
     }
-    off += c.n;
-    const auto q = joint_vector(c, s_.phi[i], x0[3 + i], th);
-    Eigen::Vector3d t, n;
-    pad(c, q.data(), t, n);
-    o0 += (t + P_.r * n) / kF;
-    b.x_lower[nv - kF - 1 + i] = opt_.min_force_share;
-    b.x_upper[nv - kF - 1 + i] = 1.0;
-    x0[nv - kF - 1 + i] = 1.0 / kF;
   }
-  for (int j = 0; j < 3; ++j) x0[j] = o0[j];
-  b.x_lower[nv - 1] = 0;  // tendon tension at first touch
-  x0[nv - 1] = 1.0;
-  const int ncons = nlp.num_constraints(), neq = nlp.num_equalities();
-  b.g_lower.assign(ncons, 0.0);
-  b.g_upper.assign(ncons, 0.0);
-  for (int k = neq; k < ncons; ++k) b.g_upper[k] = kNoBound;
-  JetNlpOptions no;
-  no.tolerance = 1e-12;
-  no.max_iterations = 1000;
-  const JetNlpResult sol = solve_jet_nlp<kGraspVars>(nlp, b, x0, no);
-  // Verify independently of Ipopt's status: the equalities must hold, the inequalities too.
-  double gap = 0, worst_ineq = 0;
-  std::vector<double> g(static_cast<size_t>(ncons));
-  double f = 0;
-  if (!sol.x.empty()) {
-    nlp.evaluate(sol.x.data(), &f, g.data());
-    for (int k = 0; k < neq; ++k) gap = std::max(gap, std::abs(g[k]));
-    for (int k = neq; k < ncons; ++k) worst_ineq = std::min(worst_ineq, g[k]);
-  }
-  if (sol.x.empty() || !(gap < 1e-9) || worst_ineq < -1e-9)
-    throw std::invalid_argument(
-        "no fingertip grasp holds a sphere of this diameter: the thumb, index and middle pads "
-        "cannot touch it in a balanced squeeze within their joint ranges (Ipopt: " +
-        sol.status + ")");
-  result_.grasp.residual_m = gap;
-  result_.grasp.center_m = Eigen::Vector3d(sol.x[0], sol.x[1], sol.x[2]);
-  off = 6;
+  problem.SetParameterLowerBound(x.data(), kRefVars - 1, 0.0);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
   for (int i = 0; i < kF; ++i) {
-    const FingerChain& c = fingers_[i].chain;
-    x_[6 + i] = sol.x[3 + i];
-    for (int k = 0; k < c.n; ++k) s_.theta[i][k] = sol.x[off + k];
-    off += c.n;
+    c.beta[i] = x[3 + i];
+    for (int k = 0; k < fingers_[i].chain.n; ++k) c.theta[i][k] = x[3 + kF + i * kMaxPhalanges + k];
+    const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
+    pad(fingers_[i].chain, q.data(), t[i], n[i]);
+  }
+  c.tension = x[kRefVars - 1];
+}
+
+std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
+  set_palm_row(0);
+  const int si = hand_.servo_index(fingers_[0].finger->servo);
+  double max_excursion = kNoExcursionLimit;
+  if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
+    max_excursion =
+        fingers_[0].finger->tendon_pulley_radius_m *
+        (hand_.servos[static_cast<size_t>(si)].travel_rad - opt_.thumb_command_margin_deg * kDeg);
+  const double cos_pad = std::cos(opt_.pad_half_angle_deg * kDeg);
+  const double f_set = std::max(1e-3, hand_.control.thumb_force_setpoint_n);
+
+  // Thumb grid: points of its free closing path, evenly spaced in tendon tension between the
+  // tension that starts to lift the first joint off its stop and the one that closes them all.
+  const FingerModel& th = fingers_[0];
+  double t_lo = kNoExcursionLimit, t_hi = 0;
+  bool springs = false;
+  for (int k = 0; k < th.chain.n; ++k) {
+    const Phalanx& ph = th.finger->phalanges[static_cast<size_t>(k)];
+    if (!(ph.tendon_moment_arm_m > 0)) continue;
+    springs = springs || ph.dorsal.rate_n_per_m > 0;
+    t_lo = std::min(t_lo, std::max(0.0, -dorsal_torque(ph.dorsal, th.chain.joint_min[k])) /
+                              ph.tendon_moment_arm_m);
+    t_hi =
+        std::max(t_hi, -dorsal_torque(ph.dorsal, th.chain.joint_max[k]) / ph.tendon_moment_arm_m);
+  }
+  std::vector<std::array<double, kMaxPhalanges>> thumb_postures;
+  std::vector<double> thumb_tension;
+  const int nt = std::max(2, opt_.grasp_grid_thumb);
+  for (int j = 1; j <= nt; ++j) {
+    const double s = double(j) / (nt + 1);
+    if (springs && t_hi > t_lo) {
+      const double T = t_lo + s * (t_hi - t_lo);
+      thumb_postures.push_back(free_path(th, T));
+      thumb_tension.push_back(T);
+    } else {  // no dorsal springs: any posture is free; spread them over the range
+      std::array<double, kMaxPhalanges> q{};
+      for (int k = 0; k < th.chain.n; ++k)
+        q[k] = th.chain.joint_min[k] + s * (th.chain.joint_max[k] - th.chain.joint_min[k]);
+      thumb_postures.push_back(q);
+      thumb_tension.push_back(0);
+    }
+  }
+  // Index and middle: the same fraction of every joint's range (their servos set the posture).
+  std::vector<double> fractions;
+  const int nf = std::max(1, opt_.grasp_grid_fingers);
+  for (int j = 1; j <= nf; ++j) fractions.push_back(0.15 + 0.7 * (j - 1) / std::max(1, nf - 1));
+  // Thumb base: a few angles across its range; index and middle bases start unloaded.
+  std::vector<double> thumb_base;
+  const int nb = std::max(1, opt_.grasp_grid_thumb_base);
+  for (int j = 0; j < nb; ++j) {
+    const double s = nb == 1 ? 0.5 : double(j) / (nb - 1);
+    (void)s;  // at first touch the base is unloaded: a base grid would start off equilibrium
+    thumb_base.push_back(std::clamp(th.beta0, th.chain.base_min, th.chain.base_max));
+    break;
+  }
+
+  auto norm2 = [](double v, double lo, double hi) {
+    const double half = 0.5 * (hi - lo);
+    if (!(half > 0)) return 0.0;
+    const double d = (v - 0.5 * (hi + lo)) / half;
+    return d * d;
+  };
+  int n_total = 0, n_reach = 0, n_palm = 0, n_pad = 0, n_servo = 0, n_balance = 0;
+  std::vector<GraspCandidate> out;
+  grasp::FeasibilityOptions fo;
+  fo.friction_mu = P_.mu;
+  for (size_t it = 0; it < thumb_postures.size(); ++it)
+    for (double bt : thumb_base)
+      for (double fi : fractions)
+        for (double fm : fractions) {
+          GraspCandidate c;
+          c.tension = thumb_tension[it];
+          c.theta[0] = thumb_postures[it];
+          c.beta[0] = bt;
+          for (int i = 1; i < kF; ++i) {
+            const FingerChain& ch = fingers_[i].chain;
+            c.beta[i] = std::clamp(fingers_[i].beta0, ch.base_min, ch.base_max);
+            const double f = i == 1 ? fi : fm;
+            for (int k = 0; k < ch.n; ++k)
+              c.theta[i][k] = ch.joint_min[k] + f * (ch.joint_max[k] - ch.joint_min[k]);
+          }
+          std::array<Eigen::Vector3d, kF> t, n;
+          for (int i = 0; i < kF; ++i) {
+            const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
+            pad(fingers_[i].chain, q.data(), t[i], n[i]);
+          }
+          if (opt_.grasp_refine) refine(c, t, n);
+          if (springs && opt_.thumb_on_free_path) {  // exactly on the path the solve follows
+            c.theta[0] = free_path(th, c.tension);
+            const auto q = joint_vector(th.chain, s_.phi[0], c.beta[0], c.theta[0]);
+            pad(th.chain, q.data(), t[0], n[0]);
+          }
+          Eigen::Vector3d centres[2];
+          const int nc = sphere_through(t[0], t[1], t[2], P_.r, centres);
+          n_total += 2;
+          for (int s = 0; s < nc; ++s) {
+            const Eigen::Vector3d o = centres[s];
+            ++n_reach;
+            if (o.z() < P_.r) continue;  // the sphere must clear the palm plane z = 0
+            ++n_palm;
+            std::array<Eigen::Vector3d, kF> u;
+            bool on_pad = true;
+            double facing = 0;
+            for (int i = 0; i < kF; ++i) {
+              u[i] = (o - t[i]) / P_.r;  // inward normal at the contact
+              const double cf = n[i].dot(u[i]);
+              on_pad = on_pad && cf >= cos_pad;
+              facing += (1 - cf) * (1 - cf);
+            }
+            if (!on_pad) continue;
+            ++n_pad;
+            double exc = 0;
+            for (int k = 0; k < th.chain.n; ++k)
+              exc +=
+                  th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
+            if (exc > max_excursion) continue;
+            ++n_servo;
+            // Normal forces: the thumb at its setpoint, index and middle the least-squares
+            // shares that best cancel it (at least min_force_share of it each); friction must
+            // then close the wrench within the cones (object rows; the compliant bases settle in
+            // the equilibrium of item 3).
+            Eigen::Matrix<double, 3, 2> A;
+            A << u[1], u[2];
+            Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
+            for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt_.min_force_share * f_set);
+            std::vector<grasp::LoadedContact> lc(kF);
+            for (int i = 0; i < kF; ++i) {
+              lc[static_cast<size_t>(i)].position_m = t[i];
+              lc[static_cast<size_t>(i)].normal = u[i];
+              lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : fl[i - 1];
+            }
+            // The compliant bases are left to the equilibrium (item 3): with β and the normal
+            // forces held at this start, their rows would over-determine the tangential forces
+            // (9 rows, 6 unknowns).
+            const grasp::Feasibility fz = grasp::wrench_balance(lc, {}, o, fo);
+            if (!fz.feasible) continue;
+            ++n_balance;
+            c.center = o;
+            c.score = opt_.normal_contact_weight * facing;
+            for (int i = 0; i < kF; ++i) {
+              const FingerChain& ch = fingers_[i].chain;
+              c.score += norm2(c.beta[i], ch.base_min, ch.base_max);
+              for (int k = 0; k < ch.n; ++k)
+                c.score += norm2(c.theta[i][k], ch.joint_min[k], ch.joint_max[k]);
+            }
+            out.push_back(c);
+          }
+        }
+  std::sort(out.begin(), out.end(),
+            [](const GraspCandidate& a, const GraspCandidate& b) { return a.score < b.score; });
+  summary =
+      std::to_string(n_total) + " candidate placements, " + std::to_string(n_reach) +
+      " touch the sphere with all three pads, " + std::to_string(n_palm) + " clear the palm, " +
+      std::to_string(n_pad) + " touch within " +
+      std::to_string(static_cast<int>(opt_.pad_half_angle_deg)) + " deg of the pad normals, " +
+      std::to_string(n_servo) + " leave the thumb servo its margin, " + std::to_string(n_balance) +
+      " are balanced within the friction cones (mu " + std::to_string(P_.mu).substr(0, 4) + ")";
+  return out;
+}
+
+// Stage G from one candidate: touch, close the thumb by its force loop with the object
+// supported (no weight), then lift (weight on) and settle. Friction acts from the first touch:
+// each pad sticks to the material point it touched (the grasp is an equilibrium with tangential
+// forces inside the cones). False when the object is lost.
+bool Simulator::try_grasp(const GraspCandidate& c) {
+  s_ = Instant{};
+  set_palm_row(0);
+  x_.fill(0);
+  for (int j = 0; j < 3; ++j) x_[j] = c.center[j];
+  for (int i = 0; i < kF; ++i) {
+    const FingerChain& ch = fingers_[i].chain;
+    x_[6 + i] = c.beta[i];
+    s_.theta[i] = c.theta[i];
+    result_.grasp.q[i] = {};
     result_.grasp.q[i][0] = s_.phi[i];
-    result_.grasp.q[i][1] = sol.x[3 + i];
-    for (int k = 0; k < c.n; ++k) result_.grasp.q[i][2 + k] = s_.theta[i][k];
-    // Anchors: the material points touched first, and the base levers for residual scaling.
-    const auto q = joint_vector(c, s_.phi[i], x_[6 + i], s_.theta[i]);
+    result_.grasp.q[i][1] = c.beta[i];
+    for (int k = 0; k < ch.n; ++k) result_.grasp.q[i][2 + k] = c.theta[i][k];
+    const auto q = joint_vector(ch, s_.phi[i], c.beta[i], c.theta[i]);
     Eigen::Vector3d t, n, bp, ba;
-    pad(c, q.data(), t, n);
-    s_.anchor_body[i] = result_.grasp.center_m + P_.r * (t - result_.grasp.center_m).normalized() -
-                        result_.grasp.center_m;
-    base_axis(c, s_.phi[i], bp, ba);
+    pad(ch, q.data(), t, n);
+    s_.anchor_body[i] = P_.r * (t - c.center).normalized();
+    base_axis(ch, s_.phi[i], bp, ba);
     fingers_[i].lever_m = std::max(1e-3, (t - bp).norm());
   }
-  for (int j = 0; j < 3; ++j) x_[j] = sol.x[j];
-  // Thumb command: tendon excursion from the extended finger, Σ r_j θ_j, over the pulley radius;
-  // its range is that of the joints (and of the servo's travel).
+  result_.grasp.center_m = c.center;
+  double gap = 0;
+  for (int i = 0; i < kF; ++i) {
+    const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
+    Eigen::Vector3d t, n;
+    pad(fingers_[i].chain, q.data(), t, n);
+    gap = std::max(gap, std::abs((t - c.center).norm() - P_.r));
+  }
+  result_.grasp.residual_m = gap;
+  // Thumb command: tendon excursion from the extended finger, Σ r_j θ_j, over the pulley radius.
   const FingerModel& th = fingers_[0];
   const double rp = th.finger->tendon_pulley_radius_m;
-  if (!(rp > 0)) throw std::invalid_argument("thumb tendon pulley radius must be > 0");
   double e0 = 0, emin = 0, emax = 0;
   for (int k = 0; k < th.chain.n; ++k) {
-    const double rk = th.finger->phalanges[k].tendon_moment_arm_m;
+    const double rk = th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m;
     e0 += rk * s_.theta[0][k];
     emin += rk * th.chain.joint_min[k];
     emax += rk * th.chain.joint_max[k];
+    x_[kThumbTheta + k] = s_.theta[0][k];
   }
-  for (int k = 0; k < th.chain.n; ++k) x_[kThumbTheta + k] = s_.theta[0][k];
-  x_[kTension] = sol.x[static_cast<size_t>(nv - 1)];
+  x_[kTension] = c.tension;
   s_.thumb_excursion = e0;
+  s_.thumb_pinned = opt_.thumb_on_free_path;
+  s_.thumb_theta = c.theta[0];
+  s_.thumb_tension = c.tension;
   u0_ = u_ = e0 / rp;
   u_min_ = emin / rp;
   u_max_ = emax / rp;
   const int si = hand_.servo_index(th.finger->servo);
   if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
     u_max_ = std::min(u_max_, hand_.servos[static_cast<size_t>(si)].travel_rad);
+  e_prev_ = 0;
+  have_e_prev_ = false;
+  touching_ = false;
+  lifted_ = false;
+  sliding_.fill(false);
+  max_residual_ = 0;
+  P_.k_t = opt_.skin_shear_ratio * opt_.skin_normal_stiffness_n_per_m;
+  s_.gravity_force.setZero();
+  evaluate_state();
+  bool ok = true;
+  for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
+  s_.gravity_force = obj_.mass_kg * opt_.gravity_m_s2 * opt_.gravity_direction.normalized();
+  lifted_ = true;
+  for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
+  return ok;
 }
 
 bool Simulator::solve_fixed_anchors() {
@@ -520,6 +749,8 @@ bool Simulator::solve_fixed_anchors() {
   const Eigen::Map<const Eigen::Matrix3d> dr(rm);
   s_.orientation = (dr * s_.orientation).eval();
   x_[3] = x_[4] = x_[5] = 0;
+  // The thumb's joints are unknowns of the solve: keep the posture record in step with them.
+  for (int k = 0; k < fingers_[0].chain.n; ++k) s_.theta[0][k] = x_[kThumbTheta + k];
   evaluate_state();
   return residual_ <= opt_.residual_tolerance_n;
 }
@@ -613,11 +844,10 @@ bool Simulator::pd_period() {
 InHandStep Simulator::record(int step, int row) const {
   InHandStep st;
   st.step = step;
-  const PalmTableRow& pr = table_.rows[static_cast<size_t>(row)];
-  st.palm_servo_rad = pr.servo_angle_rad;
-  st.palm_fraction = table_.rows.back().servo_angle_rad > 0
-                         ? pr.servo_angle_rad / table_.rows.back().servo_angle_rad
-                         : 0;
+  (void)row;
+  st.palm_servo_rad = palm_servo_;
+  st.palm_fraction =
+      table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad : 0;
   st.thumb_frame_rad = s_.phi[0];
   st.index_frame_rad = s_.phi[1];
   for (int i = 0; i < kF; ++i) {
@@ -641,24 +871,26 @@ InHandStep Simulator::record(int step, int row) const {
 
 InHandResult Simulator::run() {
   result_.object = obj_;
-  grasp();
-  // Stage G: close the thumb on the supported object, then lift (gravity on) and settle.
-  s_.gravity_force.setZero();
-  P_.k_t = 0;
-  bool ok = true;
-  for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
-  // Lift-off: friction engages from here (the squeeze before it settles the object on the table
-  // without tangential load): every pad sticks to the material point it touches now.
-  if (ok) {
-    const Eigen::Vector3d o(x_[0], x_[1], x_[2]);
-    for (int i = 0; i < kF; ++i)
-      s_.anchor_body[i] = s_.orientation.transpose() * (contacts_[i].point - o);
-    P_.k_t = opt_.skin_shear_ratio * opt_.skin_normal_stiffness_n_per_m;
-    evaluate_state();
+  // Item 1: candidates nearest mid-range first; the first that survives stage G (closing and
+  // lift-off) is the grasp.
+  std::string summary;
+  const std::vector<GraspCandidate> cands = grasp_candidates(summary);
+  if (cands.empty())
+    throw std::invalid_argument("no tripod fingertip grasp of a " +
+                                std::to_string(obj_.diameter_m * 1e3).substr(0, 5) +
+                                " mm sphere with the palm adducted: " + summary);
+  bool ok = false;
+  std::string reasons;
+  const int attempts =
+      std::min<int>(static_cast<int>(cands.size()), std::max(1, opt_.grasp_attempts));
+  for (int a = 0; a < attempts && !ok; ++a) {
+    ok = try_grasp(cands[static_cast<size_t>(a)]);
+    if (!ok) reasons += (reasons.empty() ? "" : "; ") + lost_;
   }
-  s_.gravity_force = obj_.mass_kg * opt_.gravity_m_s2 * opt_.gravity_direction.normalized();
-  lifted_ = true;
-  for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
+  if (!ok)
+    throw std::invalid_argument(summary + "; the " + std::to_string(attempts) +
+                                " nearest mid-range lost the object while closing or lifting (" +
+                                reasons + ")");
   const Eigen::Vector3d p0(x_[0], x_[1], x_[2]);
   const Eigen::Matrix3d r0 = s_.orientation;
   auto finish = [&](InHandStep st) {
@@ -717,6 +949,8 @@ InHandResult simulate_inhand(const Hand& hand, const InHandObject& object,
   if (!(object.diameter_m > 0)) throw std::invalid_argument("object diameter must be > 0");
   if (!(object.mass_kg > 0)) throw std::invalid_argument("object mass must be > 0");
   if (options.steps < 1) throw std::invalid_argument("steps must be >= 1");
+  if (!(options.palm_travel_fraction >= 0 && options.palm_travel_fraction <= 1))
+    throw std::invalid_argument("palm travel fraction must lie in [0, 1]");
   if (options.substeps < 1 || options.pd_periods < 0 || options.grasp_periods < 1)
     throw std::invalid_argument("substeps and grasp periods must be >= 1, PD periods >= 0");
   if (hand.fingers.size() < static_cast<size_t>(kF))
@@ -732,6 +966,30 @@ std::vector<Table3Object> table3_objects() {
   return {{"bell pepper", {0.065, 0.011}, 25.1, 5.66},
           {"apple", {0.075, 0.024}, 18.8, 12.4},
           {"sphere", {0.100, 0.100}, 13.0, 15.2}};
+}
+
+std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options) {
+  std::vector<InHandTableRow> out;
+  for (const Table3Object& t : table3_objects()) {
+    InHandTableRow row;
+    row.name = t.name;
+    row.object = t.object;
+    row.paper_rotation_rad = t.paper_rotation_deg * kDeg;
+    row.paper_translation_m = t.paper_translation_mm * 1e-3;
+    try {
+      const InHandResult r = simulate_inhand(hand, t.object, options);
+      row.simulated = !r.steps.empty();
+      row.completed = r.completed;
+      row.rotation_rad = r.rotation_rad;
+      row.translation_m = r.translation_norm_m;
+      row.max_residual_n = r.max_residual_n;
+      row.note = r.lost_reason;
+    } catch (const std::exception& e) {
+      row.note = e.what();
+    }
+    out.push_back(row);
+  }
+  return out;
 }
 
 }  // namespace foldhand::model::inhand

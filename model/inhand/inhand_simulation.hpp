@@ -4,13 +4,15 @@
 // Sec. IV.B, Fig. 7/8, Table III). The full model, its assumptions and its estimated parameters
 // are in model/inhand/README.md ("In-hand rotation model"); in short:
 //
-//  1. Grasp (stage G). With the palm adducted (fold table row 0) the sphere (radius r) is placed
-//     where all three fingertip pads touch it in *normal* contact (Sec. III.C: "in the initial
-//     state … the fingertips of all three fingers are in normal contact with the object"): for
-//     each finger the pad point t_i and its palmar normal n_i satisfy o = t_i + r n_i, so that
-//     ‖t_i − o‖ = r (Eq. 10) and the pad is tangent to the sphere. Of the postures (o, β, θ) that
-//     satisfy this and keep the sphere clear of the palm plane z = 0, the one closest to the
-//     middle of every joint's range (normalised, Liégeois' joint-limit criterion) is taken.
+//  1. Grasp (stage G). With the palm adducted (fold table row 0) a small deterministic grid of
+//     tripod postures is searched: thumb on its free closing path (tendon against the dorsal
+//     springs), thumb base angle, index/middle flexion. For each, the spheres of radius r through
+//     the three pad points (‖t_i − o‖ = r, Eq. 10) are candidates if they clear the palm plane,
+//     touch within pad_half_angle of each pad normal, leave the thumb servo its margin and are
+//     balanced within the friction cones (grasp::wrench_balance, μ = contact.friction_mu).
+//     Ranked by distance from mid-range (Liégeois' criterion) plus closeness to normal contact
+//     (Sec. III.C: "in normal contact"); the first that survives closing and lift-off in the
+//     full model below is the grasp.
 //  2. Contact. Each pad is a point on the silicone skin with a normal stiffness k_n and a shear
 //     stiffness k_t = shear_ratio·k_n (penalty regularisation of the rigid contact of Eq. 10):
 //     normal force k_n·δ along the sphere normal, δ = r − ‖t_i − o‖ the skin compression;
@@ -75,19 +77,33 @@ struct InHandOptions {
   // [E] FlexiForce sensitivity, conductance per newton (the calibrate generator's default:
   // 300 µS at the A101's 44.5 N full scale).
   double sensor_sensitivity_us_per_n = 6.74;
-  // Grasp selection (item 1): the contact must lie on the pad, within this angle of the pad's
-  // normal; the weight of normal contact against mid-range joints in the objective; the smallest
-  // share of the squeeze any finger carries.
+  // Grasp search (item 1): the contact must lie on the pad, within this angle of the pad's
+  // normal; the weight of normal contact against mid-range joints in the ranking; the smallest
+  // share of the thumb's force index and middle carry in the friction-cone check.
   double pad_half_angle_deg = 45;
   double normal_contact_weight = 1.0;
   double min_force_share = 0.1;
-  // The thumb's free closing motion must press its pad into the sphere, within this angle of the
-  // inward normal, or the force loop has nothing to act on.
-  double thumb_closing_max_angle_deg = 60;
   // The thumb servo keeps this much travel beyond the grasp to raise the force.
   double thumb_command_margin_deg = 20;
+  // Deterministic grid of the search: thumb postures on its free closing path, index/middle
+  // flexion fractions (each), thumb base angles; the best `grasp_attempts` are tried in stage G.
+  int grasp_grid_thumb = 12;
+  int grasp_grid_fingers = 6;
+  int grasp_grid_thumb_base = 3;
+  int grasp_attempts = 12;
+  // Each grid start is refined by least squares towards normal contact of all three pads, with
+  // this weight on mid-range joints (dimensionless rows; see inhand_simulation.cpp).
+  bool grasp_refine = true;
+  double grasp_mid_range_weight = 0.05;
+  // Fraction of the palm servo's full travel covered over the N steps (1: adducted → abducted;
+  // 0: the palm held still, a control case).
+  double palm_travel_fraction = 1.0;
+  // true: the thumb's joints follow its free closing path for the commanded tendon excursion
+  // (contact forces do not reconfigure it; its force comes from the skin); false: the full
+  // underactuated thumb, J_cᵀ f = τ with the tendon length fixed by the servo.
+  bool thumb_on_free_path = true;
   // Largest thumb command change per equilibrium solve (numerical continuation only).
-  double continuation_increment_deg = 0.2;
+  double continuation_increment_deg = 0.02;
   double residual_tolerance_n = 1e-8;  // equilibrium residual accepted at every solve
   int max_slip_iterations = 60;        // return-mapping passes per solve
 };
@@ -138,8 +154,9 @@ struct InHandResult {
 };
 
 // Thrown (std::invalid_argument) for a non-positive diameter, mass or step count, a hand with
-// fewer than three fingers, and when no normal-contact grasp of the sphere exists (message names
-// what failed); callers turn it into an input error.
+// fewer than three fingers, and when no grasp of the sphere exists or every candidate loses it
+// in stage G (the message counts what each search criterion rejected); callers turn it into an
+// input error.
 InHandResult simulate_inhand(const Hand& hand, const InHandObject& object,
                              const InHandOptions& options = {});
 
@@ -155,5 +172,22 @@ struct Table3Object {
   double paper_translation_mm = 0;
 };
 std::vector<Table3Object> table3_objects();
+
+// Table III beside the model: each of table3_objects() simulated on `hand`. SI units (the
+// paper's figures converted); `completed` false and `note` set when the grasp was not found or
+// was lost (then rotation and translation are those of the last equilibrium, or 0).
+struct InHandTableRow {
+  std::string name;
+  InHandObject object;
+  double paper_rotation_rad = 0;
+  double paper_translation_m = 0;
+  bool simulated = false;  // a grasp was found and at least step 0 was reached
+  bool completed = false;  // every palm step kept the grasp
+  double rotation_rad = 0;
+  double translation_m = 0;  // ‖Δ centre‖ at the last step
+  double max_residual_n = 0;
+  std::string note;
+};
+std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {});
 
 }  // namespace foldhand::model::inhand

@@ -56,9 +56,21 @@ UnitCubeSampler::UnitCubeSampler(SamplerKind kind, int dims, uint64_t seed, uint
 
 void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
   if (kind_ == SamplerKind::kSobol) {
+    // Boost's engine starts after the origin: seed(k) positions it at Sobol' point k + 1 (and a
+    // fresh engine at point 1). Points 0 … 2^m − 1, the ones that form a (0, m, s)-net, need the
+    // origin first, so index 0 is the zero vector and index i > 0 comes from seed(i − 1).
     boost::random::sobol_engine<uint32_t, 32> engine(static_cast<std::size_t>(dims_));
-    engine.seed(begin);
-    for (uint64_t i = 0; i < count; ++i)
+    uint64_t i = 0;
+    if (begin == 0 && count > 0) {
+      for (int d = 0; d < dims_; ++d) {
+        const uint32_t x = owen_scramble(0u, scramble_seed_[static_cast<size_t>(d)]);
+        out[d] = (static_cast<double>(x) + 0.5) / kTwoPow32;
+      }
+      i = 1;  // the fresh engine already stands at point 1
+    } else if (begin > 0) {
+      engine.seed(begin - 1);
+    }
+    for (; i < count; ++i)
       for (int d = 0; d < dims_; ++d) {
         const uint32_t x = owen_scramble(engine(), scramble_seed_[static_cast<size_t>(d)]);
         out[i * dims_ + d] = (static_cast<double>(x) + 0.5) / kTwoPow32;

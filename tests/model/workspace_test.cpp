@@ -93,6 +93,31 @@ TEST(Sampler, SobolIsUniformAndSeedReproducible) {
   }
 }
 
+// The first 2^m points of a Sobol' sequence form a (0, m, s)-net, which Owen scrambling keeps:
+// every 1-D projection puts exactly one point in each interval [k/2^m, (k+1)/2^m), and every 2-D
+// projection one point in each 2^a × 2^(m−a) box of the first two coordinates. (Boost's engine
+// starts after the origin; without the origin first, one interval is empty and one doubled.)
+TEST(Sampler, SobolPointsFormANet) {
+  for (int m : {4, 8, 11}) {
+    const int n = 1 << m, dims = 6;
+    std::vector<double> a(static_cast<size_t>(n) * dims);
+    UnitCubeSampler(SamplerKind::kSobol, dims, 7, 3).fill(0, n, a.data());
+    for (int d = 0; d < dims; ++d) {
+      std::vector<int> count(n, 0);
+      for (int i = 0; i < n; ++i) ++count[static_cast<size_t>(a[i * dims + d] * n)];
+      for (int k = 0; k < n; ++k) ASSERT_EQ(count[k], 1) << "m " << m << " dim " << d << " k " << k;
+    }
+    for (int bits = 1; bits < m; ++bits) {
+      const int nx = 1 << bits, ny = n / nx;
+      std::vector<int> box(n, 0);
+      for (int i = 0; i < n; ++i)
+        ++box[static_cast<size_t>(static_cast<int>(a[i * dims] * nx) * ny +
+                                  static_cast<int>(a[i * dims + 1] * ny))];
+      for (int k = 0; k < n; ++k) ASSERT_EQ(box[k], 1) << "m " << m << " split " << bits;
+    }
+  }
+}
+
 TEST(Sampler, ScrambledSobolBeatsRandomOnASmoothIntegral) {
   // f = Π_d cos(x_d − ½) over the unit cube: E f = (2 sin ½)^dims exactly.
   const int n = 1 << 12, dims = 4;

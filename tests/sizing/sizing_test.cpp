@@ -84,7 +84,9 @@ TEST(SizingModel, DorsalTorqueIsLinearInRate) {
     const double u = model::dorsal_spring_torque(s, th);
     s.rate_n_per_m = 137.0;
     EXPECT_NEAR(model::dorsal_spring_torque(s, th), 137.0 * u, 1e-15);
-    if (th > 0.5) EXPECT_NEAR(u, u_wrapped(s, th), 1e-15);
+    if (th > 0.5) {
+      EXPECT_NEAR(u, u_wrapped(s, th), 1e-15);
+    }
   }
 }
 
@@ -227,8 +229,12 @@ TEST(SizingKkt, StationarityAndComplementarityByCentralDifferences) {
       EXPECT_GE(slack, -1e-8) << con.name;
       EXPECT_NEAR(r.lambda[c] * slack, 0, 1e-7) << con.name;
       // Sign: lower-bounded rows have λ ≤ 0, upper-bounded λ ≥ 0 (Ipopt: L = f + λᵀg).
-      if (std::isfinite(con.lower)) EXPECT_LE(r.lambda[c], 1e-9) << con.name;
-      if (std::isfinite(con.upper)) EXPECT_GE(r.lambda[c], -1e-9) << con.name;
+      if (std::isfinite(con.lower)) {
+        EXPECT_LE(r.lambda[c], 1e-9) << con.name;
+      }
+      if (std::isfinite(con.upper)) {
+        EXPECT_GE(r.lambda[c], -1e-9) << con.name;
+      }
     }
   }
 }
@@ -323,8 +329,9 @@ TEST(SizingSolution, ConstraintsHoldInTheModel) {
       EXPECT_LE(f.dorsal_rate_n_per_m[j], k0 * opt.rate_factor * (1 + 1e-9));
     }
     // Sizing never needs more servo torque than the hand as given (when that one was feasible).
-    if (f.before_violated.empty())
+    if (f.before_violated.empty()) {
       EXPECT_LE(f.servo_torque_nm, f.servo_torque_before_nm * (1 + 1e-9));
+    }
   }
 }
 
@@ -351,9 +358,11 @@ TEST(SizingSolution, SizedHandClosesProximalFirst) {
       // Through the motion the proximal joint stays ahead in normalised flexion.
       for (size_t j = 0; j + 1 < frac.size(); ++j)
         ASSERT_GE(frac[j], frac[j + 1] - 1e-9) << f.name << " T=" << T;
-      if (step == 20000)
-        for (double v : frac)
+      if (step == 20000) {
+        for (double v : frac) {
           EXPECT_EQ(v, 1.0) << f.name << ": closes fully at the operating tension";
+        }
+      }
     }
     EXPECT_EQ(first, 0) << f.name << ": the proximal joint moves first";
     // Threshold tensions increase distally with the margin.

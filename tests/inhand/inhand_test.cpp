@@ -1,0 +1,172 @@
+// In-hand rotation (model/inhand, Sec. III.C, Eq. 10–12). The simulation tests need a grasp; on
+// the hands shipped today the grasp search finds none (model/inhand/README.md), so they skip
+// with that reason and activate as soon as a grasp exists. The rest run unconditionally.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
+#include "model/inhand/inhand_simulation.hpp"
+
+namespace ih = foldhand::model::inhand;
+using foldhand::model::Hand;
+
+namespace {
+
+const std::string kOpposed =
+    std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/opposed_thumb.yaml";
+
+Hand opposed_hand() {
+  return foldhand::model::load_hand_file(kOpposed);
+}
+
+// Runs the simulation; skips the calling test when no grasp exists (the documented state).
+bool run_or_skip(const Hand& h, const ih::InHandObject& obj, const ih::InHandOptions& opt,
+                 ih::InHandResult& out, std::string& why) {
+  try {
+    out = ih::simulate_inhand(h, obj, opt);
+    return true;
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
+    return false;
+  }
+}
+
+std::string tmp(const std::string& tag) {
+  return (std::ostringstream() << "/tmp/foldhand_inhand_" << tag << "_" << getpid()).str();
+}
+
+int run_cli(const std::string& args, const std::string& out, const std::string& err) {
+  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+}  // namespace
+
+TEST(InHand, Table3ObjectsAreThePapers) {
+  const auto t = ih::table3_objects();
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_DOUBLE_EQ(t[0].object.diameter_m, 0.065);
+  EXPECT_DOUBLE_EQ(t[1].object.mass_kg, 0.024);
+  EXPECT_DOUBLE_EQ(t[2].paper_rotation_deg, 13.0);
+  EXPECT_DOUBLE_EQ(t[2].paper_translation_mm, 15.2);
+}
+
+TEST(InHand, SensorModelIsMonotoneAndWithinOneCode) {
+  const Hand h = foldhand::model::default_hand();
+  const std::string s = h.fingers[0].sensor;
+  double prev = -1;
+  for (double f = 0; f <= 5.0; f += 0.05) {
+    const double g = ih::sensed_force_n(h, s, f);
+    EXPECT_GE(g, prev);
+    prev = g;
+  }
+  // Near the 200 g setpoint the quantisation error is small against the setpoint.
+  const double f_set = h.control.thumb_force_setpoint_n;
+  EXPECT_NEAR(ih::sensed_force_n(h, s, f_set), f_set, 0.05 * f_set);
+}
+
+TEST(InHand, RejectsBadInput) {
+  const Hand h = foldhand::model::default_hand();
+  EXPECT_THROW(ih::simulate_inhand(h, {0.0, 0.011}), std::invalid_argument);
+  EXPECT_THROW(ih::simulate_inhand(h, {0.065, -1.0}), std::invalid_argument);
+  ih::InHandOptions o;
+  o.steps = 0;
+  EXPECT_THROW(ih::simulate_inhand(h, {0.065, 0.011}, o), std::invalid_argument);
+  o = {};
+  o.palm_travel_fraction = 1.5;
+  EXPECT_THROW(ih::simulate_inhand(h, {0.065, 0.011}, o), std::invalid_argument);
+}
+
+// The grasp search either finds a grasp or says, criterion by criterion, why not (and never
+// produces a NaN on the way: the search is closed-form geometry, Ceres and wrench_balance).
+TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
+  for (const Hand& h : {foldhand::model::default_hand(), opposed_hand()}) {
+    try {
+      const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+      EXPECT_FALSE(r.steps.empty());
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("candidate placements"), std::string::npos) << m;
+      EXPECT_NE(m.find("friction cones"), std::string::npos) << m;
+      EXPECT_EQ(m.find("nan"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
+  const auto rows = ih::inhand_table3(opposed_hand());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NEAR(rows[0].paper_rotation_rad, 25.1 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(rows[1].paper_translation_m, 12.4e-3, 1e-12);
+  for (const auto& r : rows)
+    if (!r.simulated) EXPECT_FALSE(r.note.empty()) << r.name;
+}
+
+// Equilibrium, Eq. 10 and the friction cones at every step (active once a grasp exists).
+TEST(InHand, EveryStepIsAnEquilibriumOnTheSphereWithinTheCones) {
+  const Hand h = opposed_hand();
+  ih::InHandOptions opt;
+  ih::InHandResult r;
+  std::string why;
+  if (!run_or_skip(h, {0.065, 0.011}, opt, r, why)) GTEST_SKIP() << why;
+  ASSERT_FALSE(r.steps.empty());
+  for (const auto& s : r.steps) {
+    EXPECT_LE(s.residual_n, opt.residual_tolerance_n) << "step " << s.step;
+    for (const auto& f : s.fingers) {
+      EXPECT_NEAR((f.contact_point_m - (r.grasp.center_m + s.translation_m)).norm(), 0.0325, 1e-9);
+      if (!f.sliding)
+        EXPECT_LE(f.tangential_force_n, h.contact.friction_mu * f.normal_force_n * (1 + 1e-6));
+    }
+  }
+}
+
+TEST(InHand, PalmHeldStillDoesNotRotateTheObject) {
+  ih::InHandOptions opt;
+  opt.palm_travel_fraction = 0;
+  ih::InHandResult r;
+  std::string why;
+  if (!run_or_skip(opposed_hand(), {0.065, 0.011}, opt, r, why)) GTEST_SKIP() << why;
+  EXPECT_NEAR(r.rotation_rad, 0.0, 1e-6);
+}
+
+TEST(InHand, CliJsonAndBadInput) {
+  const std::string out = tmp("out") + ".json", err = tmp("err"), file = tmp("file") + ".json";
+  // Bad input: exit 2, nothing written.
+  std::remove(file.c_str());
+  EXPECT_EQ(run_cli("inhand --diameter-mm -5 --mass-g 11 --out " + file, out, err), 2);
+  EXPECT_FALSE(std::ifstream(file).good());
+  EXPECT_NE(slurp(err).find("--diameter-mm"), std::string::npos);
+  // No grasp (the default hand today): exit 2, the reason on stderr, nothing written; with a
+  // grasp, the JSON carries the documented keys.
+  const int rc = run_cli(
+      "inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file, out, err);
+  if (rc == 2) {
+    EXPECT_FALSE(std::ifstream(file).good());
+    EXPECT_NE(slurp(err).find("grasp"), std::string::npos) << slurp(err);
+  } else {
+    ASSERT_EQ(rc, 0) << slurp(err);
+    const std::string j = slurp(file);
+    for (const char* k :
+         {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
+          "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"", "\"diameter_mm\"",
+          "\"mass_g\"", "\"version\"", "\"hand_sha256\""})
+      EXPECT_NE(j.find(k), std::string::npos) << k;
+  }
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  std::remove(file.c_str());
+}

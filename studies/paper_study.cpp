@@ -10,6 +10,7 @@
 
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/paper_table1.hpp"
+#include "model/inhand/inhand_simulation.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/io/sha256.hpp"
@@ -333,6 +334,69 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
         j["eta"].get<double>(), j["eta_se"].get<double>()));
     doc.image(png, "Grasping workspace of the five-finger configuration (Fig. 3e style)");
     results["grasping_workspace"] = j;
+  }
+
+  // ---- In-hand rotation, Sec. III.C and Table III ----
+  doc.heading(2, "In-hand rotation (Sec. III.C, Table III)");
+  {
+    const std::string key = base_key + "|inhand|10";
+    Json j;
+    if (cache.load("inhand", key, j)) {
+      progress("in-hand rotation: cached");
+    } else {
+      progress("in-hand rotation (Table III objects) ...");
+      model::inhand::InHandOptions io;  // 10 palm steps, the hand's control gains
+      j = Json::array();
+      for (const auto& r : model::inhand::inhand_table3(in.hand, io)) {
+        j.push_back({{"object", r.name},
+                     {"diameter_mm", r.object.diameter_m * 1e3},
+                     {"mass_g", r.object.mass_kg * 1e3},
+                     {"simulated", r.simulated},
+                     {"completed", r.completed},
+                     {"rotation_deg", r.rotation_rad * kRadToDeg},
+                     {"translation_mm", r.translation_m * 1e3},
+                     {"max_residual_n", r.max_residual_n},
+                     {"paper_rotation_deg", r.paper_rotation_rad * kRadToDeg},
+                     {"paper_translation_mm", r.paper_translation_m * 1e3},
+                     {"note", r.note}});
+      }
+      cache.store("inhand", key, j);
+    }
+    doc.paragraph(
+        "Ω = (1,2,3) holding a sphere while the palm steps from adducted to abducted in 10 steps; "
+        "thumb force by the PD loop through the sensor model, index and middle position-"
+        "controlled on their compliant bases (model/inhand/README.md). Paper: Table III.");
+    std::vector<std::vector<std::string>> rows;
+    bool all = true;
+    for (const auto& r : j) {
+      const bool ok = r["simulated"].get<bool>();
+      all = all && ok && r["completed"].get<bool>();
+      rows.push_back(
+          {r["object"].get<std::string>(),
+           format("%.0f mm, %.0f g", r["diameter_mm"].get<double>(), r["mass_g"].get<double>()),
+           ok ? format("%.1f", r["rotation_deg"].get<double>()) : "–",
+           format("%.1f", r["paper_rotation_deg"].get<double>()),
+           ok ? format("%.2f", r["translation_mm"].get<double>()) : "–",
+           format("%.2f", r["paper_translation_mm"].get<double>()), r["note"].get<std::string>()});
+    }
+    doc.table({"object", "size", "rotation [°]", "paper", "translation [mm]", "paper", "note"},
+              rows);
+    if (all && j.size() == 3) {
+      const bool falls = j[0]["rotation_deg"] > j[1]["rotation_deg"] &&
+                         j[1]["rotation_deg"] > j[2]["rotation_deg"];
+      const bool grows = j[0]["translation_mm"] < j[1]["translation_mm"] &&
+                         j[1]["translation_mm"] < j[2]["translation_mm"];
+      doc.paragraph(std::string("Paper's trend: rotation falls with object size — **") +
+                    (falls ? "holds" : "does not hold") + "**; translation grows — **" +
+                    (grows ? "holds" : "does not hold") + "**.");
+      results["inhand_rotation_falls_with_size"] = falls;
+      results["inhand_translation_grows_with_size"] = grows;
+    } else {
+      doc.paragraph(
+          "Not every object could be simulated to the end on this hand (see the notes), "
+          "so Table III's trend is not checked here.");
+    }
+    results["inhand"] = j;
   }
 
   // ---- Provenance ----

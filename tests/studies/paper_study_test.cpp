@@ -1,0 +1,86 @@
+// `foldhand study paper --quick`: the report folder holds every section the issue lists (the three
+// reachable workspaces, the grasping workspace, volumes, Table I beside the paper with its trends,
+// the fold table, in-hand rotation beside Table III, provenance), and a second run resumes every
+// section from the cache with the identical results.json.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CliRun r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
+  const fs::path d = fs::temp_directory_path() / ("foldhand_study_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  const CliRun a = run("study paper --quick --out " + d.string());
+  ASSERT_EQ(a.status, 0) << a.out;
+  for (const char* f :
+       {"report.md", "report.html", "results.json", "workspace_fixed.png",
+        "workspace_compliant.png", "workspace_folding.png", "grasping_workspace.png"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  const std::string md = slurp(d / "report.md");
+  for (const char* h :
+       {"Reachable workspace (Fig. 3b–d)", "Palm fold table", "Table I",
+        "Grasping workspace (Fig. 3e)", "In-hand rotation (Sec. III.C, Table III)", "Provenance"})
+    EXPECT_NE(md.find(h), std::string::npos) << h;
+  const auto j = nlohmann::json::parse(slurp(d / "results.json"));
+  EXPECT_EQ(j["hand_sha256"],
+            foldhand::model::canonical_hand_sha256(foldhand::model::default_hand()));
+  EXPECT_EQ(j["seed"], 1);
+  for (const char* s : {"fixed", "compliant", "folding"}) EXPECT_TRUE(j["workspace"].contains(s));
+  ASSERT_EQ(j["table1"].size(), 10u);  // five configurations, U and F
+  for (const auto& row : j["table1"]) {
+    EXPECT_GE(row["eta"].get<double>(), 0.0);
+    EXPECT_LE(row["eta"].get<double>(), 1.0);
+    EXPECT_GT(row["paper"]["mssv"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(j.contains("table1_folding_raises_eta"));
+  EXPECT_GT(j["grasping_workspace"]["points"].get<int>(), 0);
+  ASSERT_EQ(j["inhand"].size(), 3u);  // Table III's three objects
+  EXPECT_EQ(j["inhand"][0]["paper_rotation_deg"].get<double>(), 25.1);
+
+  // Resume: every section from the cache, the same results.
+  const CliRun b = run("study paper --quick --out " + d.string());
+  ASSERT_EQ(b.status, 0) << b.out;
+  for (const char* s : {"workspace fixed: cached", "palm table: cached", "Table I: cached",
+                        "Fig. 3e: cached", "in-hand rotation: cached"})
+    EXPECT_NE(b.out.find(s), std::string::npos) << s << "\n" << b.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "results.json")), j);
+  fs::remove_all(d);
+}
+
+}  // namespace

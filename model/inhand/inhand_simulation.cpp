@@ -603,24 +603,36 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
                   th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
             if (exc > max_excursion) continue;
             ++n_servo;
-            // Normal forces: the thumb at its setpoint, index and middle the least-squares
-            // shares that best cancel it (at least min_force_share of it each); friction must
-            // then close the wrench within the cones (object rows; the compliant bases settle in
-            // the equilibrium of item 3).
+            // Normal forces: the thumb at its setpoint, index and middle any pair on a small
+            // grid (from min_force_share to 3× the setpoint, plus the least-squares pair that
+            // best cancels the thumb); the grasp exists if for one of them friction closes the
+            // wrench within the cones (object rows; the compliant bases settle in the
+            // equilibrium of item 3: with β held at this start their rows would over-determine
+            // the tangential forces).
             Eigen::Matrix<double, 3, 2> A;
             A << u[1], u[2];
             Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
+            std::vector<Eigen::Vector2d> pairs;
             for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt_.min_force_share * f_set);
-            std::vector<grasp::LoadedContact> lc(kF);
-            for (int i = 0; i < kF; ++i) {
-              lc[static_cast<size_t>(i)].position_m = t[i];
-              lc[static_cast<size_t>(i)].normal = u[i];
-              lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : fl[i - 1];
+            pairs.push_back(fl);
+            const int ng = 6;
+            for (int a = 0; a < ng; ++a)
+              for (int b2 = 0; b2 < ng; ++b2) {
+                const double lo = opt_.min_force_share, hi = 3.0;
+                pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
+                                   f_set * (lo + (hi - lo) * b2 / (ng - 1)));
+              }
+            grasp::Feasibility fz;
+            for (const Eigen::Vector2d& pr : pairs) {
+              std::vector<grasp::LoadedContact> lc(kF);
+              for (int i = 0; i < kF; ++i) {
+                lc[static_cast<size_t>(i)].position_m = t[i];
+                lc[static_cast<size_t>(i)].normal = u[i];
+                lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
+              }
+              fz = grasp::wrench_balance(lc, {}, o, fo);
+              if (fz.feasible) break;
             }
-            // The compliant bases are left to the equilibrium (item 3): with β and the normal
-            // forces held at this start, their rows would over-determine the tangential forces
-            // (9 rows, 6 unknowns).
-            const grasp::Feasibility fz = grasp::wrench_balance(lc, {}, o, fo);
             if (!fz.feasible) continue;
             ++n_balance;
             c.center = o;

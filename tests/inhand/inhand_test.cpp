@@ -113,7 +113,9 @@ TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
   EXPECT_NEAR(rows[0].paper_rotation_rad, 25.1 * M_PI / 180, 1e-12);
   EXPECT_NEAR(rows[1].paper_translation_m, 12.4e-3, 1e-12);
   for (const auto& r : rows)
-    if (!r.simulated) EXPECT_FALSE(r.note.empty()) << r.name;
+    if (!r.simulated) {
+      EXPECT_FALSE(r.note.empty()) << r.name;
+    }
 }
 
 // Equilibrium, Eq. 10 and the friction cones at every step (active once a grasp exists).
@@ -128,8 +130,9 @@ TEST(InHand, EveryStepIsAnEquilibriumOnTheSphereWithinTheCones) {
     EXPECT_LE(s.residual_n, opt.residual_tolerance_n) << "step " << s.step;
     for (const auto& f : s.fingers) {
       EXPECT_NEAR((f.contact_point_m - (r.grasp.center_m + s.translation_m)).norm(), 0.0325, 1e-9);
-      if (!f.sliding)
+      if (!f.sliding) {
         EXPECT_LE(f.tangential_force_n, h.contact.friction_mu * f.normal_force_n * (1 + 1e-6));
+      }
     }
   }
 }

@@ -21,6 +21,7 @@
 #include "optimize/constraints/design_constraints.hpp"
 #include "optimize/search/design_optimizer.hpp"
 #include "optimize/spec/optimization_spec.hpp"
+#include "studies/optimization/optimization_report.hpp"
 
 namespace fm = foldhand::model;
 namespace fo = foldhand::optimize;
@@ -197,6 +198,46 @@ TEST(Optimizer, GraspObjectiveNeverWorseThanTheStartOnTheSamePointSet) {
   EXPECT_GE(r.best.objective, r.start.objective);
   const auto again = f(r.best_hand, spec.sampling.seed);
   EXPECT_EQ(again, r.best.metrics);
+}
+
+TEST(Optimizer, WallTimeBudgetStopsTheSearchWithAFeasibleResult) {
+  std::string text = spec_text("GN_ISRES", "LN_COBYLA", 100000, 100000);
+  text.replace(text.find("algorithm:\n"), 11, "algorithm:\n  max_wall_s: 0.5\n");
+  const auto r = run(text, analytic());
+  EXPECT_EQ(r.stop_reason, "wall-time budget");
+  EXPECT_FALSE(r.stopped);  // a budget is a normal end: replicates and sensitivities still run
+  EXPECT_LT(r.evaluations, 100000);
+  EXPECT_TRUE(fo::feasible(r.best.constraints));
+  EXPECT_GE(r.best.objective, r.start.objective);
+  EXPECT_EQ(r.sensitivities.size(), 2u);
+}
+
+// An optimised base-spring rate is handed to the spring tuner, which names a standard spring
+// within the start spring's space (OD 5 mm, ≤ 6 coils) at that rate.
+TEST(Optimizer, OptimisedSpringRateGetsARealSpring) {
+  const char* rate = "fingers[index].base.spring.rate_nmm_per_rad";
+  const std::string text = std::string("variables:\n  - {path: \"") + rate +
+                           "\", min: 3, max: 12}\n" +
+                           "objective:\n  - {metric: eta, config: [1, 2], palm: adducted}\n" +
+                           "constraints:\n  spring_stress: fingers\n" +
+                           "algorithm:\n  global: none\n  local: LN_COBYLA\n"
+                           "  local_evaluations: 40\nsampling:\n  replicates: 0\n";
+  const fm::Hand h = fm::default_hand();
+  const auto spec = fo::parse_optimization_spec(text, "spec.yaml", h);
+  // Peak at 9 N·mm/rad.
+  const fo::MetricFunction f = [rate](const fm::Hand& hand, uint64_t) {
+    const double k = fm::get_hand_parameter(hand, rate);
+    return std::vector<double>{1.0 / (1.0 + (k - 9) * (k - 9))};
+  };
+  fo::OptimizeOptions o;
+  o.progress = false;
+  const auto r = fo::run_optimization(h, spec, f, o);
+  EXPECT_NEAR(r.x_best[0], 9.0, 0.05);
+  const auto springs = foldhand::studies::suggest_springs(h, spec, r);
+  ASSERT_EQ(springs.size(), 1u);
+  EXPECT_FALSE(springs[0].spring.empty()) << springs[0].note;
+  EXPECT_LT(std::fabs(springs[0].rate_error), 0.05);  // within 5 % of the optimised rate
+  EXPECT_GE(springs[0].stress_margin, 0.0);
 }
 
 // ---- bad specs ----

@@ -1,7 +1,9 @@
 // The `foldhand hand` subcommands, run as a user would: through the built executable.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/support/cli_run.hpp"
 
 #include <algorithm>
 
@@ -25,26 +27,13 @@ struct CliResult {
   std::string out;
 };
 
-// Runs `foldhand ARGS` through the shell; stdout (and stderr when merge) captured.
+// Runs `foldhand ARGS`; stdout (and stderr when merge) captured.
 CliResult run(const std::string& args, bool merge = false) {
-  const std::string cmd = std::string("'") + FOLDHAND_CLI + "' " + args + (merge ? " 2>&1" : "");
-  FILE* p = popen(cmd.c_str(), "r");
-  CliResult r{-1, ""};
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto r = foldhand::testing::run_cli(args, merge);
+  return {r.status, r.out};
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using foldhand::testing::slurp;
 
 class HandCli : public ::testing::Test {
  protected:

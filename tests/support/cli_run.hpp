@@ -1,0 +1,40 @@
+#pragma once
+// Running the built `foldhand` (FOLDHAND_CLI, defined for every test executable) from a test, and
+// reading a file whole: shared by the CLI tests of every area.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace foldhand::testing {
+
+struct CliResult {
+  int status = -1;  // the exit status, −1 when the command did not exit normally
+  std::string out;  // stdout, and stderr too when merged
+};
+
+inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
+  const std::string cmd =
+      std::string("'") + FOLDHAND_CLI + "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace foldhand::testing

@@ -8,23 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/cli_run.hpp"
+
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using CliRun = foldhand::testing::CliResult;
 
+// stdout only: the JSON is compared byte for byte.
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, {}};
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  r.status = pclose(p);
-  return r;
+  return foldhand::testing::run_cli(args, false);
 }
 
 }  // namespace

@@ -12,32 +12,17 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string out;  // stdout and stderr
-};
+using CliRun = foldhand::testing::CliResult;  // exit status; stdout and stderr
+using foldhand::testing::slurp;
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, {}};
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  r.status = pclose(p);
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
+  return foldhand::testing::run_cli(args);
 }
 
 void spit(const fs::path& p, const std::string& text) {
@@ -204,13 +189,13 @@ TEST(SweepCli, BadSpecIsRefusedWithLineAndKey) {
   bad.replace(bad.find("fingers[thumb].phalanges[1]"), 27, "fingers[thumb].phalanx[1]");
   spit(t / "spec.yaml", bad);
   const CliRun r = run("study sweep " + (t / "spec.yaml") + " --out " + (t / "run"));
-  EXPECT_EQ(WEXITSTATUS(r.status), 2) << r.out;
+  EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(t / "spec.yaml:4: 'fingers[thumb].phalanx[1].length_mm'"), std::string::npos)
       << r.out;
   EXPECT_FALSE(fs::exists(t / "run")) << "nothing is written for a refused spec";
   const CliRun shard =
       run("study sweep " + (t / "spec.yaml") + " --out " + (t / "run") + " --shard 4/3");
-  EXPECT_EQ(WEXITSTATUS(shard.status), 2) << shard.out;
+  EXPECT_EQ(shard.status, 2) << shard.out;
   EXPECT_NE(shard.out.find("--shard"), std::string::npos) << shard.out;
 }
 

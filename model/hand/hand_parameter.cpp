@@ -227,6 +227,11 @@ Hand set_hand_parameters(const Hand& hand, const std::vector<HandParameterValue>
   }
 }
 
+bool parameter_moves_palm(const std::string& path) {
+  const std::string top = path.substr(0, path.find_first_of(".["));
+  return top == "palm" || top == "servos";
+}
+
 std::vector<std::string> list_hand_parameters(const Hand& hand) {
   std::vector<std::string> out;
   collect(YAML::Load(hand_to_yaml(hand)), "", out);

@@ -35,6 +35,11 @@ double get_hand_parameter(const Hand& hand, const std::string& path,
 Hand set_hand_parameters(const Hand& hand, const std::vector<HandParameterValue>& values,
                          const std::string& source = "<hand>", int line = 0);
 
+// Whether a value at `path` can move the palm mechanism (its geometry, springs, tendons or any
+// servo, the palm's among them): callers that precompute a palm fold table or palm constraints for
+// a whole study or optimisation reuse them only when no varied path does.
+bool parameter_moves_palm(const std::string& path);
+
 // Every scalar path of the hand's canonical file (for `--help`-style listings and suggestions).
 std::vector<std::string> list_hand_parameters(const Hand& hand);
 

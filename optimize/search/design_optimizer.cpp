@@ -57,6 +57,20 @@ double sample_sd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
+bool variables_move_palm(const OptimizationSpec& spec) {
+  for (const auto& v : spec.variables)
+    if (model::parameter_moves_palm(v.path)) return true;
+  return false;
+}
+
+// The design at x: the variables written into `base` through its hand file.
+model::Hand design_hand(const model::Hand& base, const OptimizationSpec& spec,
+                        const std::vector<double>& x) {
+  std::vector<model::HandParameterValue> values;
+  for (size_t i = 0; i < x.size(); ++i) values.push_back({spec.variables[i].path, x[i]});
+  return model::set_hand_parameters(base, values, spec.source, spec.variables[0].line);
+}
+
 // The state of one run: evaluation (with journal replay), best tracking, progress.
 class Run {
  public:
@@ -64,10 +78,7 @@ class Run {
       const OptimizeOptions& opt)
       : start_(start), spec_(spec), metrics_(metrics), opt_(opt), t0_(Clock::now()) {
     fingers_ = objective_fingers(spec);
-    bool touches_palm = false;
-    for (const auto& v : spec.variables)
-      if (v.path.rfind("palm", 0) == 0 || v.path.rfind("servos", 0) == 0) touches_palm = true;
-    if (!touches_palm) palm_values_ = palm_constraints(start, spec.constraints);
+    if (!variables_move_palm(spec)) palm_values_ = palm_constraints(start, spec.constraints);
     if (!opt.journal_path.empty()) {
       journal_.emplace(opt.journal_path, JournalHeader{spec.text_sha256, opt.hand_sha256, kVersion},
                        opt.resume);
@@ -95,11 +106,7 @@ class Run {
     return u;
   }
 
-  model::Hand hand_at(const std::vector<double>& x) const {
-    std::vector<model::HandParameterValue> values;
-    for (size_t i = 0; i < x.size(); ++i) values.push_back({spec_.variables[i].path, x[i]});
-    return model::set_hand_parameters(start_, values, spec_.source, spec_.variables[0].line);
-  }
+  model::Hand hand_at(const std::vector<double>& x) const { return design_hand(start_, spec_, x); }
 
   // Computes one evaluation (no journal). `always_metrics`: evaluate metrics even when infeasible.
   Evaluation compute(const std::vector<double>& x, const std::string& phase, uint64_t seed,
@@ -160,7 +167,13 @@ class Run {
       if (spec_.algorithm.max_wall_s > 0 && seconds_since(t0_) > spec_.algorithm.max_wall_s &&
           (phase == "global" || phase == "local"))
         throw StopSearch{"wall-time budget"};
-      e = compute(x, phase, seed, native, always_metrics);
+      if (k == 0 && start_probe_ && phase == "start" && x == start_probe_->x) {
+        // The start was computed to set the normalisation; score it now that it is set.
+        e = *start_probe_;
+        e.objective = score(e, native);
+      } else {
+        e = compute(x, phase, seed, native, always_metrics);
+      }
       e.index = static_cast<int>(k);
       if (journal_) journal_->append(e);
       fresh_seconds_ += e.seconds;
@@ -315,6 +328,7 @@ class Run {
       }
       set_reference(probe.metrics);
       for (const auto& c : probe.constraints) constraint_names_.push_back(c.name);
+      start_probe_ = std::move(probe);
     }
     try {
       r.start = evaluate(x0, "start", spec_.sampling.seed, true, true);
@@ -411,6 +425,7 @@ class Run {
   int best_ = -1;
   int replayed_ = 0, fresh_ = 0, planned_ = 0;
   double fresh_seconds_ = 0;
+  std::optional<Evaluation> start_probe_;  // the start, computed before the reference was known
   std::optional<StopSearch> pending_stop_;
   std::shared_ptr<InputError> pending_error_;
 };
@@ -428,9 +443,7 @@ std::vector<int> objective_fingers(const OptimizationSpec& spec) {
 
 MetricFunction grasp_metric_function(const model::Hand& start, const OptimizationSpec& spec,
                                      int threads) {
-  bool touches_palm = false;
-  for (const auto& v : spec.variables)
-    if (v.path.rfind("palm", 0) == 0 || v.path.rfind("servos", 0) == 0) touches_palm = true;
+  const bool touches_palm = variables_move_palm(spec);
   bool any_folding = false;
   for (const auto& t : spec.objective)
     if (t.metric.config.palm == model::grasp::PalmMode::kFolding) any_folding = true;
@@ -456,11 +469,9 @@ OptimizationResult run_optimization(const model::Hand& start, const Optimization
                                     const MetricFunction& metrics, const OptimizeOptions& options) {
   // The start goes through the same hand-file edit as every design (so, e.g., a spring rate
   // variable turns that spring into a rate spring for every design alike).
-  const OptimizeOptions quiet{};
-  Run probe(start, spec, metrics, quiet);
   std::vector<double> x0;
   for (const auto& v : spec.variables) x0.push_back(model::get_hand_parameter(start, v.path));
-  const model::Hand normalised = probe.hand_at(x0);
+  const model::Hand normalised = design_hand(start, spec, x0);
   Run run(normalised, spec, metrics, options);
   return run.run();
 }

@@ -101,10 +101,8 @@ std::optional<model::PalmTable> shared_palm_table(const SweepInput& in) {
   for (const auto& m : in.spec.metrics)
     folding = folding || m.config.palm == model::grasp::PalmMode::kFolding;
   if (!folding) return std::nullopt;
-  for (const auto& p : in.spec.parameters) {
-    const std::string top = p.path.substr(0, p.path.find_first_of(".["));
-    if (top == "palm" || top == "servos") return std::nullopt;  // the table may change
-  }
+  for (const auto& p : in.spec.parameters)
+    if (model::parameter_moves_palm(p.path)) return std::nullopt;  // the table may change
   return model::palm_fold_table(in.hand, model::grasp::GraspOptions{}.palm_table_rows);
 }
 

@@ -25,6 +25,7 @@ namespace {
 
 struct BlockResult {
   std::vector<Eigen::Vector3d> grasp_points, reach_points;
+  std::vector<uint64_t> reach_voxels;  // of every contact candidate, before the hull reduction
   QualityAccumulator quality;
   uint64_t instances = 0;
 };
@@ -248,6 +249,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       else
         out.quality.add(grasp_matrix_metrics(cs, center));
     }
+    // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
+    out.reach_voxels = voxel_keys(out.reach_points, opt.voxel_size_m);
     reduce_to_hull(out.reach_points);
   });
 
@@ -260,15 +263,17 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   std::vector<std::vector<uint64_t>> grasp_vox, reach_vox;
   for (int r = 0; r < R; ++r) {
     std::vector<Eigen::Vector3d> gp, rp;
+    std::vector<std::vector<uint64_t>> rv;
     for (uint64_t k = 0; k < blocks_per_rep; ++k) {
       BlockResult& blk = blocks[static_cast<size_t>(static_cast<uint64_t>(r) * blocks_per_rep + k)];
       gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
       rp.insert(rp.end(), blk.reach_points.begin(), blk.reach_points.end());
+      rv.push_back(std::move(blk.reach_voxels));
       all.merge(blk.quality);
       res.instances += blk.instances;
     }
     grasp_vox.push_back(voxel_keys(gp, opt.voxel_size_m));
-    reach_vox.push_back(voxel_keys(rp, opt.voxel_size_m));
+    reach_vox.push_back(voxel_union(rv));
     const double vr = hull_volume(rp);
     res.eta_replicates.push_back(vr > 0 ? hull_volume(gp) / vr : 0.0);
     if (opt.keep_points) res.grasp_points.insert(res.grasp_points.end(), gp.begin(), gp.end());

@@ -72,3 +72,23 @@ TEST(GraspWorkspace, FiveFingersBeatThumbAndLittleInMssvAndMvm) {
     EXPECT_GT(five.quality.vm.mean, two.quality.vm.mean);
   }
 }
+
+// V_P and V_r by the same voxel estimator (Eq. 5): every grasp point is a contact candidate, so
+// every grasp voxel is a reach voxel. The reach set is counted from all candidates (not only the
+// hull vertices a block keeps), so the occupied reach volume is a dense cloud's: at 2^14
+// postures × ≥ 10 candidates it fills a sizeable part of its own hull.
+TEST(GraspWorkspace, VoxelEstimatesCountEveryCandidate) {
+  const Hand h = default_hand();
+  GraspConfiguration cfg;
+  cfg.fingers = parse_finger_list("1,2,3", h);
+  cfg.palm = PalmMode::kAdducted;
+  GraspOptions o;
+  o.samples = 1 << 14;
+  o.keep_points = true;
+  const GraspResult r = grasp_analysis(h, cfg, o);
+  ASSERT_GT(r.instances, 0u);
+  EXPECT_LE(r.grasp_voxel_m3, r.reach_voxel_m3);
+  EXPECT_LE(r.eta_voxel, 1.0);
+  // Hull vertices alone (a few hundred per block) would occupy far less than this.
+  EXPECT_GT(r.reach_voxel_m3, 0.2 * r.reach_hull_m3);
+}

@@ -66,6 +66,7 @@ void run(const InHandCliOptions& o) {
     j["steps_requested"] = o.steps;
     j["completed"] = r.completed;
     if (!r.completed) j["lost_reason"] = r.lost_reason;
+    j["snaps"] = r.snaps;
     j["rotation_deg"] = r.rotation_rad * kRadToDeg;
     j["translation_mm"] = r.translation_norm_m * 1e3;
     j["translation_vector_mm"] = vec_json(r.translation_m, 1e3);

@@ -204,8 +204,18 @@ Hand default_hand() {
 
   // [P] thumb force setpoint 200 g (Sec. IV.B); [E] gains, period, clamp and limits.
   h.control.thumb_force_setpoint_n = 0.200 * 9.80665;
-  h.control.kp_deg_per_n = 1.5;
-  h.control.kd_deg_s_per_n = 0.05;
+  // [E] Gains from the discrete loop's stability (the paper publishes none). The plant gain
+  // g = ∂F/∂u is the skin stiffness times the pad's travel per servo degree: ≈ 2 N/mm × 0.7 mm/deg
+  // ≈ 1.4 N/deg on a tripod grasp of the 65 mm sphere (measured in the in-hand model; the pad
+  // moves more than the 0.14 mm/deg of tendon because the joints' moment arms are shorter than
+  // the phalanges). The incremental PD u_k = u_{k−1} + k_p e_k + (k_d/T_s)(e_k − e_{k−1}) has the
+  // characteristic polynomial λ² − (1 − g k_p − g k_d/T_s) λ − g k_d/T_s; Jury's conditions need
+  // g·k_d/T_s < 1 and g (k_p + 2 k_d/T_s) < 2. k_p = 0.3 deg/N, k_d = 0.001 deg·s/N give
+  // g k_p = 0.42, g k_d/T_s = 0.14 (poles 0.59 and −0.24) at 1.4 N/deg and stay stable up to
+  // 4 N/deg. An earlier guess, k_p = 1.5 and k_d = 0.05, is unstable at this gain: the force
+  // swung between 0.1 N and 4.2 N at the ±3° clamp (tests/inhand/inhand_test.cpp).
+  h.control.kp_deg_per_n = 0.3;
+  h.control.kd_deg_s_per_n = 0.001;
   h.control.loop_period_s = 0.01;
   h.control.output_clamp_deg = 3.0;
   h.control.max_fingertip_force_n = 20.0;

@@ -50,8 +50,13 @@ struct Instant {
   double thumb_tension = 0;
 };
 
+// Width of the rounded corner of the normal contact law (eval_contact).
+constexpr double kContactWidth = 5e-6;
+
 struct Params {
   double r = 0, k_n = 0, k_t = 0, k_stop = 0, k_joint_stop = 0, mu = 0;
+  // Skin compression not yet applied (stage G ramps the preload δ_pre in, see try_grasp).
+  double delta_offset = 0;
 };
 
 // Dorsal spring torque (Eq. 3), positive in flexion, for scalar T (dorsal_spring_torque's form).
@@ -107,6 +112,7 @@ struct ContactEval {
   Vec3<T> pad, point, force, outward;
   T delta, f_n;
   Vec3<T> f_t;
+  bool saturated = false;  // on the friction cone: sliding
 };
 
 template <typename T>
@@ -124,17 +130,25 @@ ContactEval<T> eval_contact(const Params& P, const Vec3<T>& o, const T* w,
   if (!(dist > T(1e-12 * P.r))) {
     e.outward = Vec3<T>::UnitZ();
     e.point = o + e.outward * T(P.r);
-    e.delta = T(P.r) - dist;
+    e.delta = T(P.r) - dist - T(P.delta_offset);
     return e;
   }
   e.outward = d / dist;
   e.point = o + e.outward * T(P.r);  // Eq. 10: ‖c − o‖ = r exactly
-  e.delta = T(P.r) - dist;
+  e.delta = T(P.r) - dist - T(P.delta_offset);
   e.f_n = T(0);
   e.f_t = Vec3<T>::Zero();
   e.force = Vec3<T>::Zero();
-  if (e.delta >= T(0)) {
-    e.f_n = T(P.k_n) * e.delta;
+  // Normal force: the penalty k_n·δ, its corner at δ = 0 rounded over a width w = kContactWidth
+  // (softplus), so the Levenberg–Marquardt solves meet no kink where a pad lifts off; the force at
+  // δ = 0 is k_n·w·ln 2 (≈ 7 mN), negligible against the 2 N setpoint.
+  {
+    using std::exp;
+    using std::log;
+    const T z = e.delta / T(kContactWidth);
+    e.f_n = T(P.k_n * kContactWidth) * (z > T(30) ? z : log(T(1) + exp(z)));
+  }
+  if (e.f_n > T(1e-12)) {
     const Eigen::Vector3d a_ref = orientation * anchor_body;
     const T a_ref_t[3] = {T(a_ref.x()), T(a_ref.y()), T(a_ref.z())};
     T a_rot[3];
@@ -142,7 +156,23 @@ ContactEval<T> eval_contact(const Params& P, const Vec3<T>& o, const T* w,
     const Vec3<T> a = o + Vec3<T>(a_rot[0], a_rot[1], a_rot[2]);
     const Vec3<T> s = t - a;
     const Vec3<T> s_t = s - e.outward * s.dot(e.outward);
-    e.f_t = s_t * T(P.k_t);
+    const Vec3<T> f_stick = s_t * T(P.k_t);
+    // Coulomb (item 2) inside the solve: the sticking spring force k_t·s_t is capped at the cone
+    // μ·f_n by a smooth minimum, f_t = f_stick / (1 + (|f_stick|/μf_n)^8)^(1/8) (within 9 % of
+    // the sharp cap at its corner, exact far from it). A contact whose spring is stretched past
+    // the cone slides: the anchor is moved after the solve (Simulator::solve), so the path is
+    // remembered. (A return mapping between sticking solves converged only linearly: 60 passes
+    // left a tripod 4 % outside its cone.)
+    using std::pow;
+    const T ratio2 = f_stick.squaredNorm() / (T(P.mu * P.mu) * e.f_n * e.f_n);
+    if (ratio2 > T(1e4)) {  // far past the cone the smooth cap is the sharp one (no overflow)
+      using std::sqrt;
+      e.f_t = f_stick * (T(P.mu) * e.f_n / sqrt(f_stick.squaredNorm()));
+    } else {
+      const T r8 = ratio2 * ratio2 * ratio2 * ratio2;
+      e.f_t = f_stick / pow(T(1) + r8, T(0.125));
+    }
+    e.saturated = ratio2 > T(1);
     e.force = -e.outward * e.f_n + e.f_t;  // the pad pushes the object away from itself
   }
   return e;
@@ -154,6 +184,9 @@ struct EquilibriumResidual {
   const Instant* s;
   const Params* P;
   std::array<Eigen::Vector3d, kF> axis_point, axis_dir;
+  // Relaxation through a snap (Simulator::relax): viscous terms −c (x − x_prev) on the object
+  // and base rows, one backward-Euler step of overdamped motion; nullptr in equilibrium solves.
+  const std::array<double, kEqVars>* x_prev = nullptr;
 
   template <typename T>
   bool operator()(const T* x, T* res) const {
@@ -206,6 +239,16 @@ struct EquilibriumResidual {
     for (int j = 0; j < 3; ++j) {
       res[j] = force[j];
       res[3 + j] = moment[j] / T(P->r);
+    }
+    if (x_prev) {
+      // Damping as stiff as the skin: k_n per metre of the centre, per radian at the surface
+      // (w is the rotation since the last solve) and per radian at each finger's pad.
+      for (int j = 0; j < 3; ++j) {
+        res[j] -= T(P->k_n) * (x[j] - T((*x_prev)[j]));
+        res[3 + j] -= T(P->k_n * P->r) * x[3 + j];
+      }
+      for (int i = 0; i < kF; ++i)
+        res[6 + i] -= T(P->k_n * (*fingers)[i].lever_m) * (x[6 + i] - T((*x_prev)[6 + i]));
     }
     return true;
   }
@@ -365,7 +408,8 @@ class Simulator {
  private:
   // Palm at table row `row` scaled by palm_travel_fraction: the frame angles are interpolated
   // linearly between the rows of the quasi-static fold table (exact at fractions 0 and 1).
-  void set_palm_row(int row) {
+  void set_palm_row(double row) {
+    palm_row_ = row;
     const double s = opt_.palm_travel_fraction * row;
     const int last = static_cast<int>(table_.rows.size()) - 1;
     const int lo = std::clamp(static_cast<int>(std::floor(s)), 0, last);
@@ -384,9 +428,16 @@ class Simulator {
   void refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
               std::array<Eigen::Vector3d, kF>& n) const;
   bool solve();  // equilibrium with stick/slip (item 2–3); false when the grasp is lost
-  bool solve_fixed_anchors();
+  bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr);
+  void update_sliding_anchors();
+  bool relax();  // overdamped motion to the equilibrium past a snap
   void evaluate_state();
   bool pd_period();
+  template <typename Set>
+  bool continuation(double from, double to, int parts, Set set);
+  bool move_palm_to(double row);      // continuation in the palm, solving on the way
+  bool move_thumb_to(double target);  // continuation in the thumb command, solving on the way
+  bool settle_thumb_force();          // the force loop's steady state (stage G)
   void apply_thumb_command() {
     s_.thumb_excursion = fingers_[0].finger->tendon_pulley_radius_m * u_;
     if (!s_.thumb_pinned) return;
@@ -421,6 +472,8 @@ class Simulator {
   Instant s_;
   std::array<double, kEqVars> x_{};                // p, w (always 0 between solves), β
   double u0_ = 0, u_ = 0, u_min_ = 0, u_max_ = 0;  // thumb servo angle (rad)
+  double palm_row_ = 0;                            // fractional fold-table row
+  int snaps_ = 0;                                  // equilibria reached by relax()
   double e_prev_ = 0;
   bool have_e_prev_ = false;
   bool touching_ = false;  // any force yet (before the first closing step none)
@@ -579,7 +632,9 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
             pad(th.chain, q.data(), t[0], n[0]);
           }
           Eigen::Vector3d centres[2];
-          const int nc = sphere_through(t[0], t[1], t[2], P_.r, centres);
+          // Placed through the pads with radius r − δ_pre: the real sphere then presses every pad
+          // δ_pre into its skin (index and middle commanded that far past first touch).
+          const int nc = sphere_through(t[0], t[1], t[2], P_.r - opt_.grasp_preload_m, centres);
           n_total += 2;
           for (int s = 0; s < nc; ++s) {
             const Eigen::Vector3d o = centres[s];
@@ -590,7 +645,7 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
             bool on_pad = true;
             double facing = 0;
             for (int i = 0; i < kF; ++i) {
-              u[i] = (o - t[i]) / P_.r;  // inward normal at the contact
+              u[i] = (o - t[i]).normalized();  // inward normal at the contact
               const double cf = n[i].dot(u[i]);
               on_pad = on_pad && cf >= cos_pad;
               facing += (1 - cf) * (1 - cf);
@@ -721,17 +776,48 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   max_residual_ = 0;
   P_.k_t = opt_.skin_shear_ratio * opt_.skin_normal_stiffness_n_per_m;
   s_.gravity_force.setZero();
-  evaluate_state();
+  // The pads were placed on a sphere δ_pre smaller than the object (grasp_candidates): index
+  // and middle press δ_pre past first touch. The compression is ramped in so each solve starts
+  // near its equilibrium (the soft compliant bases swing while it builds up).
   bool ok = true;
-  for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
-  s_.gravity_force = obj_.mass_kg * opt_.gravity_m_s2 * opt_.gravity_direction.normalized();
-  lifted_ = true;
+  const int ramp = opt_.grasp_preload_m > 0 ? 20 : 0;
+  for (int k = 0; ok && k <= ramp; ++k) {
+    P_.delta_offset = opt_.grasp_preload_m * (1.0 - double(k) / std::max(1, ramp));
+    if (k > 0) ok = solve();
+  }
+  P_.delta_offset = 0;
+  touching_ = true;
+  evaluate_state();
+  // A tripod whose preload leaves one pad unloaded (the other two squeeze the object away from
+  // it, their soft bases swinging) is a two-finger pinch, free to spin about the pinch axis.
+  for (int i = 0; ok && i < kF; ++i)
+    if (!(contacts_[i].delta > 0)) {
+      lost_ = "contact of " + fingers_[i].finger->name + " opened under the preload";
+      ok = false;
+    }
+  // Stage G ends when the thumb's force loop has settled at its setpoint: the incremental PD
+  // has integral action, so its steady state has zero error. That state is solved for directly
+  // (settle_thumb_force) rather than by running the loop from first touch: with the soft
+  // compliant bases the loop's plant gain changes by orders of magnitude while the bases swing
+  // and the closing transient alone took ~10^4 equilibrium solves per candidate. The palm steps
+  // then run the PD loop itself (item 4).
+  if (ok) ok = settle_thumb_force();
+  // Lift-off: the weight is ramped in, the force loop holding its setpoint.
+  const Eigen::Vector3d weight =
+      obj_.mass_kg * opt_.gravity_m_s2 * opt_.gravity_direction.normalized();
+  constexpr int kLiftRamp = 10;
+  for (int k = 1; ok && k <= kLiftRamp; ++k) {
+    s_.gravity_force = weight * (double(k) / kLiftRamp);
+    lifted_ = k == kLiftRamp;
+    ok = solve() && settle_thumb_force();
+  }
   for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
   return ok;
 }
 
-bool Simulator::solve_fixed_anchors() {
+bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev) {
   EquilibriumResidual* fn = new EquilibriumResidual;
+  fn->x_prev = x_prev;
   fn->fingers = &fingers_;
   fn->s = &s_;
   fn->P = &P_;
@@ -790,39 +876,156 @@ void Simulator::evaluate_state() {
   }
 }
 
-bool Simulator::solve() {
-  constexpr double kConeTol = 1e-6;
-  for (int it = 0; it <= opt_.max_slip_iterations; ++it) {
-    if (!solve_fixed_anchors()) {
-      lost_ = "no equilibrium (residual " + std::to_string(residual_) + " N)";
-      return false;
-    }
-    max_residual_ = std::max(max_residual_, residual_);
-    const Eigen::Vector3d o(x_[0], x_[1], x_[2]);
-    if (cone_ <= 1 + kConeTol) {
-      // Once lifted, the object is held by the three contacts only: an open one drops it.
+void Simulator::update_sliding_anchors() {
+  // Sliding contacts: the anchor follows the pad so that the tangential spring sits exactly on
+  // the cone (the path memory of Coulomb friction).
+  const Eigen::Vector3d o(x_[0], x_[1], x_[2]);
+  for (int i = 0; i < kF; ++i) {
+    const ContactEval<double>& c = contacts_[i];
+    if (!c.saturated || !(c.f_n > 0)) continue;
+    sliding_[i] = true;
+    const Eigen::Vector3d s_t_new = c.f_t / P_.k_t;
+    const Eigen::Vector3d a = o + P_.r * (c.point - s_t_new - o).normalized();
+    s_.anchor_body[i] = s_.orientation.transpose() * (a - o);
+  }
+}
+
+// Past a limit point of the equilibrium path (a snap: e.g. a compliant base leaving its stop)
+// the next equilibrium is not near the last one. It is found by pseudo-time steps of overdamped
+// motion, each a well-posed solve with viscous terms (EquilibriumResidual::x_prev), sliding
+// anchors updated after each, until the state stops moving; then an equilibrium solve.
+bool Simulator::relax() {
+  for (int it = 0; it < 400; ++it) {
+    const std::array<double, kEqVars> prev = x_;
+    solve_fixed_anchors(&prev);
+    update_sliding_anchors();
+    double move = 0;
+    for (int j = 0; j < 3; ++j) move = std::max(move, std::abs(x_[j] - prev[j]));
+    for (int i = 0; i < kF; ++i)
+      move = std::max(move, std::abs(x_[6 + i] - prev[6 + i]) * fingers_[i].lever_m);
+    if (lifted_)
       for (int i = 0; i < kF; ++i)
-        if (lifted_ && !(contacts_[i].delta > 0)) {
-          lost_ = "contact of " + fingers_[i].finger->name + " opened";
+        if (!(contacts_[i].delta > 0)) {
+          lost_ = "contact of " + fingers_[i].finger->name + " opened (after a snap)";
           return false;
         }
-      return true;
-    }
-    if (it == opt_.max_slip_iterations) break;
-    // Return mapping (item 2): move the anchor of every contact outside its cone so that its
-    // tangential force lies on the cone, keeping its direction.
-    for (int i = 0; i < kF; ++i) {
-      const ContactEval<double>& c = contacts_[i];
-      const double ft = c.f_t.norm();
-      if (!(c.f_n > 0) || ft <= P_.mu * c.f_n) continue;
-      sliding_[i] = true;
-      const Eigen::Vector3d s_t_new = c.f_t * (P_.mu * c.f_n / ft) / P_.k_t;
-      const Eigen::Vector3d a = o + P_.r * (c.point - s_t_new - o).normalized();
-      s_.anchor_body[i] = s_.orientation.transpose() * (a - o);
-    }
+    if (move < 1e-9) break;
   }
-  lost_ = "friction cones not restored after " + std::to_string(opt_.max_slip_iterations) +
-          " slip passes (cone ratio " + std::to_string(cone_) + ")";
+  const bool ok = solve();
+  if (ok) ++snaps_;
+  return ok;
+}
+
+bool Simulator::solve() {
+  if (!solve_fixed_anchors()) {
+    lost_ = "no equilibrium (residual " + std::to_string(residual_) + " N)";
+    return false;
+  }
+  max_residual_ = std::max(max_residual_, residual_);
+  // Once lifted, the object is held by the three contacts only: an open one drops it.
+  for (int i = 0; i < kF; ++i)
+    if (lifted_ && !(contacts_[i].delta > 0)) {
+      lost_ = "contact of " + fingers_[i].finger->name + " opened";
+      return false;
+    }
+  update_sliding_anchors();
+  return true;
+}
+
+// Continuation from the current equilibrium to the one at parameter value `to`: `set` applies a
+// value (palm row or thumb command), in `parts` solves of equal size. A failed solve is retried
+// from the last equilibrium with the increment halved (down to 1/64): LM started too far from
+// the next equilibrium can stall where contacts switch between sticking and sliding.
+template <typename Set>
+bool Simulator::continuation(double from, double to, int parts, Set set) {
+  double step = (to - from) / std::max(1, parts);
+  const double min_step = step / 64;
+  double at = from;
+  while (std::abs(to - at) > 1e-15 * std::max(1.0, std::abs(to))) {
+    const double next = std::abs(to - at) <= std::abs(step) ? to : at + step;
+    const Instant s_keep = s_;
+    const std::array<double, kEqVars> x_keep = x_;
+    const std::array<bool, kF> slide_keep = sliding_;
+    set(next);
+    if (solve()) {
+      at = next;
+      continue;
+    }
+    const std::string why = lost_;
+    s_ = s_keep;
+    x_ = x_keep;
+    sliding_ = slide_keep;
+    set(at);
+    if (std::abs(step) <= std::abs(min_step) * (1 + 1e-9)) {
+      set(next);
+      if (relax()) {  // a snap: the path has no nearby equilibrium
+        at = next;
+        continue;
+      }
+      s_ = s_keep;
+      x_ = x_keep;
+      sliding_ = slide_keep;
+      set(at);
+      evaluate_state();
+      lost_ = why + "; " + lost_;
+      return false;
+    }
+    step *= 0.5;
+  }
+  return true;
+}
+
+bool Simulator::move_palm_to(double row) {
+  // Frame angles change by at most continuation_increment per solve: a contact compressed by
+  // a fraction of a millimetre must not be stepped over (a degree of frame rotation moves the
+  // index pad ≈ 1.7 mm).
+  const std::array<double, kF> phi0 = s_.phi;
+  const double start = palm_row_;
+  set_palm_row(row);
+  double dphi = 0;
+  for (int i = 0; i < kF; ++i) dphi = std::max(dphi, std::abs(s_.phi[i] - phi0[i]));
+  set_palm_row(start);
+  const int parts = static_cast<int>(std::ceil(dphi / (opt_.continuation_increment_deg * kDeg)));
+  return continuation(start, row, parts, [this](double r) { set_palm_row(r); });
+}
+
+bool Simulator::move_thumb_to(double target) {
+  target = std::clamp(target, u_min_, u_max_);
+  const int parts =
+      static_cast<int>(std::ceil(std::abs(target - u_) / (opt_.continuation_increment_deg * kDeg)));
+  return continuation(u_, target, parts, [this](double u) {
+    u_ = u;
+    apply_thumb_command();
+  });
+}
+
+bool Simulator::settle_thumb_force() {
+  // Secant iteration on the thumb command for sensed force = setpoint (the PD's fixed point),
+  // each step followed by continuation solves; the step is capped (friction is path-dependent,
+  // so the command is moved in small monotone pieces like the loop would move it).
+  const std::string& sensor = fingers_[0].finger->sensor;
+  const double f_set = hand_.control.thumb_force_setpoint_n;
+  const double cap = 0.5 * kDeg;
+  double g = 0;  // dF/du, estimated on the way
+  double u_prev = u_, f_prev = sensed_force_n(hand_, sensor, contacts_[0].f_n, opt_);
+  for (int it = 0; it < 200; ++it) {
+    const double f = sensed_force_n(hand_, sensor, contacts_[0].f_n, opt_);
+    const double e = f_set - f;
+    if (std::abs(e) <= opt_.force_settle_tolerance * f_set) return true;
+    if (it > 0 && std::abs(u_ - u_prev) > 1e-12) {
+      const double gn = (f - f_prev) / (u_ - u_prev);
+      if (gn > 0) g = gn;
+    }
+    const double du = g > 0 ? std::clamp(e / g, -cap, cap) : std::copysign(0.05 * kDeg, e);
+    u_prev = u_;
+    f_prev = f;
+    if ((du > 0 && u_ >= u_max_) || (du < 0 && u_ <= u_min_)) {
+      lost_ = "thumb command at its limit before the force setpoint was reached";
+      return false;
+    }
+    if (!move_thumb_to(u_ + du)) return false;
+  }
+  lost_ = "thumb force loop did not settle at its setpoint";
   return false;
 }
 
@@ -838,19 +1041,8 @@ bool Simulator::pd_period() {
   double du = (ctl.kp_deg_per_n * e + ctl.kd_deg_s_per_n * de) * kDeg;
   const double clamp = ctl.output_clamp_deg * kDeg;
   du = std::clamp(du, -clamp, clamp);
-  const double target = std::clamp(u_ + du, u_min_, u_max_);
-  // Continuation: a large command change is followed in increments so that each equilibrium
-  // solve starts close to its solution (the all-open state is also an equilibrium before lift).
-  const double inc = opt_.continuation_increment_deg * kDeg;
-  const int parts = std::max(1, static_cast<int>(std::ceil(std::abs(target - u_) / inc)));
-  const double start = u_;
-  for (int k = 1; k <= parts; ++k) {
-    u_ = start + (target - start) * k / parts;
-    apply_thumb_command();
-    touching_ = true;
-    if (!solve()) return false;
-  }
-  return true;
+  touching_ = true;
+  return move_thumb_to(u_ + du);
 }
 
 InHandStep Simulator::record(int step, int row) const {
@@ -860,6 +1052,7 @@ InHandStep Simulator::record(int step, int row) const {
   st.palm_servo_rad = palm_servo_;
   st.palm_fraction =
       table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad : 0;
+  st.center_m = Eigen::Vector3d(x_[0], x_[1], x_[2]);
   st.thumb_frame_rad = s_.phi[0];
   st.index_frame_rad = s_.phi[1];
   for (int i = 0; i < kF; ++i) {
@@ -919,8 +1112,7 @@ InHandResult Simulator::run() {
       int row = 0;
       for (int sub = 1; ok && sub <= opt_.substeps; ++sub) {
         row = (n - 1) * opt_.substeps + sub;
-        set_palm_row(row);
-        ok = solve();
+        ok = move_palm_to(row);
         for (int k = 0; ok && k < opt_.pd_periods; ++k) ok = pd_period();
       }
       if (ok) result_.steps.push_back(finish(record(n, row)));
@@ -935,6 +1127,7 @@ InHandResult Simulator::run() {
   }
   result_.max_residual_n = max_residual_;
   result_.solves = solves_;
+  result_.snaps = snaps_;
   return result_;
 }
 
@@ -967,6 +1160,8 @@ InHandResult simulate_inhand(const Hand& hand, const InHandObject& object,
     throw std::invalid_argument("substeps and grasp periods must be >= 1, PD periods >= 0");
   if (hand.fingers.size() < static_cast<size_t>(kF))
     throw std::invalid_argument("in-hand rotation needs thumb, index and middle (3 fingers)");
+  if (!(options.grasp_preload_m >= 0 && options.grasp_preload_m < 0.5 * object.diameter_m))
+    throw std::invalid_argument("grasp preload must lie in [0, object radius)");
   if (!(options.gravity_direction.norm() > 0))
     throw std::invalid_argument("gravity direction must be non-zero");
   Simulator sim(hand, object, options);

@@ -11,15 +11,19 @@
 //     touch within pad_half_angle of each pad normal, leave the thumb servo its margin and are
 //     balanced within the friction cones (grasp::wrench_balance, μ = contact.friction_mu).
 //     Ranked by distance from mid-range (Liégeois' criterion) plus closeness to normal contact
-//     (Sec. III.C: "in normal contact"); the first that survives closing and lift-off in the
-//     full model below is the grasp.
+//     (Sec. III.C: "in normal contact"). Stage G from a candidate: index and middle press
+//     grasp_preload past first touch (ramped in), the thumb's force loop is brought to its steady
+//     state (sensed force = setpoint: the incremental PD has integral action), the weight is
+//     ramped in, then the PD loop runs grasp_periods periods. The first candidate that keeps all
+//     three contacts is the grasp.
 //  2. Contact. Each pad is a point on the silicone skin with a normal stiffness k_n and a shear
 //     stiffness k_t = shear_ratio·k_n (penalty regularisation of the rigid contact of Eq. 10):
-//     normal force k_n·δ along the sphere normal, δ = r − ‖t_i − o‖ the skin compression;
-//     tangential force k_t·(t_i − a_i)_tangential with a_i the object's material point stuck to
-//     the pad. Coulomb's law ‖F_t‖ ≤ μ F_n: a contact outside its cone slides (return mapping:
-//     the anchor a_i moves until ‖F_t‖ = μ F_n). The contact point on the object is
-//     c_i = o + r (t_i − o)/‖t_i − o‖, exactly on the sphere (Eq. 10).
+//     normal force k_n·δ along the sphere normal, δ = r − ‖t_i − o‖ the skin compression, its
+//     corner at δ = 0 rounded over 5 µm; tangential force k_t·(t_i − a_i)_tangential with a_i the
+//     object's material point stuck to the pad, capped at the cone μ F_n by a smooth minimum
+//     inside the solve (Coulomb). A contact on its cone slides: its anchor follows the pad after
+//     the solve. The contact point on the object is c_i = o + r (t_i − o)/‖t_i − o‖, exactly on
+//     the sphere (Eq. 10).
 //  3. Equilibrium (Eq. 11 with α = 0: the quasi-static process is "a sequence of stable grasping
 //     actions"). Unknowns: object position p, object rotation, base angles β_1..3. Residuals:
 //       Σ F_i + m g = 0,   Σ (c_i − o) × F_i = 0                 (object wrench, Eq. 11)
@@ -37,7 +41,11 @@
 //     (the paper's R2 stage).
 //  5. Palm. Step n sets the palm servo to the fraction n/N of its full travel; frame angles from
 //     the palm fold table (quasi-static palm equilibrium, Eq. 9 generalised). Each step is split
-//     into sub-steps, each followed by PD loop periods, so the friction path is resolved.
+//     into sub-steps, each followed by PD loop periods; every change of palm or thumb command is
+//     followed by continuation (≤ continuation_increment per solve, halved on a failed solve).
+//     Where the path of equilibria turns (a snap, e.g. a compliant base leaving its stop) the
+//     next equilibrium is found by overdamped pseudo-time steps; the grasp is lost when the
+//     state settles with a contact open or without equilibrium.
 //  The object's rotation is the twist about z of its orientation relative to the state after
 //  lift-off (the rotation of Eq. 12 summed over the steps); its translation is the displacement
 //  of its centre from there.
@@ -90,10 +98,16 @@ struct InHandOptions {
   int grasp_grid_thumb = 12;
   int grasp_grid_fingers = 6;
   int grasp_grid_thumb_base = 3;
-  int grasp_attempts = 12;
+  int grasp_attempts = 24;
   // Each grid start is refined by least squares towards normal contact of all three pads, with
   // this weight on mid-range joints (dimensionless rows; see inhand_simulation.cpp).
   bool grasp_refine = true;
+  // [E] Index and middle are position-controlled to postures that press their pads this far into
+  // the skin at first touch (the sphere is placed through the pads with radius r − δ_pre), so
+  // all three contacts start loaded: k_n·δ_pre = 1 N, half the thumb's 200 g setpoint each.
+  // At 0 the squeeze comes from the thumb alone and one finger of a tripod is often left
+  // unloaded; its contact then opens at lift-off.
+  double grasp_preload_m = 0.25e-3;
   double grasp_mid_range_weight = 0.05;
   // Fraction of the palm servo's full travel covered over the N steps (1: adducted → abducted;
   // 0: the palm held still, a control case).
@@ -104,8 +118,10 @@ struct InHandOptions {
   bool thumb_on_free_path = true;
   // Largest thumb command change per equilibrium solve (numerical continuation only).
   double continuation_increment_deg = 0.02;
+  // Stage G's end: the force loop at its steady state, sensed thumb force within this share of
+  // the setpoint (the ADC's quantum is ≈ 0.4 % of it).
+  double force_settle_tolerance = 0.01;
   double residual_tolerance_n = 1e-8;  // equilibrium residual accepted at every solve
-  int max_slip_iterations = 60;        // return-mapping passes per solve
 };
 
 struct InHandFingerState {
@@ -126,6 +142,7 @@ struct InHandStep {
   double rotation_rad = 0;  // twist about z since lift-off (signed, right-hand about +z)
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
   double translation_norm_m = 0;
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  // sphere centre, palm frame
   std::array<InHandFingerState, kInHandFingers> fingers{};
   double thumb_command_rad = 0;  // thumb servo angle (tendon excursion / pulley radius)
   double thumb_sensed_force_n = 0;
@@ -151,6 +168,7 @@ struct InHandResult {
   std::string lost_reason;
   double max_residual_n = 0;  // over every solve
   int solves = 0;
+  int snaps = 0;  // equilibria reached past a limit point of the path (overdamped relaxation)
 };
 
 // Thrown (std::invalid_argument) for a non-positive diameter, mass or step count, a hand with

@@ -1,8 +1,10 @@
-// In-hand rotation (model/inhand, Sec. III.C, Eq. 10–12). The simulation tests need a grasp; on
-// the hands shipped today the grasp search finds none (model/inhand/README.md), so they skip
-// with that reason and activate as soon as a grasp exists. The rest run unconditionally.
+// In-hand rotation (model/inhand, Sec. III.C, Eq. 10–12). The simulation tests run on
+// examples/hands/tripod_thumb.yaml, the one shipped hand on which tripod grasps exist; on the
+// built-in hand and the opposed-thumb example the search finds none (model/inhand/README.md).
 #include <gtest/gtest.h>
 #include <unistd.h>
+
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdio>
@@ -27,16 +29,10 @@ Hand opposed_hand() {
   return foldhand::model::load_hand_file(kOpposed);
 }
 
-// Runs the simulation; skips the calling test when no grasp exists (the documented state).
-bool run_or_skip(const Hand& h, const ih::InHandObject& obj, const ih::InHandOptions& opt,
-                 ih::InHandResult& out, std::string& why) {
-  try {
-    out = ih::simulate_inhand(h, obj, opt);
-    return true;
-  } catch (const std::invalid_argument& e) {
-    why = e.what();
-    return false;
-  }
+const std::string kTripod = std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/tripod_thumb.yaml";
+
+Hand tripod_hand() {
+  return foldhand::model::load_hand_file(kTripod);
 }
 
 std::string tmp(const std::string& tag) {
@@ -118,32 +114,68 @@ TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
     }
 }
 
-// Equilibrium, Eq. 10 and the friction cones at every step (active once a grasp exists).
+// Equilibrium, Eq. 10 and the friction cones at every recorded step.
 TEST(InHand, EveryStepIsAnEquilibriumOnTheSphereWithinTheCones) {
-  const Hand h = opposed_hand();
+  const Hand h = tripod_hand();
   ih::InHandOptions opt;
-  ih::InHandResult r;
-  std::string why;
-  if (!run_or_skip(h, {0.065, 0.011}, opt, r, why)) GTEST_SKIP() << why;
-  ASSERT_FALSE(r.steps.empty());
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011}, opt);
+  ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;  // the grasp and at least one palm step
+  EXPECT_LE(r.max_residual_n, opt.residual_tolerance_n);
   for (const auto& s : r.steps) {
     EXPECT_LE(s.residual_n, opt.residual_tolerance_n) << "step " << s.step;
     for (const auto& f : s.fingers) {
-      EXPECT_NEAR((f.contact_point_m - (r.grasp.center_m + s.translation_m)).norm(), 0.0325, 1e-9);
-      if (!f.sliding) {
-        EXPECT_LE(f.tangential_force_n, h.contact.friction_mu * f.normal_force_n * (1 + 1e-6));
-      }
+      EXPECT_NEAR((f.contact_point_m - s.center_m).norm(), 0.0325, 1e-12) << "step " << s.step;
+      EXPECT_GT(f.normal_force_n, 0.0) << "step " << s.step;
+      EXPECT_LE(f.tangential_force_n, h.contact.friction_mu * f.normal_force_n * (1 + 1e-9));
     }
+    // The object's wrench balance, recomputed here from the reported contacts and the weight.
+    Eigen::Vector3d force = 0.011 * opt.gravity_m_s2 * opt.gravity_direction.normalized();
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (const auto& f : s.fingers) {
+      force += f.force_n;
+      moment += (f.contact_point_m - s.center_m).cross(f.force_n);
+    }
+    EXPECT_LT(force.norm(), 1e-6) << "step " << s.step;
+    EXPECT_LT(moment.norm() / 0.0325, 1e-6) << "step " << s.step;
   }
+  if (!r.completed) {
+    EXPECT_FALSE(r.lost_reason.empty());
+  }
+}
+
+// Stage G ends with the force loop at its setpoint, and the PD loop then holds it (with the
+// earlier gains k_p = 1.5 deg/N, k_d = 0.05 deg s/N the loop was unstable on this plant: the
+// force swung between 0.1 and 4.2 N at the clamp).
+TEST(InHand, ThumbForceLoopHoldsItsSetpointAfterTheGrasp) {
+  const Hand h = tripod_hand();
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+  ASSERT_FALSE(r.steps.empty());
+  const double f_set = h.control.thumb_force_setpoint_n;
+  EXPECT_NEAR(r.steps[0].thumb_sensed_force_n, f_set, 0.05 * f_set);
+  EXPECT_TRUE(r.steps[0].force_held);
+  // The true force stays within the sensor's error of the setpoint.
+  EXPECT_NEAR(r.steps[0].fingers[0].normal_force_n, f_set, 0.05 * f_set);
 }
 
 TEST(InHand, PalmHeldStillDoesNotRotateTheObject) {
   ih::InHandOptions opt;
   opt.palm_travel_fraction = 0;
-  ih::InHandResult r;
-  std::string why;
-  if (!run_or_skip(opposed_hand(), {0.065, 0.011}, opt, r, why)) GTEST_SKIP() << why;
-  EXPECT_NEAR(r.rotation_rad, 0.0, 1e-6);
+  const ih::InHandResult r = ih::simulate_inhand(tripod_hand(), {0.065, 0.011}, opt);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_TRUE(r.completed) << r.lost_reason;
+  EXPECT_NEAR(r.rotation_rad, 0.0, 1e-4);  // PD dither at the ADC quantum only
+  EXPECT_LT(r.translation_norm_m, 1e-5);
+}
+
+// Opening the palm turns the object about z (Sec. III.C): the first palm step already does.
+TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
+  const ih::InHandResult r = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
+  ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+  EXPECT_GT(std::abs(r.steps[1].rotation_rad), 1.0 * M_PI / 180) << r.steps[1].rotation_rad;
+  // The run is deterministic (no random draw anywhere).
+  const ih::InHandResult again = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
+  ASSERT_EQ(again.steps.size(), r.steps.size());
+  EXPECT_EQ(again.rotation_rad, r.rotation_rad);
 }
 
 TEST(InHand, CliJsonAndBadInput) {
@@ -153,14 +185,18 @@ TEST(InHand, CliJsonAndBadInput) {
   EXPECT_EQ(run_cli("inhand --diameter-mm -5 --mass-g 11 --out " + file, out, err), 2);
   EXPECT_FALSE(std::ifstream(file).good());
   EXPECT_NE(slurp(err).find("--diameter-mm"), std::string::npos);
-  // No grasp (the default hand today): exit 2, the reason on stderr, nothing written; with a
-  // grasp, the JSON carries the documented keys.
-  const int rc = run_cli(
-      "inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file, out, err);
-  if (rc == 2) {
-    EXPECT_FALSE(std::ifstream(file).good());
-    EXPECT_NE(slurp(err).find("grasp"), std::string::npos) << slurp(err);
-  } else {
+  // No grasp (the opposed-thumb example): exit 2, the reason on stderr, nothing written.
+  EXPECT_EQ(
+      run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file,
+              out, err),
+      2);
+  EXPECT_FALSE(std::ifstream(file).good());
+  EXPECT_NE(slurp(err).find("grasp"), std::string::npos) << slurp(err);
+  // With a grasp (the tripod example) the JSON carries the documented keys.
+  {
+    const int rc =
+        run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file,
+                out, err);
     ASSERT_EQ(rc, 0) << slurp(err);
     const std::string j = slurp(file);
     for (const char* k :

@@ -1,6 +1,6 @@
-// One in-hand rotation run (Sec. III.C): grasp search, stage G and the 10 palm steps on the
-// opposed-thumb example hand with the 65 mm / 11 g object. While the grasp search finds no grasp
-// (model/inhand/README.md) this times the search up to its reported failure.
+// One in-hand rotation run (Sec. III.C) with the 65 mm / 11 g object: grasp search, stage G and
+// the palm steps (until the grasp is lost) on the tripod-thumb example hand, and the grasp
+// search alone, to its reported failure, on the built-in hand (model/inhand/README.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -10,9 +10,11 @@
 #include "model/inhand/inhand_simulation.hpp"
 
 static void BM_InHand65(benchmark::State& state) {
-  // examples/hands/opposed_thumb.yaml: the default hand with the thumb mount yawed 180°.
+  // examples/hands/tripod_thumb.yaml: the default hand with the thumb mount rpy (60, 0, −165)°;
+  // argument 0: the built-in hand as it is.
   auto hand = foldhand::model::default_hand();
-  hand.fingers[0].mount.rpy_rad = Eigen::Vector3d(0, 0, M_PI);
+  if (state.range(0) == 1)
+    hand.fingers[0].mount.rpy_rad = Eigen::Vector3d(60, 0, -165) * (M_PI / 180);
   namespace ih = foldhand::model::inhand;
   bool grasped = false;
   for (auto _ : state) {
@@ -24,8 +26,8 @@ static void BM_InHand65(benchmark::State& state) {
       grasped = false;
     }
   }
-  state.SetLabel(grasped ? "full 10-step simulation" : "grasp search only (no grasp found)");
+  state.SetLabel(grasped ? "grasp, stage G and palm steps" : "grasp search only (no grasp found)");
 }
-BENCHMARK(BM_InHand65)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InHand65)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -187,6 +187,7 @@ struct EquilibriumResidual {
   // Relaxation through a snap (Simulator::relax): viscous terms −c (x − x_prev) on the object
   // and base rows, one backward-Euler step of overdamped motion; nullptr in equilibrium solves.
   const std::array<double, kEqVars>* x_prev = nullptr;
+  double damping_scale = 1;  // pseudo-time step grows as the motion settles
 
   template <typename T>
   bool operator()(const T* x, T* res) const {
@@ -244,11 +245,12 @@ struct EquilibriumResidual {
       // Damping as stiff as the skin: k_n per metre of the centre, per radian at the surface
       // (w is the rotation since the last solve) and per radian at each finger's pad.
       for (int j = 0; j < 3; ++j) {
-        res[j] -= T(P->k_n) * (x[j] - T((*x_prev)[j]));
-        res[3 + j] -= T(P->k_n * P->r) * x[3 + j];
+        res[j] -= T(damping_scale * P->k_n) * (x[j] - T((*x_prev)[j]));
+        res[3 + j] -= T(damping_scale * P->k_n * P->r) * x[3 + j];
       }
       for (int i = 0; i < kF; ++i)
-        res[6 + i] -= T(P->k_n * (*fingers)[i].lever_m) * (x[6 + i] - T((*x_prev)[6 + i]));
+        res[6 + i] -=
+            T(damping_scale * P->k_n * (*fingers)[i].lever_m) * (x[6 + i] - T((*x_prev)[6 + i]));
     }
     return true;
   }
@@ -428,11 +430,13 @@ class Simulator {
   void refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
               std::array<Eigen::Vector3d, kF>& n) const;
   bool solve();  // equilibrium with stick/slip (item 2–3); false when the grasp is lost
-  bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr);
+  bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr,
+                           double damping_scale = 1);
   void update_sliding_anchors();
   bool relax();  // overdamped motion to the equilibrium past a snap
   void evaluate_state();
   bool pd_period();
+  double pd_increment();  // the loop's command change for the present sensed force
   template <typename Set>
   bool continuation(double from, double to, int parts, Set set);
   bool move_palm_to(double row);      // continuation in the palm, solving on the way
@@ -815,9 +819,11 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   return ok;
 }
 
-bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev) {
+bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
+                                    double damping_scale) {
   EquilibriumResidual* fn = new EquilibriumResidual;
   fn->x_prev = x_prev;
+  fn->damping_scale = damping_scale;
   fn->fingers = &fingers_;
   fn->s = &s_;
   fn->P = &P_;
@@ -897,8 +903,16 @@ void Simulator::update_sliding_anchors() {
 bool Simulator::relax() {
   for (int it = 0; it < 400; ++it) {
     const std::array<double, kEqVars> prev = x_;
-    solve_fixed_anchors(&prev);
+    // Backward-Euler steps whose size grows while the motion settles (damping ×0.8 per step,
+    // down to 10⁻⁴ of the skin's stiffness), so the end converges like an equilibrium solve.
+    solve_fixed_anchors(&prev, std::max(1e-4, std::pow(0.8, it)));
     update_sliding_anchors();
+    // The force loop keeps running while the grasp moves: one PD command update per pseudo-time
+    // step (without it the thumb is held and the grasp only loosens).
+    if (touching_) {
+      u_ = std::clamp(u_ + pd_increment(), u_min_, u_max_);
+      apply_thumb_command();
+    }
     double move = 0;
     for (int j = 0; j < 3; ++j) move = std::max(move, std::abs(x_[j] - prev[j]));
     for (int i = 0; i < kF; ++i)
@@ -1030,7 +1044,7 @@ bool Simulator::settle_thumb_force() {
 }
 
 // One period of the thumb's discrete PD force loop (item 4), then the new equilibrium.
-bool Simulator::pd_period() {
+double Simulator::pd_increment() {
   const Control& ctl = hand_.control;
   const double sensed =
       sensed_force_n(hand_, fingers_[0].finger->sensor, touching_ ? contacts_[0].f_n : 0.0, opt_);
@@ -1038,9 +1052,13 @@ bool Simulator::pd_period() {
   const double de = have_e_prev_ && ctl.loop_period_s > 0 ? (e - e_prev_) / ctl.loop_period_s : 0;
   e_prev_ = e;
   have_e_prev_ = true;
-  double du = (ctl.kp_deg_per_n * e + ctl.kd_deg_s_per_n * de) * kDeg;
+  const double du = (ctl.kp_deg_per_n * e + ctl.kd_deg_s_per_n * de) * kDeg;
   const double clamp = ctl.output_clamp_deg * kDeg;
-  du = std::clamp(du, -clamp, clamp);
+  return std::clamp(du, -clamp, clamp);
+}
+
+bool Simulator::pd_period() {
+  const double du = pd_increment();
   touching_ = true;
   return move_thumb_to(u_ + du);
 }

@@ -394,7 +394,11 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     } else {
       doc.paragraph(
           "Not every object could be simulated to the end on this hand (see the notes), "
-          "so Table III's trend is not checked here.");
+          "so Table III's trend is not checked here. On the built-in hand the thumb (pointing "
+          "along the fingers) never faces index and middle, so no tripod grasp exists; "
+          "examples/hands/tripod_thumb.yaml turns it into palmar abduction and grasps the 65 and "
+          "75 mm spheres (`foldhand inhand --hand examples/hands/tripod_thumb.yaml`, "
+          "model/inhand/README.md).");
     }
     results["inhand"] = j;
   }

@@ -125,8 +125,8 @@ contact:
 
 control:
   thumb_force_setpoint_n: 1.96133   # 200 g
-  kp_deg_per_n: 1.5
-  kd_deg_s_per_n: 0.05
+  kp_deg_per_n: 0.3
+  kd_deg_s_per_n: 0.001
   loop_period_ms: 10
   output_clamp_deg: 3
   max_fingertip_force_n: 20

@@ -421,8 +421,8 @@ contact:
 # Thumb force control and safety limits, as the firmware runs them
 control:
   thumb_force_setpoint_n: 1.96133
-  kp_deg_per_n: 1.5
-  kd_deg_s_per_n: 0.05
+  kp_deg_per_n: 0.3
+  kd_deg_s_per_n: 0.001
   loop_period_ms: 10
   output_clamp_deg: 3
   max_fingertip_force_n: 20

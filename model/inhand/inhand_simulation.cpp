@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "model/grasp/grasp_feasibility.hpp"
@@ -1208,7 +1209,16 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
       row.rotation_rad = r.rotation_rad;
       row.translation_m = r.translation_norm_m;
       row.max_residual_n = r.max_residual_n;
-      row.note = r.lost_reason;
+      if (!r.completed && !r.steps.empty()) {
+        // Say how far the palm got: the figures are those of the last equilibrium.
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "grasp held to palm fraction %.2f, lost before %.2f: ",
+                      r.steps.back().palm_fraction,
+                      std::min(1.0, r.steps.back().palm_fraction + 1.0 / options.steps));
+        row.note = buf + r.lost_reason;
+      } else {
+        row.note = r.lost_reason;
+      }
     } catch (const std::exception& e) {
       row.note = e.what();
     }

@@ -66,10 +66,11 @@ struct InHandObject {
 };
 
 struct InHandOptions {
-  int steps = 10;          // N palm steps from adducted (0) to abducted (N) (Sec. IV.B: 10 cycles)
-  int substeps = 4;        // palm increments per step (friction path resolution)
-  int pd_periods = 5;      // PD loop periods after each palm sub-step
-  int grasp_periods = 60;  // PD loop periods to close the grasp (stage G) before and after lift
+  int steps = 10;      // N palm steps from adducted (0) to abducted (N) (Sec. IV.B: 10 cycles)
+  int substeps = 4;    // palm increments per step (friction path resolution)
+  int pd_periods = 5;  // PD loop periods after each palm sub-step
+  int grasp_periods =
+      60;  // PD loop periods run after lift-off, the loop started at its settled state
   // Gravity in the palm base frame; default +z: palm facing down, the sphere hangs from the
   // fingertips and its weight is carried by friction (the hand picks objects from a workbench).
   Eigen::Vector3d gravity_direction = Eigen::Vector3d::UnitZ();

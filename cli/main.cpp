@@ -30,8 +30,9 @@ void emit(const std::string& text, const std::string& out_path) {
 
 int main(int argc, char** argv) {
   using namespace foldhand;
-  CLI::App app{"foldhand: design studies, spring/geometry tuning and sensor calibration for "
-               "tendon-driven hands with a folding palm"};
+  CLI::App app{
+      "foldhand: design studies, spring/geometry tuning and sensor calibration for "
+      "tendon-driven hands with a folding palm"};
   app.set_version_flag("--version", std::string("foldhand ") + kVersion);
   app.require_subcommand(1);
   auto& reg = cli::registry();

@@ -12,8 +12,8 @@
 
 #define HAND_CONTROL_FLAG_SATURATED 1u  /* thumb sensor saturated */
 #define HAND_CONTROL_FLAG_OVER_LIMIT 2u /* some fingertip at or above the force limit */
-#define HAND_CONTROL_FLAG_BACKED_OFF 4u /* the step released the thumb instead of running the PD \
-                                         */
+/* the step released the thumb instead of running the PD */
+#define HAND_CONTROL_FLAG_BACKED_OFF 4u
 
 typedef struct hand_controller {
   hand_thumb_pd_state pd;

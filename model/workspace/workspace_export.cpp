@@ -106,7 +106,8 @@ void plot_workspace(const WorkspaceResult& r, const std::string& png_path, const
     char rgb[16];
     std::snprintf(rgb, sizeof rgb, "#%02x%02x%02x", c[0], c[1], c[2]);
     if (i) plot += ", ";
-    plot += "'" + name + "' with points pt 7 ps 0.2 lc rgb '" + rgb + "' title '" + r.fingers[i].name + "'";
+    plot += "'" + name + "' with points pt 7 ps 0.2 lc rgb '" + rgb + "' title '" +
+            r.fingers[i].name + "'";
   }
   char vol[160];
   std::snprintf(vol, sizeof vol, "hull %.1f cm^3, voxel %.1f cm^3", r.hand.hull_m3 * 1e6,

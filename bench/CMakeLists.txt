@@ -6,4 +6,5 @@ foreach(src ${bench_srcs})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE foldhand_studies foldhand_firmware_params foldhand_optimize
     foldhand_calibrate foldhand_model benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE FOLDHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

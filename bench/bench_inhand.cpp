@@ -7,14 +7,15 @@
 #include <stdexcept>
 
 #include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 
 static void BM_InHand65(benchmark::State& state) {
-  // examples/hands/tripod_thumb.yaml: the default hand with the thumb mount rpy (60, 0, −165)°;
-  // argument 0: the built-in hand as it is.
-  auto hand = foldhand::model::default_hand();
-  if (state.range(0) == 1)
-    hand.fingers[0].mount.rpy_rad = Eigen::Vector3d(60, 0, -165) * (M_PI / 180);
+  // Argument 1: examples/hands/tripod_thumb.yaml; 0: the built-in hand as it is.
+  const foldhand::model::Hand hand =
+      state.range(0) == 1 ? foldhand::model::load_hand_file(std::string(FOLDHAND_SOURCE_DIR) +
+                                                            "/examples/hands/tripod_thumb.yaml")
+                          : foldhand::model::default_hand();
   namespace ih = foldhand::model::inhand;
   bool grasped = false;
   for (auto _ : state) {

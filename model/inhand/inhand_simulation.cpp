@@ -137,9 +137,6 @@ ContactEval<T> eval_contact(const Params& P, const Vec3<T>& o, const T* w,
   e.outward = d / dist;
   e.point = o + e.outward * T(P.r);  // Eq. 10: ‖c − o‖ = r exactly
   e.delta = T(P.r) - dist - T(P.delta_offset);
-  e.f_n = T(0);
-  e.f_t = Vec3<T>::Zero();
-  e.force = Vec3<T>::Zero();
   // Normal force: the penalty k_n·δ, its corner at δ = 0 rounded over a width w = kContactWidth
   // (softplus), so the Levenberg–Marquardt solves meet no kink where a pad lifts off; the force at
   // δ = 0 is k_n·w·ln 2 (≈ 7 mN), negligible against the 2 N setpoint.
@@ -1022,7 +1019,7 @@ bool Simulator::settle_thumb_force() {
   const double f_set = hand_.control.thumb_force_setpoint_n;
   const double cap = 0.5 * kDeg;
   double g = 0;  // dF/du, estimated on the way
-  double u_prev = u_, f_prev = sensed_force_n(hand_, sensor, contacts_[0].f_n, opt_);
+  double u_prev = u_, f_prev = 0;
   for (int it = 0; it < 200; ++it) {
     const double f = sensed_force_n(hand_, sensor, contacts_[0].f_n, opt_);
     const double e = f_set - f;

@@ -16,6 +16,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/inhand/inhand_simulation.hpp"
+#include "tests/support/cli_run.hpp"
 
 namespace ih = foldhand::model::inhand;
 using foldhand::model::Hand;
@@ -39,16 +40,8 @@ std::string tmp(const std::string& tag) {
   return (std::ostringstream() << "/tmp/foldhand_inhand_" << tag << "_" << getpid()).str();
 }
 
-int run_cli(const std::string& args, const std::string& out, const std::string& err) {
-  const std::string cmd = std::string(FOLDHAND_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
+using foldhand::testing::run_cli;
+using foldhand::testing::slurp;
 
 }  // namespace
 
@@ -179,33 +172,25 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
 }
 
 TEST(InHand, CliJsonAndBadInput) {
-  const std::string out = tmp("out") + ".json", err = tmp("err"), file = tmp("file") + ".json";
+  const std::string file = tmp("file") + ".json";
   // Bad input: exit 2, nothing written.
   std::remove(file.c_str());
-  EXPECT_EQ(run_cli("inhand --diameter-mm -5 --mass-g 11 --out " + file, out, err), 2);
+  auto r = run_cli("inhand --diameter-mm -5 --mass-g 11 --out " + file);
+  EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_FALSE(std::ifstream(file).good());
-  EXPECT_NE(slurp(err).find("--diameter-mm"), std::string::npos);
+  EXPECT_NE(r.out.find("--diameter-mm"), std::string::npos) << r.out;
   // No grasp (the opposed-thumb example): exit 2, the reason on stderr, nothing written.
-  EXPECT_EQ(
-      run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file,
-              out, err),
-      2);
+  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file);
+  EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_FALSE(std::ifstream(file).good());
-  EXPECT_NE(slurp(err).find("grasp"), std::string::npos) << slurp(err);
+  EXPECT_NE(r.out.find("grasp"), std::string::npos) << r.out;
   // With a grasp (the tripod example) the JSON carries the documented keys.
-  {
-    const int rc =
-        run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file,
-                out, err);
-    ASSERT_EQ(rc, 0) << slurp(err);
-    const std::string j = slurp(file);
-    for (const char* k :
-         {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
-          "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"", "\"diameter_mm\"",
-          "\"mass_g\"", "\"version\"", "\"hand_sha256\""})
-      EXPECT_NE(j.find(k), std::string::npos) << k;
-  }
-  std::remove(out.c_str());
-  std::remove(err.c_str());
+  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string j = slurp(file);
+  for (const char* k : {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
+                        "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"",
+                        "\"diameter_mm\"", "\"mass_g\"", "\"version\"", "\"hand_sha256\""})
+    EXPECT_NE(j.find(k), std::string::npos) << k;
   std::remove(file.c_str());
 }

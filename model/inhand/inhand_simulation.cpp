@@ -587,16 +587,6 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
   std::vector<double> fractions;
   const int nf = std::max(1, opt_.grasp_grid_fingers);
   for (int j = 1; j <= nf; ++j) fractions.push_back(0.15 + 0.7 * (j - 1) / std::max(1, nf - 1));
-  // Thumb base: a few angles across its range; index and middle bases start unloaded.
-  std::vector<double> thumb_base;
-  const int nb = std::max(1, opt_.grasp_grid_thumb_base);
-  for (int j = 0; j < nb; ++j) {
-    const double s = nb == 1 ? 0.5 : double(j) / (nb - 1);
-    (void)s;  // at first touch the base is unloaded: a base grid would start off equilibrium
-    thumb_base.push_back(std::clamp(th.beta0, th.chain.base_min, th.chain.base_max));
-    break;
-  }
-
   auto norm2 = [](double v, double lo, double hi) {
     const double half = 0.5 * (hi - lo);
     if (!(half > 0)) return 0.0;
@@ -608,101 +598,101 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
   grasp::FeasibilityOptions fo;
   fo.friction_mu = P_.mu;
   for (size_t it = 0; it < thumb_postures.size(); ++it)
-    for (double bt : thumb_base)
-      for (double fi : fractions)
-        for (double fm : fractions) {
-          GraspCandidate c;
-          c.tension = thumb_tension[it];
-          c.theta[0] = thumb_postures[it];
-          c.beta[0] = bt;
-          for (int i = 1; i < kF; ++i) {
-            const FingerChain& ch = fingers_[i].chain;
-            c.beta[i] = std::clamp(fingers_[i].beta0, ch.base_min, ch.base_max);
-            const double f = i == 1 ? fi : fm;
-            for (int k = 0; k < ch.n; ++k)
-              c.theta[i][k] = ch.joint_min[k] + f * (ch.joint_max[k] - ch.joint_min[k]);
-          }
-          std::array<Eigen::Vector3d, kF> t, n;
-          for (int i = 0; i < kF; ++i) {
-            const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
-            pad(fingers_[i].chain, q.data(), t[i], n[i]);
-          }
-          if (opt_.grasp_refine) refine(c, t, n);
-          if (springs && opt_.thumb_on_free_path) {  // exactly on the path the solve follows
-            c.theta[0] = free_path(th, c.tension);
-            const auto q = joint_vector(th.chain, s_.phi[0], c.beta[0], c.theta[0]);
-            pad(th.chain, q.data(), t[0], n[0]);
-          }
-          Eigen::Vector3d centres[2];
-          // Placed through the pads with radius r − δ_pre: the real sphere then presses every pad
-          // δ_pre into its skin (index and middle commanded that far past first touch).
-          const int nc = sphere_through(t[0], t[1], t[2], P_.r - opt_.grasp_preload_m, centres);
-          n_total += 2;
-          for (int s = 0; s < nc; ++s) {
-            const Eigen::Vector3d o = centres[s];
-            ++n_reach;
-            if (o.z() < P_.r) continue;  // the sphere must clear the palm plane z = 0
-            ++n_palm;
-            std::array<Eigen::Vector3d, kF> u;
-            bool on_pad = true;
-            double facing = 0;
-            for (int i = 0; i < kF; ++i) {
-              u[i] = (o - t[i]).normalized();  // inward normal at the contact
-              const double cf = n[i].dot(u[i]);
-              on_pad = on_pad && cf >= cos_pad;
-              facing += (1 - cf) * (1 - cf);
-            }
-            if (!on_pad) continue;
-            ++n_pad;
-            double exc = 0;
-            for (int k = 0; k < th.chain.n; ++k)
-              exc +=
-                  th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
-            if (exc > max_excursion) continue;
-            ++n_servo;
-            // Normal forces: the thumb at its setpoint, index and middle any pair on a small
-            // grid (from min_force_share to 3× the setpoint, plus the least-squares pair that
-            // best cancels the thumb); the grasp exists if for one of them friction closes the
-            // wrench within the cones (object rows; the compliant bases settle in the
-            // equilibrium of item 3: with β held at this start their rows would over-determine
-            // the tangential forces).
-            Eigen::Matrix<double, 3, 2> A;
-            A << u[1], u[2];
-            Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
-            std::vector<Eigen::Vector2d> pairs;
-            for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt_.min_force_share * f_set);
-            pairs.push_back(fl);
-            const int ng = 6;
-            for (int a = 0; a < ng; ++a)
-              for (int b2 = 0; b2 < ng; ++b2) {
-                const double lo = opt_.min_force_share, hi = 3.0;
-                pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
-                                   f_set * (lo + (hi - lo) * b2 / (ng - 1)));
-              }
-            grasp::Feasibility fz;
-            for (const Eigen::Vector2d& pr : pairs) {
-              std::vector<grasp::LoadedContact> lc(kF);
-              for (int i = 0; i < kF; ++i) {
-                lc[static_cast<size_t>(i)].position_m = t[i];
-                lc[static_cast<size_t>(i)].normal = u[i];
-                lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
-              }
-              fz = grasp::wrench_balance(lc, {}, o, fo);
-              if (fz.feasible) break;
-            }
-            if (!fz.feasible) continue;
-            ++n_balance;
-            c.center = o;
-            c.score = opt_.normal_contact_weight * facing;
-            for (int i = 0; i < kF; ++i) {
-              const FingerChain& ch = fingers_[i].chain;
-              c.score += norm2(c.beta[i], ch.base_min, ch.base_max);
-              for (int k = 0; k < ch.n; ++k)
-                c.score += norm2(c.theta[i][k], ch.joint_min[k], ch.joint_max[k]);
-            }
-            out.push_back(c);
-          }
+    for (double fi : fractions)
+      for (double fm : fractions) {
+        GraspCandidate c;
+        c.tension = thumb_tension[it];
+        c.theta[0] = thumb_postures[it];
+        // Every base starts at its unloaded angle: at first touch nothing loads it yet (a grid of
+        // base angles would start the grasp off equilibrium); the equilibrium then settles them.
+        for (int i = 0; i < kF; ++i) {
+          const FingerChain& ch = fingers_[i].chain;
+          c.beta[i] = std::clamp(fingers_[i].beta0, ch.base_min, ch.base_max);
+          if (i == 0) continue;
+          const double f = i == 1 ? fi : fm;
+          for (int k = 0; k < ch.n; ++k)
+            c.theta[i][k] = ch.joint_min[k] + f * (ch.joint_max[k] - ch.joint_min[k]);
         }
+        std::array<Eigen::Vector3d, kF> t, n;
+        for (int i = 0; i < kF; ++i) {
+          const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
+          pad(fingers_[i].chain, q.data(), t[i], n[i]);
+        }
+        if (opt_.grasp_refine) refine(c, t, n);
+        if (springs && opt_.thumb_on_free_path) {  // exactly on the path the solve follows
+          c.theta[0] = free_path(th, c.tension);
+          const auto q = joint_vector(th.chain, s_.phi[0], c.beta[0], c.theta[0]);
+          pad(th.chain, q.data(), t[0], n[0]);
+        }
+        Eigen::Vector3d centres[2];
+        // Placed through the pads with radius r − δ_pre: the real sphere then presses every pad
+        // δ_pre into its skin (index and middle commanded that far past first touch).
+        const int nc = sphere_through(t[0], t[1], t[2], P_.r - opt_.grasp_preload_m, centres);
+        n_total += 2;
+        for (int s = 0; s < nc; ++s) {
+          const Eigen::Vector3d o = centres[s];
+          ++n_reach;
+          if (o.z() < P_.r) continue;  // the sphere must clear the palm plane z = 0
+          ++n_palm;
+          std::array<Eigen::Vector3d, kF> u;
+          bool on_pad = true;
+          double facing = 0;
+          for (int i = 0; i < kF; ++i) {
+            u[i] = (o - t[i]).normalized();  // inward normal at the contact
+            const double cf = n[i].dot(u[i]);
+            on_pad = on_pad && cf >= cos_pad;
+            facing += (1 - cf) * (1 - cf);
+          }
+          if (!on_pad) continue;
+          ++n_pad;
+          double exc = 0;
+          for (int k = 0; k < th.chain.n; ++k)
+            exc += th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
+          if (exc > max_excursion) continue;
+          ++n_servo;
+          // Normal forces: the thumb at its setpoint, index and middle any pair on a small
+          // grid (from min_force_share to 3× the setpoint, plus the least-squares pair that
+          // best cancels the thumb); the grasp exists if for one of them friction closes the
+          // wrench within the cones (object rows; the compliant bases settle in the
+          // equilibrium of item 3: with β held at this start their rows would over-determine
+          // the tangential forces).
+          Eigen::Matrix<double, 3, 2> A;
+          A << u[1], u[2];
+          Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
+          std::vector<Eigen::Vector2d> pairs;
+          for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt_.min_force_share * f_set);
+          pairs.push_back(fl);
+          const int ng = 6;
+          for (int a = 0; a < ng; ++a)
+            for (int b2 = 0; b2 < ng; ++b2) {
+              const double lo = opt_.min_force_share, hi = 3.0;
+              pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
+                                 f_set * (lo + (hi - lo) * b2 / (ng - 1)));
+            }
+          grasp::Feasibility fz;
+          for (const Eigen::Vector2d& pr : pairs) {
+            std::vector<grasp::LoadedContact> lc(kF);
+            for (int i = 0; i < kF; ++i) {
+              lc[static_cast<size_t>(i)].position_m = t[i];
+              lc[static_cast<size_t>(i)].normal = u[i];
+              lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
+            }
+            fz = grasp::wrench_balance(lc, {}, o, fo);
+            if (fz.feasible) break;
+          }
+          if (!fz.feasible) continue;
+          ++n_balance;
+          c.center = o;
+          c.score = opt_.normal_contact_weight * facing;
+          for (int i = 0; i < kF; ++i) {
+            const FingerChain& ch = fingers_[i].chain;
+            c.score += norm2(c.beta[i], ch.base_min, ch.base_max);
+            for (int k = 0; k < ch.n; ++k)
+              c.score += norm2(c.theta[i][k], ch.joint_min[k], ch.joint_max[k]);
+          }
+          out.push_back(c);
+        }
+      }
   std::sort(out.begin(), out.end(),
             [](const GraspCandidate& a, const GraspCandidate& b) { return a.score < b.score; });
   summary =

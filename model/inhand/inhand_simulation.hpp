@@ -6,7 +6,7 @@
 //
 //  1. Grasp (stage G). With the palm adducted (fold table row 0) a small deterministic grid of
 //     tripod postures is searched: thumb on its free closing path (tendon against the dorsal
-//     springs), thumb base angle, index/middle flexion. For each, the spheres of radius r through
+//     springs), index/middle flexion, every base at its unloaded angle. For each, the spheres of radius r through
 //     the three pad points (‖t_i − o‖ = r, Eq. 10) are candidates if they clear the palm plane,
 //     touch within pad_half_angle of each pad normal, leave the thumb servo its margin and are
 //     balanced within the friction cones (grasp::wrench_balance, μ = contact.friction_mu).
@@ -95,10 +95,9 @@ struct InHandOptions {
   // The thumb servo keeps this much travel beyond the grasp to raise the force.
   double thumb_command_margin_deg = 20;
   // Deterministic grid of the search: thumb postures on its free closing path, index/middle
-  // flexion fractions (each), thumb base angles; the best `grasp_attempts` are tried in stage G.
+  // flexion fractions (each); the best `grasp_attempts` are tried in stage G.
   int grasp_grid_thumb = 12;
   int grasp_grid_fingers = 6;
-  int grasp_grid_thumb_base = 3;
   int grasp_attempts = 24;
   // Each grid start is refined by least squares towards normal contact of all three pads, with
   // this weight on mid-range joints (dimensionless rows; see inhand_simulation.cpp).

@@ -25,6 +25,7 @@ struct InHandCliOptions {
   int steps = 10;
   std::string hand;
   bool json = false;
+  bool held_fingers = false;
   std::string out;
 };
 
@@ -43,6 +44,7 @@ void run(const InHandCliOptions& o) {
   const model::Hand& h = in.hand;
   ih::InHandOptions opt;
   opt.steps = o.steps;
+  opt.passive_fingers = !o.held_fingers;
   const ih::InHandObject obj{o.diameter_mm * 1e-3, o.mass_g * 1e-3};
   ih::InHandResult r;
   try {
@@ -76,6 +78,7 @@ void run(const InHandCliOptions& o) {
                   {"skin_shear_ratio", opt.skin_shear_ratio},
                   {"base_stop_stiffness_nm_per_rad", opt.base_stop_stiffness_nm_per_rad},
                   {"sensor_sensitivity_us_per_n", opt.sensor_sensitivity_us_per_n},
+                  {"passive_fingers", opt.passive_fingers},
                   {"substeps", opt.substeps},
                   {"pd_periods", opt.pd_periods},
                   {"grasp_periods", opt.grasp_periods},
@@ -102,6 +105,12 @@ void run(const InHandCliOptions& o) {
         js["tangential_force_n"][names[i]] = f.tangential_force_n;
         js["sliding"][names[i]] = f.sliding;
         js["base_angle_deg"][names[i]] = f.base_angle_rad * kRadToDeg;
+        auto& ja = js["joint_angles_deg"][names[i]];
+        ja = nlohmann::ordered_json::array();
+        for (int k = 0; k < static_cast<int>(h.fingers[static_cast<size_t>(i)].phalanges.size());
+             ++k)
+          ja.push_back(f.joint_angles_rad[static_cast<size_t>(k)] * kRadToDeg);
+        js["tendon_tension_n"][names[i]] = f.tendon_tension_n;
         js["contact_point_mm"][names[i]] = vec_json(f.contact_point_m, 1e3);
       }
       js["thumb_command"] = s.thumb_command_rad * kRadToDeg;
@@ -154,6 +163,9 @@ cli::Command reg(75, [](CLI::App& app) {
   c->add_option("--steps", opts->steps, "Palm steps from adducted to abducted");
   c->add_option("--hand", opts->hand, "Hand file (YAML); the built-in default when omitted");
   c->add_flag("--json", opts->json, "JSON output");
+  c->add_flag("--held-fingers", opts->held_fingers,
+              "Hold index and middle at their grasp flexion (joints fixed) instead of letting "
+              "them comply as underactuated fingers at a fixed tendon length");
   c->add_option("--out", opts->out, "Write the output to this file (atomically)");
   c->callback([opts] { run(*opts); });
 });

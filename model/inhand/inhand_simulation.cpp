@@ -23,10 +23,17 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr int kF = kInHandFingers;
-// x = [p, rotation increment w, β_1..3, thumb θ_1..n (padded to kMaxPhalanges), tendon T].
-constexpr int kThumbTheta = 6 + kF;
-constexpr int kTension = kThumbTheta + kMaxPhalanges;
-constexpr int kEqVars = kTension + 1;
+// x = [p, rotation increment w, β_1..3, per finger θ_1..n (padded to kMaxPhalanges), per finger
+// tendon tension T].
+constexpr int kTheta0 = 6 + kF;
+constexpr int kTension0 = kTheta0 + kF * kMaxPhalanges;
+constexpr int kEqVars = kTension0 + kF;
+constexpr int kTheta(int finger) {
+  return kTheta0 + finger * kMaxPhalanges;
+}
+constexpr int kTens(int finger) {
+  return kTension0 + finger;
+}
 constexpr double kNoExcursionLimit = 1e30;
 
 // Everything the equilibrium of one instant needs that does not change within a solve.
@@ -38,17 +45,21 @@ struct FingerModel {
 };
 
 struct Instant {
-  double thumb_excursion = 0;    // tendon length pulled in by the thumb servo, r_p·u
-  std::array<double, kF> phi{};  // metacarpal frame angles
+  // Tendon length pulled in by each finger's servo (the thumb's: r_p·u). It constrains the
+  // joints of an underactuated (not pinned) finger.
+  std::array<double, kF> excursion{};
+  std::array<double, kF> phi{};                               // metacarpal frame angles
   std::array<std::array<double, kMaxPhalanges>, kF> theta{};  // flexion
   std::array<Eigen::Vector3d, kF> anchor_body;                // a_i − o in the object frame
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();  // object frame at w = 0
   Eigen::Vector3d gravity_force = Eigen::Vector3d::Zero();    // m g ĝ
-  // Thumb held on its free closing path at the commanded excursion (InHandOptions::
-  // thumb_on_free_path): the joint angles and tension the path gives, pinned in the solve.
-  bool thumb_pinned = false;
-  std::array<double, kMaxPhalanges> thumb_theta{};
-  double thumb_tension = 0;
+  // A pinned finger's joints and tension are held at pinned_theta / pinned_tension in the solve:
+  // the thumb on its free closing path at the commanded excursion (InHandOptions::
+  // thumb_on_free_path), index and middle at their position-controlled posture. A finger not
+  // pinned is underactuated: J_cᵀ f = τ with its tendon length fixed by the servo.
+  std::array<bool, kF> pinned{};
+  std::array<std::array<double, kMaxPhalanges>, kF> pinned_theta{};
+  std::array<double, kF> pinned_tension{};
 };
 
 // Width of the rounded corner of the normal contact law (eval_contact).
@@ -196,8 +207,7 @@ struct EquilibriumResidual {
     for (int i = 0; i < kF; ++i) {
       const FingerModel& fm = (*fingers)[i];
       auto q = joint_vector(fm.chain, s->phi[i], x[6 + i], s->theta[i]);
-      if (i == 0)
-        for (int k = 0; k < fm.chain.n; ++k) q[2 + k] = x[kThumbTheta + k];
+      for (int k = 0; k < fm.chain.n; ++k) q[2 + k] = x[kTheta(i) + k];
       const FingerPose<T> pose = finger_pose(fm.chain, q.data());
       const Vec3<T> t = pose.contact[fm.chain.n - 1];
       const ContactEval<T> c = eval_contact(*P, o, w, s->orientation, s->anchor_body[i], t);
@@ -210,29 +220,29 @@ struct EquilibriumResidual {
       tau -= T(fm.k_beta) * (beta - T(fm.beta0));
       tau += stop_torque(P->k_stop, fm.chain.base_min, fm.chain.base_max, beta);
       res[6 + i] = tau / T(fm.lever_m);
-      if (i == 0 && s->thumb_pinned) {
+      if (s->pinned[i]) {
         for (int k = 0; k < kMaxPhalanges; ++k)
-          res[kThumbTheta + k] = (x[kThumbTheta + k] - T(s->thumb_theta[k])) * T(P->k_n * P->r);
-        res[kTension] = x[kTension] - T(s->thumb_tension);
-      } else if (i == 0) {
-        // Underactuated thumb (MODEL-NOTES §2, J_cᵀ f = τ): at each joint the tendon torque T r_j
+          res[kTheta(i) + k] = (x[kTheta(i) + k] - T(s->pinned_theta[i][k])) * T(P->k_n * P->r);
+        res[kTens(i)] = x[kTens(i)] - T(s->pinned_tension[i]);
+      } else {
+        // Underactuated finger (MODEL-NOTES §2, J_cᵀ f = τ): at each joint the tendon torque T r_j
         // and the dorsal spring balance the pad's reaction; the servo fixes the tendon length.
         T excursion = T(0);
         for (int k = 0; k < kMaxPhalanges; ++k) {
           if (k >= fm.chain.n) {
-            res[kThumbTheta + k] = x[kThumbTheta + k];
+            res[kTheta(i) + k] = x[kTheta(i) + k];
             continue;
           }
           const Phalanx& ph = fm.finger->phalanges[static_cast<size_t>(k)];
-          const T th = x[kThumbTheta + k];
+          const T th = x[kTheta(i) + k];
           const Vec3<T> axis = pose.rotation[k].col(0);
-          T tj = x[kTension] * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, th);
+          T tj = x[kTens(i)] * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, th);
           tj += axis.dot((t - pose.joint[k]).cross(-c.force));
           tj += stop_torque(P->k_joint_stop, fm.chain.joint_min[k], fm.chain.joint_max[k], th);
-          res[kThumbTheta + k] = tj / T(fm.lever_m);
+          res[kTheta(i) + k] = tj / T(fm.lever_m);
           excursion += T(ph.tendon_moment_arm_m) * th;
         }
-        res[kTension] = (excursion - T(s->thumb_excursion)) * T(P->k_n);
+        res[kTens(i)] = (excursion - T(s->excursion[i])) * T(P->k_n);
       }
     }
     for (int j = 0; j < 3; ++j) {
@@ -431,7 +441,8 @@ class Simulator {
   bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr,
                            double damping_scale = 1);
   void update_sliding_anchors();
-  bool relax();  // overdamped motion to the equilibrium past a snap
+  bool relax();            // overdamped motion to the equilibrium past a snap
+  bool release_fingers();  // index and middle from held postures to underactuated
   void evaluate_state();
   bool pd_period();
   double pd_increment();  // the loop's command change for the present sensed force
@@ -441,8 +452,8 @@ class Simulator {
   bool move_thumb_to(double target);  // continuation in the thumb command, solving on the way
   bool settle_thumb_force();          // the force loop's steady state (stage G)
   void apply_thumb_command() {
-    s_.thumb_excursion = fingers_[0].finger->tendon_pulley_radius_m * u_;
-    if (!s_.thumb_pinned) return;
+    s_.excursion[0] = fingers_[0].finger->tendon_pulley_radius_m * u_;
+    if (!s_.pinned[0]) return;
     // Free-path posture with this excursion: Σ r_j θ_j(T) rises with T; bisection on T.
     const FingerModel& th = fingers_[0];
     auto excursion = [&](double T) {
@@ -453,15 +464,15 @@ class Simulator {
       return e;
     };
     double lo = 0, hi = 1;
-    for (int it = 0; it < 60 && excursion(hi) < s_.thumb_excursion; ++it) hi *= 2;
+    for (int it = 0; it < 60 && excursion(hi) < s_.excursion[0]; ++it) hi *= 2;
     for (int it = 0; it < 80; ++it) {
       const double m = 0.5 * (lo + hi);
-      (excursion(m) < s_.thumb_excursion ? lo : hi) = m;
+      (excursion(m) < s_.excursion[0] ? lo : hi) = m;
     }
-    s_.thumb_tension = 0.5 * (lo + hi);
-    s_.thumb_theta = free_path(th, s_.thumb_tension);
-    for (int k = 0; k < th.chain.n; ++k) x_[kThumbTheta + k] = s_.theta[0][k] = s_.thumb_theta[k];
-    x_[kTension] = s_.thumb_tension;
+    s_.pinned_tension[0] = 0.5 * (lo + hi);
+    s_.pinned_theta[0] = free_path(th, s_.pinned_tension[0]);
+    for (int k = 0; k < th.chain.n; ++k) x_[kTheta(0) + k] = s_.theta[0][k] = s_.pinned_theta[0][k];
+    x_[kTens(0)] = s_.pinned_tension[0];
   }
   InHandStep record(int step, int row) const;
 
@@ -721,7 +732,14 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
     result_.grasp.q[i] = {};
     result_.grasp.q[i][0] = s_.phi[i];
     result_.grasp.q[i][1] = c.beta[i];
-    for (int k = 0; k < ch.n; ++k) result_.grasp.q[i][2 + k] = c.theta[i][k];
+    for (int k = 0; k < ch.n; ++k) {
+      result_.grasp.q[i][2 + k] = c.theta[i][k];
+      x_[kTheta(i) + k] = c.theta[i][k];
+    }
+    // Index and middle are held at their posture until stage G's preload is in (their servos
+    // wind past first touch); then passive_fingers releases them (try_grasp).
+    s_.pinned[i] = true;
+    s_.pinned_theta[i] = c.theta[i];
     const auto q = joint_vector(ch, s_.phi[i], c.beta[i], c.theta[i]);
     Eigen::Vector3d t, n, bp, ba;
     pad(ch, q.data(), t, n);
@@ -747,13 +765,11 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
     e0 += rk * s_.theta[0][k];
     emin += rk * th.chain.joint_min[k];
     emax += rk * th.chain.joint_max[k];
-    x_[kThumbTheta + k] = s_.theta[0][k];
   }
-  x_[kTension] = c.tension;
-  s_.thumb_excursion = e0;
-  s_.thumb_pinned = opt_.thumb_on_free_path;
-  s_.thumb_theta = c.theta[0];
-  s_.thumb_tension = c.tension;
+  x_[kTens(0)] = c.tension;
+  s_.excursion[0] = e0;
+  s_.pinned[0] = opt_.thumb_on_free_path;
+  s_.pinned_tension[0] = c.tension;
   u0_ = u_ = e0 / rp;
   u_min_ = emin / rp;
   u_max_ = emax / rp;
@@ -787,6 +803,7 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
       lost_ = "contact of " + fingers_[i].finger->name + " opened under the preload";
       ok = false;
     }
+  if (ok && opt_.passive_fingers) ok = release_fingers();
   // Stage G ends when the thumb's force loop has settled at its setpoint: the incremental PD
   // has integral action, so its steady state has zero error. That state is solved for directly
   // (settle_thumb_force) rather than by running the loop from first touch: with the soft
@@ -805,6 +822,43 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   }
   for (int k = 0; ok && k < opt_.grasp_periods; ++k) ok = pd_period();
   return ok;
+}
+
+// Index and middle from held postures to underactuated fingers (InHandOptions::passive_fingers):
+// each servo keeps the tendon length of the present posture, and the joints comply by
+// J_cᵀ f = τ. The tension starts at its least-squares value for the present contact force
+// (the joint rows are linear in T); the new equilibrium is followed by relaxation if it is not
+// near (the held posture need not balance the pad's force).
+bool Simulator::release_fingers() {
+  EquilibriumResidual fn;
+  fn.fingers = &fingers_;
+  fn.s = &s_;
+  fn.P = &P_;
+  for (int i = 0; i < kF; ++i)
+    base_axis(fingers_[i].chain, s_.phi[i], fn.axis_point[i], fn.axis_dir[i]);
+  for (int i = 1; i < kF; ++i) {
+    const FingerModel& fm = fingers_[i];
+    s_.pinned[i] = false;
+    double e = 0;
+    for (int k = 0; k < fm.chain.n; ++k)
+      e += fm.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * s_.theta[i][k];
+    s_.excursion[i] = e;
+    x_[kTens(i)] = 0;
+  }
+  std::array<double, kEqVars> res{};
+  fn(x_.data(), res.data());
+  for (int i = 1; i < kF; ++i) {
+    const FingerModel& fm = fingers_[i];
+    double num = 0, den = 0;
+    for (int k = 0; k < fm.chain.n; ++k) {
+      const double rk = fm.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m;
+      num -= rk * res[static_cast<size_t>(kTheta(i) + k)] * fm.lever_m;
+      den += rk * rk;
+    }
+    x_[kTens(i)] = den > 0 ? std::max(0.0, num / den) : 0;
+  }
+  if (solve()) return true;
+  return relax();
 }
 
 bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
@@ -841,8 +895,9 @@ bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
   const Eigen::Map<const Eigen::Matrix3d> dr(rm);
   s_.orientation = (dr * s_.orientation).eval();
   x_[3] = x_[4] = x_[5] = 0;
-  // The thumb's joints are unknowns of the solve: keep the posture record in step with them.
-  for (int k = 0; k < fingers_[0].chain.n; ++k) s_.theta[0][k] = x_[kThumbTheta + k];
+  // Joints are unknowns of the solve: keep the posture record in step with them.
+  for (int i = 0; i < kF; ++i)
+    for (int k = 0; k < fingers_[i].chain.n; ++k) s_.theta[i][k] = x_[kTheta(i) + k];
   evaluate_state();
   return residual_ <= opt_.residual_tolerance_n;
 }
@@ -1069,6 +1124,10 @@ InHandStep Simulator::record(int step, int row) const {
     f.tangential_force_n = contacts_[i].f_t.norm();
     f.sliding = sliding_[i];
     f.base_angle_rad = x_[6 + i];
+    f.frame_angle_rad = s_.phi[i];
+    f.joint_angles_rad = s_.theta[i];
+    f.underactuated = !s_.pinned[i];
+    f.tendon_tension_n = f.underactuated || i == 0 ? x_[kTens(i)] : 0.0;
   }
   st.thumb_command_rad = u_;
   st.thumb_sensed_force_n =

@@ -6,16 +6,16 @@
 //
 //  1. Grasp (stage G). With the palm adducted (fold table row 0) a small deterministic grid of
 //     tripod postures is searched: thumb on its free closing path (tendon against the dorsal
-//     springs), index/middle flexion, every base at its unloaded angle. For each, the spheres of radius r through
-//     the three pad points (‖t_i − o‖ = r, Eq. 10) are candidates if they clear the palm plane,
-//     touch within pad_half_angle of each pad normal, leave the thumb servo its margin and are
-//     balanced within the friction cones (grasp::wrench_balance, μ = contact.friction_mu).
-//     Ranked by distance from mid-range (Liégeois' criterion) plus closeness to normal contact
-//     (Sec. III.C: "in normal contact"). Stage G from a candidate: index and middle press
-//     grasp_preload past first touch (ramped in), the thumb's force loop is brought to its steady
-//     state (sensed force = setpoint: the incremental PD has integral action), the weight is
-//     ramped in, then the PD loop runs grasp_periods periods. The first candidate that keeps all
-//     three contacts is the grasp.
+//     springs), index/middle flexion, every base at its unloaded angle. For each, the spheres of
+//     radius r through the three pad points (‖t_i − o‖ = r, Eq. 10) are candidates if they clear
+//     the palm plane, touch within pad_half_angle of each pad normal, leave the thumb servo its
+//     margin and are balanced within the friction cones (grasp::wrench_balance, μ =
+//     contact.friction_mu). Ranked by distance from mid-range (Liégeois' criterion) plus closeness
+//     to normal contact (Sec. III.C: "in normal contact"). Stage G from a candidate: index and
+//     middle press grasp_preload past first touch (ramped in), the thumb's force loop is brought to
+//     its steady state (sensed force = setpoint: the incremental PD has integral action), the
+//     weight is ramped in, then the PD loop runs grasp_periods periods. The first candidate that
+//     keeps all three contacts is the grasp.
 //  2. Contact. Each pad is a point on the silicone skin with a normal stiffness k_n and a shear
 //     stiffness k_t = shear_ratio·k_n (penalty regularisation of the rigid contact of Eq. 10):
 //     normal force k_n·δ along the sphere normal, δ = r − ‖t_i − o‖ the skin compression, its
@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "model/hand/hand.hpp"
+#include "model/kinematics/finger_chain.hpp"
 
 namespace foldhand::model::inhand {
 
@@ -116,6 +117,11 @@ struct InHandOptions {
   // (contact forces do not reconfigure it; its force comes from the skin); false: the full
   // underactuated thumb, J_cᵀ f = τ with the tendon length fixed by the servo.
   bool thumb_on_free_path = true;
+  // false: index and middle keep the flexion their servos set (position control, the joints
+  // held); true: after stage G's preload they are underactuated fingers whose servos hold the
+  // tendon length, the joints complying by J_cᵀ f = τ (Sec. IV.B: their forces "change
+  // passively").
+  bool passive_fingers = true;
   // Largest thumb command change per equilibrium solve (numerical continuation only).
   double continuation_increment_deg = 0.02;
   // Stage G's end: the force loop at its steady state, sensed thumb force within this share of
@@ -129,8 +135,15 @@ struct InHandFingerState {
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();          // finger on object, palm frame
   double normal_force_n = 0;
   double tangential_force_n = 0;
-  bool sliding = false;       // returned to the cone in this step
-  double base_angle_rad = 0;  // β
+  bool sliding = false;        // returned to the cone in this step
+  double base_angle_rad = 0;   // β
+  double frame_angle_rad = 0;  // φ of the finger's metacarpal frame
+  // Flexion θ_1..n (n = the finger's phalanges; the rest 0) and tendon tension. The thumb's and,
+  // with passive_fingers, index's and middle's come from the solve; held joints report their
+  // posture and 0 N.
+  std::array<double, kMaxPhalanges> joint_angles_rad{};
+  double tendon_tension_n = 0;
+  bool underactuated = false;  // joints from J_cᵀ f = τ at a servo-fixed tendon length
 };
 
 struct InHandStep {

@@ -16,6 +16,9 @@
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/inhand/inhand_simulation.hpp"
+#include "model/kinematics/finger_chain.hpp"
+#include "model/kinematics/forward_kinematics.hpp"
+#include "model/statics/dorsal_spring.hpp"
 #include "tests/support/cli_run.hpp"
 
 namespace ih = foldhand::model::inhand;
@@ -136,6 +139,55 @@ TEST(InHand, EveryStepIsAnEquilibriumOnTheSphereWithinTheCones) {
   }
 }
 
+// Index and middle are underactuated fingers at a servo-fixed tendon length (passive_fingers,
+// the default): at every step each joint's torques balance, J_cᵀ f = τ, recomputed here from the
+// reported posture, tendon tension and contact force with the public kinematics and the dorsal
+// spring law (Eq. 3); the tendon length stays what the servo set; the reported posture puts the
+// pad on the ray from the centre through the reported contact point.
+TEST(InHand, IndexAndMiddleComplyByFingerStaticsAtAFixedTendonLength) {
+  const Hand h = tripod_hand();
+  ih::InHandOptions opt;
+  ASSERT_TRUE(opt.passive_fingers);
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011}, opt);
+  ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+  for (int i = 1; i < ih::kInHandFingers; ++i) {
+    const foldhand::model::FingerChain c = foldhand::model::make_finger_chain(h, i);
+    const auto& phal = h.fingers[static_cast<size_t>(i)].phalanges;
+    double excursion0 = 0;
+    int checked = 0;
+    for (const auto& s : r.steps) {
+      const ih::InHandFingerState& f = s.fingers[static_cast<size_t>(i)];
+      ASSERT_TRUE(f.underactuated);
+      std::array<double, foldhand::model::kMaxPhalanges + 2> q{};  // [φ, β, θ…]
+      q[0] = f.frame_angle_rad;
+      q[1] = f.base_angle_rad;
+      for (int k = 0; k < c.n; ++k) q[2 + k] = f.joint_angles_rad[static_cast<size_t>(k)];
+      const auto pose = foldhand::model::finger_pose(c, q.data());
+      const Eigen::Vector3d t = pose.contact[c.n - 1];
+      EXPECT_LT(
+          ((t - s.center_m).normalized() - (f.contact_point_m - s.center_m).normalized()).norm(),
+          1e-9)
+          << "finger " << i << " step " << s.step;
+      double excursion = 0;
+      for (int k = 0; k < c.n; ++k) {
+        const auto& ph = phal[static_cast<size_t>(k)];
+        const double th = f.joint_angles_rad[static_cast<size_t>(k)];
+        excursion += ph.tendon_moment_arm_m * th;
+        if (th <= c.joint_min[k] || th >= c.joint_max[k]) continue;  // on a stop plate
+        const double tau = f.tendon_tension_n * ph.tendon_moment_arm_m +
+                           foldhand::model::dorsal_spring_torque(ph.dorsal, th) +
+                           pose.rotation[k].col(0).dot((t - pose.joint[k]).cross(-f.force_n));
+        EXPECT_LT(std::abs(tau), 1e-9) << "finger " << i << " joint " << k << " step " << s.step;
+        ++checked;
+      }
+      if (s.step == 0) excursion0 = excursion;
+      EXPECT_NEAR(excursion, excursion0, 1e-10) << "finger " << i << " step " << s.step;
+      EXPECT_GT(f.tendon_tension_n, 0.0);
+    }
+    EXPECT_GT(checked, 0);
+  }
+}
+
 // Stage G ends with the force loop at its setpoint, and the PD loop then holds it (with the
 // earlier gains k_p = 1.5 deg/N, k_d = 0.05 deg s/N the loop was unstable on this plant: the
 // force swung between 0.1 and 4.2 N at the clamp).
@@ -188,9 +240,16 @@ TEST(InHand, CliJsonAndBadInput) {
   r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file);
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string j = slurp(file);
-  for (const char* k : {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
-                        "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"",
-                        "\"diameter_mm\"", "\"mass_g\"", "\"version\"", "\"hand_sha256\""})
+  for (const char* k :
+       {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
+        "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"", "\"diameter_mm\"",
+        "\"mass_g\"", "\"version\"", "\"hand_sha256\"", "\"joint_angles_deg\"",
+        "\"tendon_tension_n\"", "\"passive_fingers\": true"})
     EXPECT_NE(j.find(k), std::string::npos) << k;
+  // --held-fingers: index and middle keep their grasp flexion (the model records it).
+  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --steps 1 --held-fingers --json --hand " +
+              kTripod + " --out " + file);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(slurp(file).find("\"passive_fingers\": false"), std::string::npos);
   std::remove(file.c_str());
 }

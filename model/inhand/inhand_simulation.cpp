@@ -441,8 +441,10 @@ class Simulator {
   bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr,
                            double damping_scale = 1);
   void update_sliding_anchors();
-  bool relax();            // overdamped motion to the equilibrium past a snap
-  bool release_fingers();  // index and middle from held postures to underactuated
+  bool relax();  // overdamped motion to the equilibrium past a snap
+  bool release_fingers();
+  std::string base_motion(const std::array<double, kEqVars>& from)
+      const;  // index and middle from held postures to underactuated
   void evaluate_state();
   bool pd_period();
   double pd_increment();  // the loop's command change for the present sensed force
@@ -944,6 +946,7 @@ void Simulator::update_sliding_anchors() {
 // motion, each a well-posed solve with viscous terms (EquilibriumResidual::x_prev), sliding
 // anchors updated after each, until the state stops moving; then an equilibrium solve.
 bool Simulator::relax() {
+  const std::array<double, kEqVars> start = x_;
   for (int it = 0; it < 400; ++it) {
     const std::array<double, kEqVars> prev = x_;
     // Backward-Euler steps whose size grows while the motion settles (damping ×0.8 per step,
@@ -963,7 +966,8 @@ bool Simulator::relax() {
     if (lifted_)
       for (int i = 0; i < kF; ++i)
         if (!(contacts_[i].delta > 0)) {
-          lost_ = "contact of " + fingers_[i].finger->name + " opened (after a snap)";
+          lost_ = "contact of " + fingers_[i].finger->name + " opened after a snap (" +
+                  base_motion(start) + ")";
           return false;
         }
     if (move < 1e-9) break;
@@ -971,6 +975,23 @@ bool Simulator::relax() {
   const bool ok = solve();
   if (ok) ++snaps_;
   return ok;
+}
+
+// How the compliant bases moved since `from` (a snap's report): "base angles thumb −7.8° →
+// −18.0° (stop), …" — which base swung and which reached a stop plate.
+std::string Simulator::base_motion(const std::array<double, kEqVars>& from) const {
+  std::string out = "base angles";
+  char buf[96];
+  for (int i = 0; i < kF; ++i) {
+    const FingerChain& ch = fingers_[i].chain;
+    const double b = x_[6 + i];
+    const bool stop = b <= ch.base_min + 1e-9 || b >= ch.base_max - 1e-9;
+    std::snprintf(buf, sizeof buf, "%s %s %.1f deg -> %.1f deg%s", i ? "," : "",
+                  fingers_[i].finger->name.c_str(), from[6 + i] / kDeg, b / kDeg,
+                  stop ? " (on its stop)" : "");
+    out += buf;
+  }
+  return out;
 }
 
 bool Simulator::solve() {

@@ -2,6 +2,9 @@
 #include "optimize/objective/design_metrics.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,11 +29,37 @@ const char* metric_name(Metric m) {
       return "mvm";
     case Metric::kInstances:
       return "instances";
+    case Metric::kInHandTravel:
+      return "inhand_travel";
+    case Metric::kInHandRotationDeg:
+      return "inhand_rotation_deg";
+    case Metric::kInHandTranslationMm:
+      return "inhand_translation_mm";
   }
   return "?";
 }
 
+bool is_inhand_metric(Metric m) {
+  return m == Metric::kInHandTravel || m == Metric::kInHandRotationDeg ||
+         m == Metric::kInHandTranslationMm;
+}
+
+namespace {
+// Shortest decimal that reads back as v (labels must tell 65 mm from 65.5 mm).
+std::string shortest(double v) {
+  char buf[32];
+  for (int p = 1; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+}  // namespace
+
 std::string metric_label(const MetricSpec& m) {
+  if (is_inhand_metric(m.metric))
+    return std::string(metric_name(m.metric)) + "(" + shortest(m.object.diameter_m * 1e3) + "mm," +
+           shortest(m.object.mass_kg * 1e3) + "g)";
   std::string s = std::string(metric_name(m.metric)) + "(";
   for (size_t i = 0; i < m.config.fingers.size(); ++i)
     s += (i ? "," : "") + std::to_string(m.config.fingers[i] + 1);
@@ -43,28 +72,62 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
   const int line = node.Mark().line + 1;
   if (!node.IsMap())
     throw InputError(file, line, key, "expected a mapping {metric: …, config: [...], palm: …}");
+  MetricSpec m;
+  if (!node["metric"]) throw InputError(file, line, key + ".metric", "missing");
+  const auto name = node["metric"].as<std::string>();
+  static const std::map<std::string, Metric> kNames = {
+      {"eta", Metric::kEta},
+      {"eta_voxel", Metric::kEtaVoxel},
+      {"mssv", Metric::kMssv},
+      {"mvm", Metric::kMvm},
+      {"instances", Metric::kInstances},
+      {"inhand_travel", Metric::kInHandTravel},
+      {"inhand_rotation_deg", Metric::kInHandRotationDeg},
+      {"inhand_translation_mm", Metric::kInHandTranslationMm}};
+  const auto it = kNames.find(name);
+  if (it == kNames.end())
+    throw InputError(file, node["metric"].Mark().line + 1, key + ".metric",
+                     "'" + name +
+                         "' is not a metric; expected eta, eta_voxel, mssv, mvm, instances, "
+                         "inhand_travel, inhand_rotation_deg or inhand_translation_mm");
+  m.metric = it->second;
+  const bool inhand = is_inhand_metric(m.metric);
   for (const auto& kv : node) {
     const auto k = kv.first.as<std::string>();
     const bool extra =
         std::any_of(extra_keys.begin(), extra_keys.end(), [&](const char* e) { return k == e; });
-    if (k != "metric" && k != "config" && k != "palm" && !extra)
+    const bool known =
+        k == "metric" || extra ||
+        (inhand ? k == "diameter_mm" || k == "mass_g" : k == "config" || k == "palm");
+    if (!known)
       throw InputError(file, kv.first.Mark().line + 1, key + "." + k,
-                       "unknown key; expected metric, config or palm");
+                       inhand ? "unknown key for an in-hand metric; expected metric, diameter_mm "
+                                "and mass_g (Ω is {1, 2, 3}, the palm opens over its travel)"
+                              : "unknown key; expected metric, config or palm");
   }
-  MetricSpec m;
-  if (!node["metric"]) throw InputError(file, line, key + ".metric", "missing");
-  const auto name = node["metric"].as<std::string>();
-  static const std::map<std::string, Metric> kNames = {{"eta", Metric::kEta},
-                                                       {"eta_voxel", Metric::kEtaVoxel},
-                                                       {"mssv", Metric::kMssv},
-                                                       {"mvm", Metric::kMvm},
-                                                       {"instances", Metric::kInstances}};
-  const auto it = kNames.find(name);
-  if (it == kNames.end())
-    throw InputError(
-        file, node["metric"].Mark().line + 1, key + ".metric",
-        "'" + name + "' is not a metric; expected eta, eta_voxel, mssv, mvm or instances");
-  m.metric = it->second;
+  if (inhand) {
+    auto positive = [&](const char* k) {
+      const YAML::Node v = node[k];
+      if (!v) throw InputError(file, line, key + "." + k, "missing (a number > 0)");
+      double x = 0;
+      try {
+        x = v.as<double>();
+      } catch (const std::exception&) {
+        x = std::nan("");
+      }
+      if (!(x > 0) || !std::isfinite(x))
+        throw InputError(file, v.Mark().line + 1, key + "." + k, "expected a number > 0");
+      return x;
+    };
+    m.object.diameter_m = positive("diameter_mm") * 1e-3;
+    m.object.mass_kg = positive("mass_g") * 1e-3;
+    if (hand.fingers.size() < model::inhand::kInHandFingers)
+      throw InputError(file, line, key + ".metric",
+                       "in-hand metrics need thumb, index and middle (three fingers)");
+    m.config.fingers = {0, 1, 2};
+    m.config.palm = PalmMode::kFolding;
+    return m;
+  }
   const YAML::Node cfg = node["config"];
   if (!cfg || !cfg.IsSequence() || cfg.size() == 0)
     throw InputError(file, cfg ? cfg.Mark().line + 1 : line, key + ".config",
@@ -100,10 +163,39 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
                                      const model::PalmTable* palm_table) {
   // One grasp analysis per distinct (Ω, palm); one fold table for all folding ones.
   std::map<std::pair<std::vector<int>, int>, model::grasp::GraspResult> done;
+  std::map<std::pair<double, double>, std::optional<model::inhand::InHandResult>> inhand;
   std::optional<model::PalmTable> table;
   std::vector<double> out;
   out.reserve(metrics.size());
   for (const MetricSpec& m : metrics) {
+    if (is_inhand_metric(m.metric)) {
+      // One simulation per sphere; no grasp (invalid_argument from the search) is travel 0.
+      const auto k = std::make_pair(m.object.diameter_m, m.object.mass_kg);
+      auto ih = inhand.find(k);
+      if (ih == inhand.end()) {
+        std::optional<model::inhand::InHandResult> r;
+        try {
+          r = model::inhand::simulate_inhand(hand, m.object);
+        } catch (const std::invalid_argument&) {
+        }
+        ih = inhand.emplace(k, std::move(r)).first;
+      }
+      const auto& r = ih->second;
+      const bool held = r && !r->steps.empty();
+      const double nan = std::nan("");
+      switch (m.metric) {
+        case Metric::kInHandTravel:
+          out.push_back(held ? (r->completed ? 1.0 : r->steps.back().palm_fraction) : 0.0);
+          break;
+        case Metric::kInHandRotationDeg:
+          out.push_back(held ? r->rotation_rad * 180.0 / M_PI : nan);
+          break;
+        default:
+          out.push_back(held ? r->translation_norm_m * 1e3 : nan);
+          break;
+      }
+      continue;
+    }
     const auto key = std::make_pair(m.config.fingers, static_cast<int>(m.config.palm));
     auto it = done.find(key);
     if (it == done.end()) {
@@ -134,6 +226,8 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
         break;
       case Metric::kInstances:
         out.push_back(static_cast<double>(r.instances));
+        break;
+      default:  // in-hand metrics are handled above
         break;
     }
   }

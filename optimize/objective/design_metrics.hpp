@@ -6,6 +6,15 @@
 // In spec files (optimisation specs, sweep files) a metric is a mapping
 //   {metric: eta | eta_voxel | mssv | mvm | instances, config: [1, 2, 3], palm: adducted | folding}
 // with the paper's 1-based finger numbers; `palm` defaults to folding.
+//
+// Sweeps also take the in-hand rotation of Sec. III.C (model/inhand, Ω = {1, 2, 3} while the palm
+// opens over its full travel, default InHandOptions):
+//   {metric: inhand_travel | inhand_rotation_deg | inhand_translation_mm, diameter_mm: 65, mass_g:
+//   11}
+// inhand_travel is the palm fraction the grasp held to (1: the whole travel; 0: no grasp, or lost
+// at lift-off); rotation (signed, right-hand about +z) and translation are those of the last
+// equilibrium, not finite when there was no grasp. They are step functions of the design (a grasp
+// held or lost), so optimisation specs reject them.
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -14,18 +23,30 @@
 
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/hand/hand.hpp"
+#include "model/inhand/inhand_simulation.hpp"
 
 namespace foldhand::optimize {
 
-enum class Metric { kEta, kEtaVoxel, kMssv, kMvm, kInstances };
+enum class Metric {
+  kEta,
+  kEtaVoxel,
+  kMssv,
+  kMvm,
+  kInstances,
+  kInHandTravel,
+  kInHandRotationDeg,
+  kInHandTranslationMm
+};
+bool is_inhand_metric(Metric m);
 
 struct MetricSpec {
   Metric metric = Metric::kEta;
-  model::grasp::GraspConfiguration config;
+  model::grasp::GraspConfiguration config;  // in-hand metrics: Ω = {1, 2, 3}, folding
+  model::inhand::InHandObject object;       // in-hand metrics only: the sphere
 };
 
 const char* metric_name(Metric m);
-// "eta(1,2,3;F)": the column name in tables and CSV files.
+// "eta(1,2,3;F)", "inhand_travel(65mm,11g)": the column name in tables and CSV files.
 std::string metric_label(const MetricSpec& m);
 
 // Parses one metric mapping; errors name `file`, the node's line and `key` (e.g. "objective[0]").

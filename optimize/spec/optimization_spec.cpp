@@ -163,9 +163,13 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
                      "expected a non-empty list of {metric, config, palm, weight}");
   for (size_t i = 0; i < obj.size(); ++i) {
     const std::string key = "objective[" + std::to_string(i) + "]";
-    const Map m(obj[i], source, key, {"metric", "config", "palm", "weight"});
     ObjectiveTerm t;
     t.metric = parse_metric(obj[i], hand, source, key, {"weight"});
+    if (is_inhand_metric(t.metric.metric))
+      throw InputError(source, line_of(obj[i]), key + ".metric",
+                       "in-hand metrics are step functions of the design (a grasp held or lost), "
+                       "not objectives; use them in a sweep (foldhand study sweep)");
+    const Map m(obj[i], source, key, {"metric", "config", "palm", "weight"});
     t.weight = m.number("weight", 1.0);
     if (!(t.weight > 0))
       throw InputError(source, line_of(obj[i]), m.key("weight"), "must be > 0 (maximised)");

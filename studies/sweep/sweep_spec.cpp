@@ -250,10 +250,15 @@ nlohmann::ordered_json spec_canonical_json(const SweepSpec& s) {
   for (const auto& m : s.metrics) {
     std::vector<int> config;
     for (int f : m.config.fingers) config.push_back(f + 1);
-    j["metrics"].push_back({{"label", optimize::metric_label(m)},
-                            {"metric", optimize::metric_name(m.metric)},
-                            {"config", config},
-                            {"palm", model::grasp::palm_mode_name(m.config.palm)}});
+    nlohmann::ordered_json e = {{"label", optimize::metric_label(m)},
+                                {"metric", optimize::metric_name(m.metric)},
+                                {"config", config},
+                                {"palm", model::grasp::palm_mode_name(m.config.palm)}};
+    if (optimize::is_inhand_metric(m.metric)) {
+      e["diameter_m"] = m.object.diameter_m;
+      e["mass_kg"] = m.object.mass_kg;
+    }
+    j["metrics"].push_back(e);
   }
   j["samples"] = s.samples;
   j["seed"] = s.seed;

@@ -19,6 +19,7 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/statics/dorsal_spring.hpp"
+#include "optimize/objective/design_metrics.hpp"
 #include "tests/support/cli_run.hpp"
 
 namespace ih = foldhand::model::inhand;
@@ -221,6 +222,31 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
   const ih::InHandResult again = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
   ASSERT_EQ(again.steps.size(), r.steps.size());
   EXPECT_EQ(again.rotation_rad, r.rotation_rad);
+}
+
+// The sweep's in-hand metrics (optimize/objective/design_metrics.hpp) are the simulation's own
+// figures in the labelled units: travel = the palm fraction the grasp held to, rotation in
+// degrees, translation in mm; no grasp (the built-in hand) is travel 0 and no rotation.
+TEST(InHand, SweepMetricsAreTheSimulationsFigures) {
+  namespace opt = foldhand::optimize;
+  std::vector<opt::MetricSpec> m(3);
+  m[0].metric = opt::Metric::kInHandTravel;
+  m[1].metric = opt::Metric::kInHandRotationDeg;
+  m[2].metric = opt::Metric::kInHandTranslationMm;
+  for (auto& x : m) x.object = {0.065, 0.011};
+  const Hand h = tripod_hand();
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+  ASSERT_FALSE(r.steps.empty());
+  const auto v = opt::evaluate_metrics(h, m, {});
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_DOUBLE_EQ(v[0], r.completed ? 1.0 : r.steps.back().palm_fraction);
+  EXPECT_GT(v[0], 0.0);
+  EXPECT_DOUBLE_EQ(v[1], r.rotation_rad * 180.0 / M_PI);
+  EXPECT_DOUBLE_EQ(v[2], r.translation_norm_m * 1e3);
+  const auto none = opt::evaluate_metrics(foldhand::model::default_hand(), m, {});
+  EXPECT_EQ(none[0], 0.0);
+  EXPECT_FALSE(std::isfinite(none[1]));
+  EXPECT_FALSE(std::isfinite(none[2]));
 }
 
 TEST(InHand, CliJsonAndBadInput) {

@@ -294,6 +294,10 @@ TEST(OptimizerSpec, BadSpecsAreRefusedWithTheKeyNamed) {
                     "objective[0].config", 4, "");
   expect_spec_error(std::string("variables:\n  - {path: \"") + kL1 + "\", min: 35, max: 55}\n",
                     "objective", 0, "missing");
+  // In-hand metrics are sweep metrics (a grasp held or lost), not objectives.
+  expect_spec_error(std::string("variables:\n  - {path: \"") + kL1 + "\", min: 35, max: 55}\n" +
+                        "objective:\n  - {metric: inhand_travel, diameter_mm: 65, mass_g: 11}\n",
+                    "objective[0].metric", 4, "use them in a sweep");
   // Infeasible start: the default palm springs exceed the allowable stress when the palm is
   // closed (README, model section), so checking every spring refuses the start, naming it.
   expect_spec_error(std::string("variables:\n  - {path: \"") + kL1 + "\", min: 35, max: 55}\n" +

@@ -208,6 +208,12 @@ TEST(SweepCli, ExampleSpecIsValidAndDryRunWritesNothing) {
   EXPECT_NE(r.out.find("12 design points, 3 in shard 2/5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\n1,35,5.5\n"), std::string::npos) << r.out;  // point 1: 35 mm, d 5.5 mm
   EXPECT_FALSE(fs::exists(t / "run"));
+  // The in-hand example (thumb orientation on the tripod hand, in-hand metrics) likewise.
+  const std::string ih = std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps/inhand_thumb.yaml";
+  const CliRun q = run("study sweep " + ih + " --out " + (t / "ih") + " --dry-run");
+  ASSERT_EQ(q.status, 0) << q.out;
+  EXPECT_NE(q.out.find("9 design points"), std::string::npos) << q.out;
+  EXPECT_FALSE(fs::exists(t / "ih"));
 }
 
 }  // namespace

@@ -107,6 +107,40 @@ TEST(SweepSpec, ErrorsNameLineAndKey) {
   }
 }
 
+// In-hand metrics (Sec. III.C): a sphere instead of (Ω, palm); labels carry the sphere.
+TEST(SweepSpec, ReadsInHandMetricsAndRefusesTheirBadKeys) {
+  const std::string ok =
+      replace(kGrid, "  - {metric: mssv, config: [1, 2, 3, 4, 5]}\n",
+              "  - {metric: inhand_travel, diameter_mm: 65, mass_g: 11}\n"
+              "  - {metric: inhand_rotation_deg, diameter_mm: 75.5, mass_g: 24}\n");
+  const SweepSpec s = parse_sweep_spec(ok, "spec.yaml", model::default_hand());
+  ASSERT_EQ(s.metrics.size(), 3u);
+  EXPECT_EQ(optimize::metric_label(s.metrics[1]), "inhand_travel(65mm,11g)");
+  EXPECT_EQ(optimize::metric_label(s.metrics[2]), "inhand_rotation_deg(75.5mm,24g)");
+  EXPECT_DOUBLE_EQ(s.metrics[2].object.diameter_m, 0.0755);
+  EXPECT_DOUBLE_EQ(s.metrics[2].object.mass_kg, 0.024);
+  // The sphere enters the spec's identity (shards of different spheres do not merge).
+  const SweepSpec other =
+      parse_sweep_spec(replace(ok, "mass_g: 11", "mass_g: 12"), "spec.yaml", model::default_hand());
+  EXPECT_NE(spec_sha256(s), spec_sha256(other));
+  struct Case {
+    std::string from, to, key, says;
+  };
+  const std::vector<Case> cases = {
+      {"diameter_mm: 65, ", "", "metrics[1].diameter_mm", "missing"},
+      {"mass_g: 11", "mass_g: -1", "metrics[1].mass_g", "> 0"},
+      {"mass_g: 11", "mass_g: heavy", "metrics[1].mass_g", "> 0"},
+      {"mass_g: 11}", "mass_g: 11, config: [1, 2, 3]}", "metrics[1].config",
+       "unknown key for an in-hand metric"},
+  };
+  for (const auto& c : cases) {
+    const InputError e = error_of(replace(ok, c.from, c.to));
+    EXPECT_EQ(e.line(), 7) << e.what();
+    EXPECT_EQ(e.key(), c.key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+  }
+}
+
 TEST(SweepSpec, UnquotedPathInFlowMappingGetsAHint) {
   // YAML reads [ ] inside { } as a list: the one mistake everybody makes with key paths.
   const std::string quoted = "\"fingers[index].phalanges[0].length_mm\"";

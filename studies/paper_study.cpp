@@ -365,7 +365,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     doc.paragraph(
         "Ω = (1,2,3) holding a sphere while the palm steps from adducted to abducted in 10 steps; "
         "thumb force by the PD loop through the sensor model, index and middle position-"
-        "controlled on their compliant bases (model/inhand/README.md). Paper: Table III.");
+        "controlled (their servos fixed, their joints complying as underactuated fingers) on "
+        "their compliant bases (model/inhand/README.md). Paper: Table III.");
     std::vector<std::vector<std::string>> rows;
     bool all = true;
     for (const auto& r : j) {

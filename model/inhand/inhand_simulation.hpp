@@ -25,20 +25,25 @@
 //     the solve. The contact point on the object is c_i = o + r (t_i − o)/‖t_i − o‖, exactly on
 //     the sphere (Eq. 10).
 //  3. Equilibrium (Eq. 11 with α = 0: the quasi-static process is "a sequence of stable grasping
-//     actions"). Unknowns: object position p, object rotation, base angles β_1..3. Residuals:
+//     actions"). Unknowns: object position p, object rotation, base angles β_1..3, each finger's
+//     joints θ and tendon tension T. Residuals:
 //       Σ F_i + m g = 0,   Σ (c_i − o) × F_i = 0                 (object wrench, Eq. 11)
 //       a_i · ((t_i − b_i) × (−F_i)) − k_β,i (β_i − β_0,i) − τ_stop(β_i) = 0   (compliant bases)
+//       T r_j + τ_dorsal,j(θ_j) + a_j · ((t_i − j_j) × (−F_i)) + τ_stop,j = 0, Σ r_j θ_j = e_i
+//                    (an underactuated finger, J_cᵀ f = τ at the servo's tendon excursion e_i)
+//     or, for a pinned finger, θ and T held (the thumb on its free path; index and middle with
+//     passive_fingers off).
 //     solved by Ceres (Levenberg–Marquardt, Jacobians by Jets through finger_pose<T>). The
 //     residual norm (torques divided by r) is reported per step.
-//  4. Control (Fig. 7). Index and middle are position-controlled: their flexion stays at the
-//     grasp posture; only their bases turn. The thumb is force-controlled: the fingertip force
-//     goes through the sensor model (FlexiForce conductance ∝ force, the hand's inverting front
-//     end and ADC: quantisation and saturation) into the hand's discrete PD loop, incremental
-//     form Δu = clamp(k_p e_k + k_d (e_k − e_{k−1})/T_s, ±clamp), e = F_set − F_sensed, u the
-//     thumb servo angle. The tendon excursion r_pulley·Δu is shared over the thumb's joints as
-//     Δθ_j ∝ r_j (minimum joint motion for a given excursion: equal dorsal stiffnesses), each
-//     joint clamped to its range — when the thumb runs out of range the force is no longer held
-//     (the paper's R2 stage).
+//  4. Control (Fig. 7). Index and middle are position-controlled: their servos stay where stage
+//     G put them, and (passive_fingers) their joints comply as underactuated fingers. The thumb is
+//     force-controlled: the fingertip force goes through the sensor model (FlexiForce conductance ∝
+//     force, the hand's inverting front end and ADC: quantisation and saturation) into the hand's
+//     discrete PD loop, incremental form Δu = clamp(k_p e_k + k_d (e_k − e_{k−1})/T_s, ±clamp), e =
+//     F_set − F_sensed, u the thumb servo angle. The tendon excursion r_pulley·Δu is shared over
+//     the thumb's joints as Δθ_j ∝ r_j (minimum joint motion for a given excursion: equal dorsal
+//     stiffnesses), each joint clamped to its range — when the thumb runs out of range the force is
+//     no longer held (the paper's R2 stage).
 //  5. Palm. Step n sets the palm servo to the fraction n/N of its full travel; frame angles from
 //     the palm fold table (quasi-static palm equilibrium, Eq. 9 generalised). Each step is split
 //     into sub-steps, each followed by PD loop periods; every change of palm or thumb command is

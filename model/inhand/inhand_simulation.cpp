@@ -887,6 +887,17 @@ bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
+  // Stop once the residual is far below the accepted tolerance: LM would otherwise spend as many
+  // iterations again polishing round-off (≈ 12 to converge, then ≈ 20 rejected or tiny steps).
+  struct EnoughCallback : ceres::IterationCallback {
+    double cost = 0;
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+      return it.cost <= cost ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    }
+  } enough;
+  const double r_stop = 1e-3 * opt_.residual_tolerance_n;  // 1e-11 N
+  enough.cost = 0.5 * r_stop * r_stop;
+  so.callbacks.push_back(&enough);
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
   ++solves_;

@@ -1,6 +1,5 @@
 #include "calibrate/report.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "calibrate/models.hpp"
 #include "model/io/atomic_file.hpp"
+#include "model/io/gnuplot.hpp"
 
 namespace foldhand::calibrate {
 
@@ -115,88 +115,67 @@ std::string report_markdown(const CalibrationRun& run, bool plots) {
 }
 
 void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
-  namespace fs = std::filesystem;
   if (!gnuplot_available())
     throw std::runtime_error(
         "gnuplot not found on PATH: plots need gnuplot with the pngcairo terminal (Debian: apt "
         "install gnuplot); omit --report to fit without plots");
   const SensorCalibration& c = run.set.sensors[k];
   const SensorSeries& s = run.series[k];
+  std::ostringstream load, unload, sat, res, curve;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s.saturated[i]) {
+      sat << s.adc[i] << " " << s.force_n[i] << "\n";
+      continue;
+    }
+    if (!s.used[i]) continue;
+    (s.branch[i] > 0 ? load : unload)
+        << s.adc[i] << " " << s.force_n[i] << " " << s.cycle[i] << "\n";
+    const double pred = c.force_branch_n(s.adc[i], s.branch[i]);
+    res << s.force_n[i] << " " << (pred - s.force_n[i]) << " " << s.branch[i] << "\n";
+  }
+  sat << "nan nan\n";
+  for (int j = 0; j <= 200; ++j) {
+    const double a = c.adc_min + (c.adc_max - c.adc_min) * j / 200.0;
+    const double f = c.force_n(a), b = c.force_band_n(a);
+    curve << a << " " << f << " " << f - b << " " << f + b << " " << c.force_branch_n(a, 1) << " "
+          << c.force_branch_n(a, -1) << "\n";
+  }
+  std::ostringstream gp;
+  // Sensor names are shown literally (enhanced text would subscript an underscore).
+  gp << "set termoption noenhanced\n"
+     << "set multiplot layout 2,1 title 'Sensor " << c.sensor << " — model " << c.model << "'\n"
+     << "set xlabel 'ADC code (counts)'\nset ylabel 'Force (N)'\nset key left top\n"
+     << "set grid\nset palette defined (0 'blue', 1 'green', 2 'orange', 3 'red')\n"
+     << "set cblabel 'cycle'\n"
+     << "plot 'fit.dat' using 1:3:4 with filledcurves lc rgb '#c0c0ff' title '95 % band', \\\n"
+     << "  'load.dat' using 1:2:3 with points pt 7 ps 0.3 lc palette title 'loading', \\\n"
+     << "  'unload.dat' using 1:2:3 with points pt 6 ps 0.3 lc palette title 'unloading', \\\n"
+     << "  'sat.dat' using 1:2 with points pt 2 ps 0.5 lc rgb 'black' title 'saturated "
+        "(excluded)', "
+        "\\\n"
+     << "  'fit.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'fit'";
+  if (c.model == "hysteresis")
+    gp << ", \\\n  '' using 1:5 with lines dt 2 lc rgb 'dark-green' title 'loading branch', \\\n"
+       << "  '' using 1:6 with lines dt 2 lc rgb 'dark-red' title 'unloading branch'";
+  gp << "\nunset colorbox\nset xlabel 'Force (N)'\nset ylabel 'Residual (N)'\n"
+     << "plot 'res.dat' using 1:($3>0?$2:1/0) with points pt 7 ps 0.3 lc rgb 'blue' title "
+        "'loading', \\\n"
+     << "  '' using 1:($3<0?$2:1/0) with points pt 6 ps 0.3 lc rgb 'red' title 'unloading', \\\n"
+     << "  0 with lines lc rgb 'black' notitle\n"
+     << "unset multiplot\n";
   io::make_directories(dir);
-  std::string tmpl = (fs::path(dir) / ".plot-XXXXXX").string();
-  if (!::mkdtemp(tmpl.data()))
-    throw std::runtime_error("cannot create a temporary directory in " + dir);
-  const fs::path tmp(tmpl);
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(p, ec);
-    }
-  } cleanup{tmp};
-  {
-    std::ofstream load(tmp / "load.dat"), unload(tmp / "unload.dat"), sat(tmp / "sat.dat");
-    std::ofstream res(tmp / "res.dat");
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s.saturated[i]) {
-        sat << s.adc[i] << " " << s.force_n[i] << "\n";
-        continue;
-      }
-      if (!s.used[i]) continue;
-      (s.branch[i] > 0 ? load : unload)
-          << s.adc[i] << " " << s.force_n[i] << " " << s.cycle[i] << "\n";
-      const double pred = c.force_branch_n(s.adc[i], s.branch[i]);
-      res << s.force_n[i] << " " << (pred - s.force_n[i]) << " " << s.branch[i] << "\n";
-    }
-    sat << "nan nan\n";
-    std::ofstream curve(tmp / "fit.dat");
-    for (int j = 0; j <= 200; ++j) {
-      const double a = c.adc_min + (c.adc_max - c.adc_min) * j / 200.0;
-      const double f = c.force_n(a), b = c.force_band_n(a);
-      curve << a << " " << f << " " << f - b << " " << f + b << " " << c.force_branch_n(a, 1) << " "
-            << c.force_branch_n(a, -1) << "\n";
-    }
+  const std::string target = (std::filesystem::path(dir) / (safe_name(c.sensor) + ".png")).string();
+  try {
+    io::render_png(target, gp.str(),
+                   {{"load.dat", load.str()},
+                    {"unload.dat", unload.str()},
+                    {"sat.dat", sat.str()},
+                    {"res.dat", res.str()},
+                    {"fit.dat", curve.str()}},
+                   1100, 900);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("sensor '" + c.sensor + "': " + e.what());
   }
-  const fs::path png = tmp / "plot.png";
-  {
-    std::ofstream gp(tmp / "plot.gp");
-    gp << "set terminal pngcairo size 1100,900 noenhanced font 'Sans,10'\n"
-       << "set output '" << png.string() << "'\n"
-       << "set multiplot layout 2,1 title 'Sensor " << c.sensor << " — model " << c.model << "'\n"
-       << "set xlabel 'ADC code (counts)'\nset ylabel 'Force (N)'\nset key left top\n"
-       << "set grid\nset palette defined (0 'blue', 1 'green', 2 'orange', 3 'red')\n"
-       << "set cblabel 'cycle'\n"
-       << "plot '" << (tmp / "fit.dat").string()
-       << "' using 1:3:4 with filledcurves lc rgb '#c0c0ff' title '95 % band', \\\n"
-       << "  '" << (tmp / "load.dat").string()
-       << "' using 1:2:3 with points pt 7 ps 0.3 lc palette title 'loading', \\\n"
-       << "  '" << (tmp / "unload.dat").string()
-       << "' using 1:2:3 with points pt 6 ps 0.3 lc palette title 'unloading', \\\n"
-       << "  '" << (tmp / "sat.dat").string()
-       << "' using 1:2 with points pt 2 ps 0.5 lc rgb 'black' title 'saturated (excluded)', \\\n"
-       << "  '" << (tmp / "fit.dat").string()
-       << "' using 1:2 with lines lw 2 lc rgb 'black' title 'fit'";
-    if (c.model == "hysteresis")
-      gp << ", \\\n  '' using 1:5 with lines dt 2 lc rgb 'dark-green' title 'loading branch', \\\n"
-         << "  '' using 1:6 with lines dt 2 lc rgb 'dark-red' title 'unloading branch'";
-    gp << "\nunset colorbox\nset xlabel 'Force (N)'\nset ylabel 'Residual (N)'\n"
-       << "plot '" << (tmp / "res.dat").string()
-       << "' using 1:($3>0?$2:1/0) with points pt 7 ps 0.3 lc rgb 'blue' title 'loading', \\\n"
-       << "  '' using 1:($3<0?$2:1/0) with points pt 6 ps 0.3 lc rgb 'red' title 'unloading', \\\n"
-       << "  0 with lines lc rgb 'black' notitle\n"
-       << "unset multiplot\n";
-  }
-  const std::string cmd =
-      "gnuplot '" + (tmp / "plot.gp").string() + "' 2> '" + (tmp / "gnuplot.err").string() + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0 || !fs::exists(png)) {
-    std::ifstream err(tmp / "gnuplot.err");
-    std::stringstream es;
-    es << err.rdbuf();
-    throw std::runtime_error("gnuplot failed for sensor '" + c.sensor + "': " + es.str());
-  }
-  const fs::path target = fs::path(dir) / (safe_name(c.sensor) + ".png");
-  fs::rename(png, target);
 }
 
 void write_report(const CalibrationRun& run, const std::string& dir) {

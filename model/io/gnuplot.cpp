@@ -42,8 +42,16 @@ void render_png(const std::string& png_path, const std::string& script,
   const std::string cmd =
       "cd " + shell_quote(dir.string()) + " && gnuplot plot.gp > gnuplot.log 2>&1";
   if (std::system(cmd.c_str()) != 0 || !fs::exists(dir / "plot.png")) {
-    throw std::runtime_error("plot '" + png_path + "': gnuplot failed or is not installed (" +
-                             "scripts/install-deps installs gnuplot-nox)");
+    std::string log;
+    try {
+      log = read_file((dir / "gnuplot.log").string()).substr(0, 600);
+    } catch (const std::exception&) {
+    }
+    while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+    throw std::runtime_error("plot '" + png_path +
+                             "': gnuplot failed or is not installed (scripts/install-deps "
+                             "installs gnuplot-nox)" +
+                             (log.empty() ? std::string() : ": " + log));
   }
   // Same-filesystem rename when possible; otherwise copy to a temporary beside the target first.
   const std::string content = read_file((dir / "plot.png").string());

@@ -21,9 +21,7 @@ namespace {
 using foldhand::testing::slurp;
 using CliRun = foldhand::testing::CliResult;
 
-CliRun run(const std::string& args) {
-  return foldhand::testing::run_cli(args);
-}
+using foldhand::testing::run_cli;
 
 fs::path scratch(const std::string& name) {
   const fs::path d =
@@ -56,8 +54,8 @@ sizing:
 TEST(OptimizeCli, TinyRunWritesAValidHandAndTheResult) {
   const fs::path d = scratch("run");
   std::ofstream(d / "spec.yaml") << kSpec;
-  const CliRun r =
-      run("optimize " + (d / "spec.yaml").string() + " --out " + (d / "out").string() + " --json");
+  const CliRun r = run_cli("optimize " + (d / "spec.yaml").string() + " --out " +
+                           (d / "out").string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(slurp(d / "out" / "result.json"));
   for (const char* k : {"version", "spec_sha256", "hand_sha256", "optimized_hand_sha256",
@@ -71,10 +69,11 @@ TEST(OptimizeCli, TinyRunWritesAValidHandAndTheResult) {
   EXPECT_TRUE(fs::exists(d / "out" / "convergence.png"));
   EXPECT_TRUE(fs::exists(d / "out" / "journal.jsonl"));
   // The optimised hands are valid input to every command.
-  const CliRun v = run("hand validate " + (d / "out" / "optimized_hand.yaml").string());
+  const CliRun v = run_cli("hand validate " + (d / "out" / "optimized_hand.yaml").string());
   EXPECT_EQ(v.status, 0) << v.out;
   if (fs::exists(d / "out" / "optimized_sized_hand.yaml")) {
-    const CliRun vs = run("hand validate " + (d / "out" / "optimized_sized_hand.yaml").string());
+    const CliRun vs =
+        run_cli("hand validate " + (d / "out" / "optimized_sized_hand.yaml").string());
     EXPECT_EQ(vs.status, 0) << vs.out;
   }
   // Resuming the finished run answers everything from the journal: the same result.
@@ -84,8 +83,8 @@ TEST(OptimizeCli, TinyRunWritesAValidHandAndTheResult) {
     return x.dump();
   };
   const std::string first = strip(j);
-  const CliRun again = run("optimize " + (d / "spec.yaml").string() + " --out " +
-                           (d / "out").string() + " --resume --json");
+  const CliRun again = run_cli("optimize " + (d / "spec.yaml").string() + " --out " +
+                               (d / "out").string() + " --resume --json");
   ASSERT_EQ(again.status, 0) << again.out;
   const auto j2 = nlohmann::json::parse(slurp(d / "out" / "result.json"));
   EXPECT_EQ(strip(j2), first);
@@ -98,7 +97,8 @@ TEST(OptimizeCli, BadSpecExitsTwoNamingTheKeyAndWritesNothing) {
   std::string bad = kSpec;
   bad.replace(bad.find("layer_offset_d_mm"), 17, "layer_ofset_d_mm");
   std::ofstream(d / "spec.yaml") << bad;
-  const CliRun r = run("optimize " + (d / "spec.yaml").string() + " --out " + (d / "out").string());
+  const CliRun r =
+      run_cli("optimize " + (d / "spec.yaml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("spec.yaml:3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("palm.layer_ofset_d_mm"), std::string::npos) << r.out;

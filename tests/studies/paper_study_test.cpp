@@ -24,14 +24,12 @@ namespace {
 using foldhand::testing::slurp;
 using CliRun = foldhand::testing::CliResult;
 
-CliRun run(const std::string& args) {
-  return foldhand::testing::run_cli(args);
-}
+using foldhand::testing::run_cli;
 
 TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   const fs::path d = fs::temp_directory_path() / ("foldhand_study_" + std::to_string(getpid()));
   fs::remove_all(d);
-  const CliRun a = run("study paper --quick --out " + d.string());
+  const CliRun a = run_cli("study paper --quick --out " + d.string());
   ASSERT_EQ(a.status, 0) << a.out;
   for (const char* f :
        {"report.md", "report.html", "results.json", "workspace_fixed.png",
@@ -59,7 +57,7 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   EXPECT_EQ(j["inhand"][0]["paper_rotation_deg"].get<double>(), 25.1);
 
   // Resume: every section from the cache, the same results.
-  const CliRun b = run("study paper --quick --out " + d.string());
+  const CliRun b = run_cli("study paper --quick --out " + d.string());
   ASSERT_EQ(b.status, 0) << b.out;
   for (const char* s : {"workspace fixed: cached", "palm table: cached", "Table I: cached",
                         "Fig. 3e: cached", "in-hand rotation: cached"})

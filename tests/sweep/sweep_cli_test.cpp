@@ -21,9 +21,7 @@ namespace fs = std::filesystem;
 using CliRun = foldhand::testing::CliResult;  // exit status; stdout and stderr
 using foldhand::testing::slurp;
 
-CliRun run(const std::string& args) {
-  return foldhand::testing::run_cli(args);
-}
+using foldhand::testing::run_cli;
 
 void spit(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
@@ -60,23 +58,23 @@ seed: 3
 TEST(SweepCli, ShardsMergedEqualUnshardedRun) {
   TempDir t("shard");
   spit(t / "spec.yaml", kSpec);
-  const CliRun full = run("study sweep " + (t / "spec.yaml") + " --out " + (t / "full"));
+  const CliRun full = run_cli("study sweep " + (t / "spec.yaml") + " --out " + (t / "full"));
   ASSERT_EQ(full.status, 0) << full.out;
   const std::string csv = slurp(t / "full/results.csv");
 
   // Three shards, each its own process and folder.
   for (int k = 1; k <= 3; ++k) {
     const std::string dir = t / ("s" + std::to_string(k));
-    const CliRun r = run("study sweep " + (t / "spec.yaml") + " --out " + dir + " --shard " +
-                         std::to_string(k) + "/3");
+    const CliRun r = run_cli("study sweep " + (t / "spec.yaml") + " --out " + dir + " --shard " +
+                             std::to_string(k) + "/3");
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_FALSE(fs::exists(dir + "/results.csv")) << "a shard writes only its points";
     for (int i = 0; i < 6; ++i)
       EXPECT_EQ(fs::exists(dir + "/points/" + std::to_string(i) + ".json"), i % 3 == k - 1)
           << "shard " << k << " point " << i;
   }
-  const CliRun m = run("study merge " + (t / "s3") + " " + (t / "s1") + " " + (t / "s2") +
-                       " --out " + (t / "merged"));
+  const CliRun m = run_cli("study merge " + (t / "s3") + " " + (t / "s1") + " " + (t / "s2") +
+                           " --out " + (t / "merged"));
   ASSERT_EQ(m.status, 0) << m.out;
   EXPECT_EQ(slurp(t / "merged/results.csv"), csv);
 
@@ -112,22 +110,24 @@ TEST(SweepCli, MergeRefusesMissingDuplicatedAndForeignPoints) {
   TempDir t("refuse");
   spit(t / "spec.yaml", kSpec);
   for (int k = 1; k <= 2; ++k)
-    ASSERT_EQ(run("study sweep " + (t / "spec.yaml") + " --out " + (t / ("s" + std::to_string(k))) +
-                  " --shard " + std::to_string(k) + "/2")
+    ASSERT_EQ(run_cli("study sweep " + (t / "spec.yaml") + " --out " +
+                      (t / ("s" + std::to_string(k))) + " --shard " + std::to_string(k) + "/2")
                   .status,
               0);
-  const CliRun missing = run("study merge " + (t / "s1") + " --out " + (t / "m"));
+  const CliRun missing = run_cli("study merge " + (t / "s1") + " --out " + (t / "m"));
   EXPECT_NE(missing.status, 0);
   EXPECT_NE(missing.out.find("3 of 6 points missing: 1, 3, 5"), std::string::npos) << missing.out;
 
   fs::copy_file(t / "s1/points/0.json", t / "s2/points/0.json");
-  const CliRun dup = run("study merge " + (t / "s1") + " " + (t / "s2") + " --out " + (t / "m"));
+  const CliRun dup =
+      run_cli("study merge " + (t / "s1") + " " + (t / "s2") + " --out " + (t / "m"));
   EXPECT_NE(dup.status, 0);
   EXPECT_NE(dup.out.find("point 0 in " + (t / "s1") + " and " + (t / "s2")), std::string::npos)
       << dup.out;
   fs::remove(t / "s2/points/0.json");
 
-  const CliRun twice = run("study merge " + (t / "s1") + " " + (t / "s1") + " --out " + (t / "m"));
+  const CliRun twice =
+      run_cli("study merge " + (t / "s1") + " " + (t / "s1") + " --out " + (t / "m"));
   EXPECT_NE(twice.status, 0);
   EXPECT_NE(twice.out.find("given twice"), std::string::npos) << twice.out;
 
@@ -136,15 +136,16 @@ TEST(SweepCli, MergeRefusesMissingDuplicatedAndForeignPoints) {
   other.replace(other.find("seed: 3"), 7, "seed: 4");
   spit(t / "other.yaml", other);
   ASSERT_EQ(
-      run("study sweep " + (t / "other.yaml") + " --out " + (t / "o2") + " --shard 2/2").status, 0);
+      run_cli("study sweep " + (t / "other.yaml") + " --out " + (t / "o2") + " --shard 2/2").status,
+      0);
   const CliRun foreign =
-      run("study merge " + (t / "s1") + " " + (t / "o2") + " --out " + (t / "m"));
+      run_cli("study merge " + (t / "s1") + " " + (t / "o2") + " --out " + (t / "m"));
   EXPECT_NE(foreign.status, 0);
   EXPECT_NE(foreign.out.find("spec_sha256"), std::string::npos) << foreign.out;
   EXPECT_NE(foreign.out.find("not the same sweep"), std::string::npos) << foreign.out;
 
   // The right pair merges.
-  const CliRun ok = run("study merge " + (t / "s1") + " " + (t / "s2") + " --out " + (t / "m"));
+  const CliRun ok = run_cli("study merge " + (t / "s1") + " " + (t / "s2") + " --out " + (t / "m"));
   EXPECT_EQ(ok.status, 0) << ok.out;
 }
 
@@ -152,7 +153,7 @@ TEST(SweepCli, ResumeRecomputesOnlyMissingPoints) {
   TempDir t("resume");
   spit(t / "spec.yaml", kSpec);
   const std::string cmd = "study sweep " + (t / "spec.yaml") + " --out " + (t / "run");
-  ASSERT_EQ(run(cmd).status, 0);
+  ASSERT_EQ(run_cli(cmd).status, 0);
   const std::string csv = slurp(t / "run/results.csv");
   std::map<int, fs::file_time_type> mtime;
   for (int i = 0; i < 6; ++i)
@@ -161,7 +162,7 @@ TEST(SweepCli, ResumeRecomputesOnlyMissingPoints) {
   fs::remove(t / "run/points/4.json");  // an ok point
   fs::remove(t / "run/results.csv");
 
-  const CliRun again = run(cmd);
+  const CliRun again = run_cli(cmd);
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_NE(again.out.find("computed 2, resumed 4, failed 2 of 6"), std::string::npos) << again.out;
   for (int i : {0, 2, 3, 5})
@@ -170,14 +171,14 @@ TEST(SweepCli, ResumeRecomputesOnlyMissingPoints) {
   EXPECT_EQ(slurp(t / "run/results.csv"), csv);
 
   // Nothing left to do: a third run computes nothing.
-  const CliRun third = run(cmd);
+  const CliRun third = run_cli(cmd);
   EXPECT_NE(third.out.find("computed 0, resumed 6"), std::string::npos) << third.out;
 
   // The same folder with another spec is refused, and nothing in it changes.
   std::string other = kSpec;
   other.replace(other.find("samples: 4096"), 13, "samples: 2048");
   spit(t / "other.yaml", other);
-  const CliRun mixed = run("study sweep " + (t / "other.yaml") + " --out " + (t / "run"));
+  const CliRun mixed = run_cli("study sweep " + (t / "other.yaml") + " --out " + (t / "run"));
   EXPECT_NE(mixed.status, 0);
   EXPECT_NE(mixed.out.find("holds another sweep"), std::string::npos) << mixed.out;
   EXPECT_EQ(slurp(t / "run/results.csv"), csv);
@@ -188,13 +189,13 @@ TEST(SweepCli, BadSpecIsRefusedWithLineAndKey) {
   std::string bad = kSpec;
   bad.replace(bad.find("fingers[thumb].phalanges[1]"), 27, "fingers[thumb].phalanx[1]");
   spit(t / "spec.yaml", bad);
-  const CliRun r = run("study sweep " + (t / "spec.yaml") + " --out " + (t / "run"));
+  const CliRun r = run_cli("study sweep " + (t / "spec.yaml") + " --out " + (t / "run"));
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(t / "spec.yaml:4: 'fingers[thumb].phalanx[1].length_mm'"), std::string::npos)
       << r.out;
   EXPECT_FALSE(fs::exists(t / "run")) << "nothing is written for a refused spec";
   const CliRun shard =
-      run("study sweep " + (t / "spec.yaml") + " --out " + (t / "run") + " --shard 4/3");
+      run_cli("study sweep " + (t / "spec.yaml") + " --out " + (t / "run") + " --shard 4/3");
   EXPECT_EQ(shard.status, 2) << shard.out;
   EXPECT_NE(shard.out.find("--shard"), std::string::npos) << shard.out;
 }
@@ -203,14 +204,15 @@ TEST(SweepCli, ExampleSpecIsValidAndDryRunWritesNothing) {
   // The example must stay in step with the hand file's keys; --dry-run checks it without running.
   const std::string spec = std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps/index_length.yaml";
   TempDir t("example");
-  const CliRun r = run("study sweep " + spec + " --out " + (t / "run") + " --shard 2/5 --dry-run");
+  const CliRun r =
+      run_cli("study sweep " + spec + " --out " + (t / "run") + " --shard 2/5 --dry-run");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("12 design points, 3 in shard 2/5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\n1,35,5.5\n"), std::string::npos) << r.out;  // point 1: 35 mm, d 5.5 mm
   EXPECT_FALSE(fs::exists(t / "run"));
   // The in-hand example (thumb orientation on the tripod hand, in-hand metrics) likewise.
   const std::string ih = std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps/inhand_thumb.yaml";
-  const CliRun q = run("study sweep " + ih + " --out " + (t / "ih") + " --dry-run");
+  const CliRun q = run_cli("study sweep " + ih + " --out " + (t / "ih") + " --dry-run");
   ASSERT_EQ(q.status, 0) << q.out;
   EXPECT_NE(q.out.find("9 design points"), std::string::npos) << q.out;
   EXPECT_FALSE(fs::exists(t / "ih"));

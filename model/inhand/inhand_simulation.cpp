@@ -441,10 +441,12 @@ class Simulator {
   bool solve_fixed_anchors(const std::array<double, kEqVars>* x_prev = nullptr,
                            double damping_scale = 1);
   void update_sliding_anchors();
-  bool relax();  // overdamped motion to the equilibrium past a snap
-  bool release_fingers();
-  std::string base_motion(const std::array<double, kEqVars>& from)
-      const;  // index and middle from held postures to underactuated
+  bool relax();            // overdamped motion to the equilibrium past a snap
+  bool release_fingers();  // index and middle from held postures to underactuated
+  // How the bases moved since `from`, for the report of a snap.
+  std::string base_motion(const std::array<double, kEqVars>& from) const;
+  // The equilibrium residual of the present instant (palm, anchors, command): solve, evaluate.
+  EquilibriumResidual residual_function() const;
   void evaluate_state();
   bool pd_period();
   double pd_increment();  // the loop's command change for the present sensed force
@@ -739,7 +741,7 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
       x_[kTheta(i) + k] = c.theta[i][k];
     }
     // Index and middle are held at their posture until stage G's preload is in (their servos
-    // wind past first touch); then passive_fingers releases them (try_grasp).
+    // wind past first touch); then, with passive_fingers, release_fingers frees their joints.
     s_.pinned[i] = true;
     s_.pinned_theta[i] = c.theta[i];
     const auto q = joint_vector(ch, s_.phi[i], c.beta[i], c.theta[i]);
@@ -832,12 +834,7 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
 // (the joint rows are linear in T); the new equilibrium is followed by relaxation if it is not
 // near (the held posture need not balance the pad's force).
 bool Simulator::release_fingers() {
-  EquilibriumResidual fn;
-  fn.fingers = &fingers_;
-  fn.s = &s_;
-  fn.P = &P_;
-  for (int i = 0; i < kF; ++i)
-    base_axis(fingers_[i].chain, s_.phi[i], fn.axis_point[i], fn.axis_dir[i]);
+  const EquilibriumResidual fn = residual_function();
   for (int i = 1; i < kF; ++i) {
     const FingerModel& fm = fingers_[i];
     s_.pinned[i] = false;
@@ -865,14 +862,9 @@ bool Simulator::release_fingers() {
 
 bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
                                     double damping_scale) {
-  EquilibriumResidual* fn = new EquilibriumResidual;
+  EquilibriumResidual* fn = new EquilibriumResidual(residual_function());
   fn->x_prev = x_prev;
   fn->damping_scale = damping_scale;
-  fn->fingers = &fingers_;
-  fn->s = &s_;
-  fn->P = &P_;
-  for (int i = 0; i < kF; ++i)
-    base_axis(fingers_[i].chain, s_.phi[i], fn->axis_point[i], fn->axis_dir[i]);
   ceres::Problem::Options po;
   ceres::Problem problem(po);
   problem.AddResidualBlock(
@@ -915,13 +907,18 @@ bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
   return residual_ <= opt_.residual_tolerance_n;
 }
 
-void Simulator::evaluate_state() {
+EquilibriumResidual Simulator::residual_function() const {
   EquilibriumResidual fn;
   fn.fingers = &fingers_;
   fn.s = &s_;
   fn.P = &P_;
   for (int i = 0; i < kF; ++i)
     base_axis(fingers_[i].chain, s_.phi[i], fn.axis_point[i], fn.axis_dir[i]);
+  return fn;
+}
+
+void Simulator::evaluate_state() {
+  const EquilibriumResidual fn = residual_function();
   std::array<double, kEqVars> res{};
   fn(x_.data(), res.data());
   residual_ = Eigen::Map<Eigen::Matrix<double, kEqVars, 1>>(res.data()).norm();
@@ -988,8 +985,8 @@ bool Simulator::relax() {
   return ok;
 }
 
-// How the compliant bases moved since `from` (a snap's report): "base angles thumb −7.8° →
-// −18.0° (stop), …" — which base swung and which reached a stop plate.
+// How the compliant bases moved since `from` (a snap's report): "base angles thumb -7.8 deg ->
+// -18.6 deg (on its stop), …" — which base swung and which reached a stop plate.
 std::string Simulator::base_motion(const std::array<double, kEqVars>& from) const {
   std::string out = "base angles";
   char buf[96];

@@ -15,6 +15,8 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/kinematics/jacobian.hpp"
+#include "model/palm/palm_equilibrium.hpp"
+#include "model/palm/palm_geometry.hpp"
 #include "model/palm/palm_table.hpp"
 #include "model/statics/dorsal_spring.hpp"
 
@@ -410,7 +412,12 @@ class Simulator {
     P_.k_stop = opt.base_stop_stiffness_nm_per_rad;
     P_.k_joint_stop = opt.joint_stop_stiffness_nm_per_rad;
     P_.mu = hand.contact.friction_mu;
-    table_ = palm_fold_table(hand, opt.steps * opt.substeps + 1);
+    // The search and stage G need only the adducted palm: the fold table's first row, solved here
+    // exactly as palm_fold_table solves it (release 0 from the closed palm). The whole table (41
+    // Ipopt equilibria, ≈ 0.5 s) waits until a grasp exists; without one it is never needed.
+    const PalmGeometry g = make_palm_geometry(hand);
+    const PalmState closed = closed_palm(g);
+    adducted_ = solve_palm_equilibrium(g, 0.0, &closed).state.frame_angles;
   }
 
   InHandResult run();
@@ -421,6 +428,13 @@ class Simulator {
   void set_palm_row(double row) {
     palm_row_ = row;
     const double s = opt_.palm_travel_fraction * row;
+    if (s == 0) {  // adducted: the table's first row
+      for (int i = 0; i < kF; ++i)
+        s_.phi[i] = adducted_[static_cast<size_t>(fingers_[i].chain.frame)];
+      palm_servo_ = 0;
+      return;
+    }
+    build_table();
     const int last = static_cast<int>(table_.rows.size()) - 1;
     const int lo = std::clamp(static_cast<int>(std::floor(s)), 0, last);
     const int hi = std::min(lo + 1, last);
@@ -432,6 +446,9 @@ class Simulator {
       s_.phi[i] = (1 - a) * r0.frame_angles_rad[f] + a * r1.frame_angles_rad[f];
     }
     palm_servo_ = (1 - a) * r0.servo_angle_rad + a * r1.servo_angle_rad;
+  }
+  void build_table() {
+    if (table_.rows.empty()) table_ = palm_fold_table(hand_, opt_.steps * opt_.substeps + 1);
   }
   std::vector<GraspCandidate> grasp_candidates(std::string& summary);
   bool try_grasp(const GraspCandidate& c);
@@ -485,7 +502,8 @@ class Simulator {
   InHandOptions opt_;
   std::array<FingerModel, kF> fingers_;
   Params P_;
-  PalmTable table_;
+  PalmTable table_;               // built once a grasp exists (build_table)
+  std::vector<double> adducted_;  // frame angles of the adducted palm (the table's first row)
   Instant s_;
   std::array<double, kEqVars> x_{};                // p, w (always 0 between solves), β
   double u0_ = 0, u_ = 0, u_min_ = 0, u_max_ = 0;  // thumb servo angle (rad)
@@ -1190,6 +1208,7 @@ InHandResult Simulator::run() {
     throw std::invalid_argument(summary + "; the " + std::to_string(attempts) +
                                 " nearest mid-range lost the object while closing or lifting (" +
                                 reasons + ")");
+  build_table();
   const Eigen::Vector3d p0(x_[0], x_[1], x_[2]);
   const Eigen::Matrix3d r0 = s_.orientation;
   auto finish = [&](InHandStep st) {

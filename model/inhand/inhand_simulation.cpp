@@ -329,59 +329,61 @@ int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eig
 
 // Refinement of one grid start towards normal contact (Sec. III.C: "in the initial state … the
 // fingertips of all three fingers are in normal contact with the object"): least squares of
-//   (o − t_i − r n_i)/r                      normal contact of every pad, 9 rows
-//   w (q − q_mid)/q_half                     mid-range joints and bases (Liégeois), 3 + 3·4 rows
+//   (o − t_i − r n_i)/r                      normal contact of every pad, 3 rows a finger
+//   w (q − q_mid)/q_half                     mid-range joints and bases (Liégeois), 1 + 4 a finger
 //   (T r_j + τ_dorsal,j(θ_j))/τ_scale        the thumb on its free closing path, 4 rows
-// over x = [o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0), T]. Joint limits are
-// parameter bounds. Exact normal contact may not exist; the pads are then put on the sphere
-// afterwards (Eq. 10) and the candidate judged by the criteria of grasp_candidates.
-constexpr int kRefVars = 3 + kF + kF * kMaxPhalanges + 1;
-constexpr int kRefRes = 3 * kF + kF + kF * kMaxPhalanges + kMaxPhalanges;
-struct GraspRefineResidual {
-  const std::array<FingerModel, kF>* fingers;
-  std::array<double, kF> phi{};
-  double r = 0, w_mid = 0, tau_scale = 1;
+// over o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0) and T. Joint limits are
+// parameter bounds. One residual block per finger (parameters o, β_i, θ_i) and one for the thumb's
+// path (θ_1, T): each block's Jets carry only its own parameters. Exact normal contact may not
+// exist; the pads are then put on the sphere afterwards (Eq. 10) and the candidate judged by the
+// criteria of grasp_candidates.
+struct PadRefineResidual {
+  const FingerModel* finger = nullptr;
+  double phi = 0, r = 0, w_mid = 0;
 
   template <typename T>
-  bool operator()(const T* x, T* res) const {
-    const Vec3<T> o(x[0], x[1], x[2]);
-    int row = 0;
-    for (int i = 0; i < kF; ++i) {
-      const FingerModel& fm = (*fingers)[i];
-      const FingerChain& c = fm.chain;
-      std::array<T, kMaxDofs> q{};
-      for (auto& v : q) v = T(0);
-      q[0] = T(phi[i]);
-      // At first touch no force loads the compliant bases: they rest at their unloaded angle.
-      q[1] = T(std::clamp(fm.beta0, c.base_min, c.base_max));
-      const T* th = x + 3 + kF + i * kMaxPhalanges;
-      for (int k = 0; k < c.n; ++k) q[2 + k] = th[k];
-      Vec3<T> t, n;
-      pad(c, q.data(), t, n);
-      const Vec3<T> e = (o - t - n * T(r)) / T(r);
-      for (int j = 0; j < 3; ++j) res[row++] = e[j];
-      const double bh = 0.5 * (c.base_max - c.base_min);
-      res[row++] = bh > 0 ? x[3 + i] - q[1] : T(0);  // β pinned (see above)
-      for (int k = 0; k < kMaxPhalanges; ++k) {
-        if (k >= c.n) {
-          res[row++] = th[k];
-          continue;
-        }
-        const double mid = 0.5 * (c.joint_max[k] + c.joint_min[k]);
-        const double half = 0.5 * (c.joint_max[k] - c.joint_min[k]);
-        res[row++] = half > 0 ? T(w_mid) * (th[k] - T(mid)) / T(half) : T(0);
-      }
-    }
-    const FingerModel& tm = (*fingers)[0];
-    const T* th = x + 3 + kF;
+  bool operator()(const T* o_, const T* beta, const T* th, T* res) const {
+    const FingerChain& c = finger->chain;
+    const Vec3<T> o(o_[0], o_[1], o_[2]);
+    std::array<T, kMaxDofs> q{};
+    for (auto& v : q) v = T(0);
+    q[0] = T(phi);
+    // At first touch no force loads the compliant bases: they rest at their unloaded angle.
+    q[1] = T(std::clamp(finger->beta0, c.base_min, c.base_max));
+    for (int k = 0; k < c.n; ++k) q[2 + k] = th[k];
+    Vec3<T> t, n;
+    pad(c, q.data(), t, n);
+    const Vec3<T> e = (o - t - n * T(r)) / T(r);
+    for (int j = 0; j < 3; ++j) res[j] = e[j];
+    const double bh = 0.5 * (c.base_max - c.base_min);
+    res[3] = bh > 0 ? beta[0] - q[1] : T(0);  // β pinned (see above)
     for (int k = 0; k < kMaxPhalanges; ++k) {
-      if (k >= tm.chain.n) {
-        res[row++] = T(0);
+      if (k >= c.n) {
+        res[4 + k] = th[k];
         continue;
       }
-      const Phalanx& ph = tm.finger->phalanges[static_cast<size_t>(k)];
-      res[row++] = (x[kRefVars - 1] * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, th[k])) /
-                   T(tau_scale / 100.0);  // near-hard: the thumb stays on its path
+      const double mid = 0.5 * (c.joint_max[k] + c.joint_min[k]);
+      const double half = 0.5 * (c.joint_max[k] - c.joint_min[k]);
+      res[4 + k] = half > 0 ? T(w_mid) * (th[k] - T(mid)) / T(half) : T(0);
+    }
+    return true;
+  }
+};
+
+struct ThumbPathResidual {
+  const FingerModel* thumb = nullptr;
+  double tau_scale = 1;
+
+  template <typename T>
+  bool operator()(const T* th, const T* tension, T* res) const {
+    for (int k = 0; k < kMaxPhalanges; ++k) {
+      if (k >= thumb->chain.n) {
+        res[k] = T(0);
+        continue;
+      }
+      const Phalanx& ph = thumb->finger->phalanges[static_cast<size_t>(k)];
+      res[k] = (tension[0] * T(ph.tendon_moment_arm_m) + dorsal_torque(ph.dorsal, th[k])) /
+               T(tau_scale / 100.0);  // near-hard: the thumb stays on its path
     }
     return true;
   }
@@ -525,39 +527,43 @@ class Simulator {
 
 void Simulator::refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
                        std::array<Eigen::Vector3d, kF>& n) const {
-  std::array<double, kRefVars> x{};
-  Eigen::Vector3d o0 = Eigen::Vector3d::Zero();
-  for (int i = 0; i < kF; ++i) o0 += (t[i] + P_.r * n[i]) / kF;
-  for (int j = 0; j < 3; ++j) x[j] = o0[j];
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kF; ++i) o += (t[i] + P_.r * n[i]) / kF;
+  std::array<double, kF> beta = c.beta;
+  std::array<std::array<double, kMaxPhalanges>, kF> theta{};
+  for (int i = 0; i < kF; ++i)
+    for (int k = 0; k < fingers_[i].chain.n; ++k) theta[i][k] = c.theta[i][k];
+  double tension = c.tension;
   double tau_scale = 1e-6;
-  for (int i = 0; i < kF; ++i) {
-    x[3 + i] = c.beta[i];
-    for (int k = 0; k < fingers_[i].chain.n; ++k) x[3 + kF + i * kMaxPhalanges + k] = c.theta[i][k];
-  }
   for (int k = 0; k < fingers_[0].chain.n; ++k)
     tau_scale = std::max(tau_scale, std::abs(dorsal_torque(fingers_[0].finger->phalanges[k].dorsal,
                                                            fingers_[0].chain.joint_max[k])));
-  x[kRefVars - 1] = c.tension;
-  auto* fn = new GraspRefineResidual;
-  fn->fingers = &fingers_;
-  fn->phi = s_.phi;
-  fn->r = P_.r;
-  fn->w_mid = opt_.grasp_mid_range_weight;
-  fn->tau_scale = tau_scale;
   ceres::Problem problem;
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<GraspRefineResidual, kRefRes, kRefVars>(fn), nullptr,
-      x.data());
   for (int i = 0; i < kF; ++i) {
+    auto* fn = new PadRefineResidual;
+    fn->finger = &fingers_[i];
+    fn->phi = s_.phi[i];
+    fn->r = P_.r;
+    fn->w_mid = opt_.grasp_mid_range_weight;
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PadRefineResidual, 4 + kMaxPhalanges, 3, 1, kMaxPhalanges>(
+            fn),
+        nullptr, o.data(), &beta[i], theta[i].data());
     const FingerChain& ch = fingers_[i].chain;
-    problem.SetParameterLowerBound(x.data(), 3 + i, ch.base_min);
-    problem.SetParameterUpperBound(x.data(), 3 + i, ch.base_max);
+    problem.SetParameterLowerBound(&beta[i], 0, ch.base_min);
+    problem.SetParameterUpperBound(&beta[i], 0, ch.base_max);
     for (int k = 0; k < ch.n; ++k) {
-      problem.SetParameterLowerBound(x.data(), 3 + kF + i * kMaxPhalanges + k, ch.joint_min[k]);
-      problem.SetParameterUpperBound(x.data(), 3 + kF + i * kMaxPhalanges + k, ch.joint_max[k]);
+      problem.SetParameterLowerBound(theta[i].data(), k, ch.joint_min[k]);
+      problem.SetParameterUpperBound(theta[i].data(), k, ch.joint_max[k]);
     }
   }
-  problem.SetParameterLowerBound(x.data(), kRefVars - 1, 0.0);
+  auto* path = new ThumbPathResidual;
+  path->thumb = &fingers_[0];
+  path->tau_scale = tau_scale;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<ThumbPathResidual, kMaxPhalanges, kMaxPhalanges, 1>(path),
+      nullptr, theta[0].data(), &tension);
+  problem.SetParameterLowerBound(&tension, 0, 0.0);
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 100;
@@ -566,12 +572,12 @@ void Simulator::refine(GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
   for (int i = 0; i < kF; ++i) {
-    c.beta[i] = x[3 + i];
-    for (int k = 0; k < fingers_[i].chain.n; ++k) c.theta[i][k] = x[3 + kF + i * kMaxPhalanges + k];
+    c.beta[i] = beta[i];
+    for (int k = 0; k < fingers_[i].chain.n; ++k) c.theta[i][k] = theta[i][k];
     const auto q = joint_vector(fingers_[i].chain, s_.phi[i], c.beta[i], c.theta[i]);
     pad(fingers_[i].chain, q.data(), t[i], n[i]);
   }
-  c.tension = x[kRefVars - 1];
+  c.tension = tension;
 }
 
 std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {

@@ -511,6 +511,22 @@ class Simulator {
   double u0_ = 0, u_ = 0, u_min_ = 0, u_max_ = 0;  // thumb servo angle (rad)
   double palm_row_ = 0;                            // fractional fold-table row
   int snaps_ = 0;                                  // equilibria reached by relax()
+  // Equilibrium solves left to the present phase (InHandOptions::solve_budget): a candidate or
+  // palm path that keeps snapping is given up rather than followed for hours.
+  long budget_ = 0;
+  std::string budget_phase_;
+  long budget_size_ = 0;
+  long grasp_budget_left_ = 0;  // for all of stage G's candidates together
+  bool out_of_budget() {
+    if (budget_ > 0) return false;
+    lost_ = "gave up after " + std::to_string(budget_size_) + " equilibrium solves " +
+            budget_phase_ + " (InHandOptions::solve_budget)";
+    return true;
+  }
+  void set_budget(long n, const std::string& phase) {
+    budget_ = budget_size_ = std::max(1L, n);
+    budget_phase_ = phase;
+  }
   double e_prev_ = 0;
   bool have_e_prev_ = false;
   bool touching_ = false;  // any force yet (before the first closing step none)
@@ -749,6 +765,7 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
 // each pad sticks to the material point it touched (the grasp is an equilibrium with tangential
 // forces inside the cones). False when the object is lost.
 bool Simulator::try_grasp(const GraspCandidate& c) {
+  set_budget(std::min(opt_.solve_budget / 20, grasp_budget_left_), "in stage G");
   s_ = Instant{};
   set_palm_row(0);
   x_.fill(0);
@@ -917,6 +934,7 @@ bool Simulator::solve_fixed_anchors(const std::array<double, kEqVars>* x_prev,
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
   ++solves_;
+  --budget_;
   // Fold the rotation increment into the orientation so w stays 0 between solves.
   const double w[3] = {x_[3], x_[4], x_[5]};
   double rm[9];
@@ -980,6 +998,7 @@ void Simulator::update_sliding_anchors() {
 bool Simulator::relax() {
   const std::array<double, kEqVars> start = x_;
   for (int it = 0; it < 400; ++it) {
+    if (out_of_budget()) return false;
     const std::array<double, kEqVars> prev = x_;
     // Backward-Euler steps whose size grows while the motion settles (damping ×0.8 per step,
     // down to 10⁻⁴ of the skin's stiffness), so the end converges like an equilibrium solve.
@@ -1027,6 +1046,7 @@ std::string Simulator::base_motion(const std::array<double, kEqVars>& from) cons
 }
 
 bool Simulator::solve() {
+  if (out_of_budget()) return false;
   if (!solve_fixed_anchors()) {
     lost_ = "no equilibrium (residual " + std::to_string(residual_) + " N)";
     return false;
@@ -1066,6 +1086,10 @@ bool Simulator::continuation(double from, double to, int parts, Set set) {
     x_ = x_keep;
     sliding_ = slide_keep;
     set(at);
+    if (budget_ <= 0) {
+      evaluate_state();
+      return false;
+    }
     if (std::abs(step) <= std::abs(min_step) * (1 + 1e-9)) {
       set(next);
       if (relax()) {  // a snap: the path has no nearby equilibrium
@@ -1206,8 +1230,11 @@ InHandResult Simulator::run() {
   std::string reasons;
   const int attempts =
       std::min<int>(static_cast<int>(cands.size()), std::max(1, opt_.grasp_attempts));
-  for (int a = 0; a < attempts && !ok; ++a) {
+  grasp_budget_left_ = opt_.solve_budget / 2;
+  for (int a = 0; a < attempts && !ok && grasp_budget_left_ > 0; ++a) {
+    const int before = solves_;
     ok = try_grasp(cands[static_cast<size_t>(a)]);
+    grasp_budget_left_ -= solves_ - before;
     if (!ok) reasons += (reasons.empty() ? "" : "; ") + lost_;
   }
   if (!ok)
@@ -1215,6 +1242,7 @@ InHandResult Simulator::run() {
                                 " nearest mid-range lost the object while closing or lifting (" +
                                 reasons + ")");
   build_table();
+  set_budget(opt_.solve_budget, "while the palm opened");
   const Eigen::Vector3d p0(x_[0], x_[1], x_[2]);
   const Eigen::Matrix3d r0 = s_.orientation;
   auto finish = [&](InHandStep st) {

@@ -203,6 +203,21 @@ TEST(InHand, ThumbForceLoopHoldsItsSetpointAfterTheGrasp) {
   EXPECT_NEAR(r.steps[0].fingers[0].normal_force_n, f_set, 0.05 * f_set);
 }
 
+// A run is bounded: with a tiny solve budget every candidate is given up in stage G, and the
+// error says so (instead of a path that keeps snapping being followed for hours).
+TEST(InHand, SolveBudgetBoundsTheRunAndSaysSo) {
+  ih::InHandOptions opt;
+  opt.solve_budget = 100;  // 5 solves a candidate, 50 for stage G
+  try {
+    ih::simulate_inhand(tripod_hand(), {0.065, 0.011}, opt);
+    ADD_FAILURE() << "a grasp within 5 equilibrium solves";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gave up after 5 equilibrium solves in stage G"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(InHand, PalmHeldStillDoesNotRotateTheObject) {
   ih::InHandOptions opt;
   opt.palm_travel_fraction = 0;

@@ -4,7 +4,7 @@
 #   foldhand study sweep examples/sweeps/inhand_thumb.yaml --out out/sweep/inhand_thumb
 # Angles in degrees (the key says so). inhand_travel is 1 when the grasp holds over the whole
 # travel, 0 when there is no grasp; rotation and translation are those of the last equilibrium
-# (empty when there is no grasp). Each point runs two in-hand simulations, ≈ 3–12 s each.
+# (empty when there is no grasp). Each point runs two in-hand simulations; 9 points ≈ 17 s.
 hand: ../hands/tripod_thumb.yaml
 design: grid
 parameters:

@@ -765,7 +765,7 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
 // each pad sticks to the material point it touched (the grasp is an equilibrium with tangential
 // forces inside the cones). False when the object is lost.
 bool Simulator::try_grasp(const GraspCandidate& c) {
-  set_budget(std::min(opt_.solve_budget / 20, grasp_budget_left_), "in stage G");
+  set_budget(grasp_budget_left_, "in stage G");
   s_ = Instant{};
   set_palm_row(0);
   x_.fill(0);
@@ -1231,15 +1231,17 @@ InHandResult Simulator::run() {
   const int attempts =
       std::min<int>(static_cast<int>(cands.size()), std::max(1, opt_.grasp_attempts));
   grasp_budget_left_ = opt_.solve_budget / 2;
-  for (int a = 0; a < attempts && !ok && grasp_budget_left_ > 0; ++a) {
+  int tried = 0;
+  for (; tried < attempts && !ok && grasp_budget_left_ > 0; ++tried) {
     const int before = solves_;
-    ok = try_grasp(cands[static_cast<size_t>(a)]);
+    ok = try_grasp(cands[static_cast<size_t>(tried)]);
     grasp_budget_left_ -= solves_ - before;
     if (!ok) reasons += (reasons.empty() ? "" : "; ") + lost_;
   }
   if (!ok)
-    throw std::invalid_argument(summary + "; the " + std::to_string(attempts) +
-                                " nearest mid-range lost the object while closing or lifting (" +
+    throw std::invalid_argument(summary + "; the " + std::to_string(tried) +
+                                " nearest mid-range tried lost the object while closing or "
+                                "lifting (" +
                                 reasons + ")");
   build_table();
   set_budget(opt_.solve_budget, "while the palm opened");

@@ -134,10 +134,11 @@ struct InHandOptions {
   double force_settle_tolerance = 0.01;
   double residual_tolerance_n = 1e-8;  // equilibrium residual accepted at every solve
   // Equilibrium solves allowed for the palm steps; stage G gets half of it for all its candidates
-  // and a twentieth for each. A path that keeps snapping is given up ("gave up after …": the
-  // candidate rejected, or the grasp reported lost) instead of being followed for hours. Typical
-  // runs on the tripod example: 1.0–1.2 thousand solves per candidate in stage G, 0.8–3.6
-  // thousand for the palm steps (≈ 1.3 ms each); the budget bounds a run near 80 s.
+  // together. A path that keeps snapping is given up ("gave up after …": stage G's search ends,
+  // or the grasp is reported lost) instead of being followed for hours. Typical runs on the
+  // tripod example: 1.0–1.2 thousand solves per candidate in stage G (one with tilted base axes
+  // took ≈ 15 thousand), 0.8–3.6 thousand for the palm steps (≈ 1.3 ms each); the budget bounds a
+  // run near 80 s.
   long solve_budget = 40000;
 };
 

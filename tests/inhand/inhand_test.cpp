@@ -207,12 +207,12 @@ TEST(InHand, ThumbForceLoopHoldsItsSetpointAfterTheGrasp) {
 // error says so (instead of a path that keeps snapping being followed for hours).
 TEST(InHand, SolveBudgetBoundsTheRunAndSaysSo) {
   ih::InHandOptions opt;
-  opt.solve_budget = 100;  // 5 solves a candidate, 50 for stage G
+  opt.solve_budget = 100;  // 50 solves for stage G
   try {
     ih::simulate_inhand(tripod_hand(), {0.065, 0.011}, opt);
-    ADD_FAILURE() << "a grasp within 5 equilibrium solves";
+    ADD_FAILURE() << "a grasp within 50 equilibrium solves";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gave up after 5 equilibrium solves in stage G"),
+    EXPECT_NE(std::string(e.what()).find("gave up after 50 equilibrium solves in stage G"),
               std::string::npos)
         << e.what();
   }

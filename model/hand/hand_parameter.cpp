@@ -4,12 +4,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "model/hand/hand_yaml.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/number_text.hpp"
 
 namespace foldhand::model {
 namespace {
@@ -79,7 +79,7 @@ std::string names_of(const YAML::Node& seq) {
 }
 
 double as_number(const YAML::Node& n, const std::string& path, const std::string& source, int line);
-std::string number_text(double v);
+using io::number_text;
 
 double geometry_rate_nmm_per_rad(const YAML::Node& spring, const std::string& path,
                                  const std::string& source, int line) {
@@ -154,12 +154,6 @@ double as_number(const YAML::Node& n, const std::string& path, const std::string
   if (r.ec != std::errc() || r.ptr != text.data() + text.size())
     fail(source, line, path, "is '" + text + "', not a number");
   return v;
-}
-
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 void collect(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {

@@ -497,7 +497,7 @@ class Simulator {
     for (int k = 0; k < th.chain.n; ++k) x_[kTheta(0) + k] = s_.theta[0][k] = s_.pinned_theta[0][k];
     x_[kTens(0)] = s_.pinned_tension[0];
   }
-  InHandStep record(int step, int row) const;
+  InHandStep record(int step) const;
 
   const Hand& hand_;
   InHandObject obj_;
@@ -507,10 +507,10 @@ class Simulator {
   PalmTable table_;               // built once a grasp exists (build_table)
   std::vector<double> adducted_;  // frame angles of the adducted palm (the table's first row)
   Instant s_;
-  std::array<double, kEqVars> x_{};                // p, w (always 0 between solves), β
-  double u0_ = 0, u_ = 0, u_min_ = 0, u_max_ = 0;  // thumb servo angle (rad)
-  double palm_row_ = 0;                            // fractional fold-table row
-  int snaps_ = 0;                                  // equilibria reached by relax()
+  std::array<double, kEqVars> x_{};       // p, w (always 0 between solves), β
+  double u_ = 0, u_min_ = 0, u_max_ = 0;  // thumb servo angle (rad)
+  double palm_row_ = 0;                   // fractional fold-table row
+  int snaps_ = 0;                         // equilibria reached by relax()
   // Equilibrium solves left to the present phase (InHandOptions::solve_budget): a candidate or
   // palm path that keeps snapping is given up rather than followed for hours.
   long budget_ = 0;
@@ -815,7 +815,7 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   s_.excursion[0] = e0;
   s_.pinned[0] = opt_.thumb_on_free_path;
   s_.pinned_tension[0] = c.tension;
-  u0_ = u_ = e0 / rp;
+  u_ = e0 / rp;
   u_min_ = emin / rp;
   u_max_ = emax / rp;
   const int si = hand_.servo_index(th.finger->servo);
@@ -1183,10 +1183,9 @@ bool Simulator::pd_period() {
   return move_thumb_to(u_ + du);
 }
 
-InHandStep Simulator::record(int step, int row) const {
+InHandStep Simulator::record(int step) const {
   InHandStep st;
   st.step = step;
-  (void)row;
   st.palm_servo_rad = palm_servo_;
   st.palm_fraction =
       table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad : 0;
@@ -1254,18 +1253,14 @@ InHandResult Simulator::run() {
     st.rotation_rad = twist_about_z(s_.orientation * r0.transpose());
     return st;
   };
-  if (ok) {
-    result_.steps.push_back(finish(record(0, 0)));
-    for (int n = 1; ok && n <= opt_.steps; ++n) {
-      sliding_.fill(false);
-      int row = 0;
-      for (int sub = 1; ok && sub <= opt_.substeps; ++sub) {
-        row = (n - 1) * opt_.substeps + sub;
-        ok = move_palm_to(row);
-        for (int k = 0; ok && k < opt_.pd_periods; ++k) ok = pd_period();
-      }
-      if (ok) result_.steps.push_back(finish(record(n, row)));
+  result_.steps.push_back(finish(record(0)));
+  for (int n = 1; ok && n <= opt_.steps; ++n) {
+    sliding_.fill(false);
+    for (int sub = 1; ok && sub <= opt_.substeps; ++sub) {
+      ok = move_palm_to((n - 1) * opt_.substeps + sub);
+      for (int k = 0; ok && k < opt_.pd_periods; ++k) ok = pd_period();
     }
+    if (ok) result_.steps.push_back(finish(record(n)));
   }
   result_.completed = ok;
   result_.lost_reason = ok ? "" : lost_;

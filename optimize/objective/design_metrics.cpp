@@ -3,13 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <optional>
 
 #include "model/io/input_error.hpp"
+#include "model/io/number_text.hpp"
 #include "model/palm/palm_table.hpp"
 
 namespace foldhand::optimize {
@@ -44,22 +43,10 @@ bool is_inhand_metric(Metric m) {
          m == Metric::kInHandTranslationMm;
 }
 
-namespace {
-// Shortest decimal that reads back as v (labels must tell 65 mm from 65.5 mm).
-std::string shortest(double v) {
-  char buf[32];
-  for (int p = 1; p <= 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", p, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-}  // namespace
-
 std::string metric_label(const MetricSpec& m) {
   if (is_inhand_metric(m.metric))
-    return std::string(metric_name(m.metric)) + "(" + shortest(m.object.diameter_m * 1e3) + "mm," +
-           shortest(m.object.mass_kg * 1e3) + "g)";
+    return std::string(metric_name(m.metric)) + "(" + io::number_text(m.object.diameter_m * 1e3) +
+           "mm," + io::number_text(m.object.mass_kg * 1e3) + "g)";
   std::string s = std::string(metric_name(m.metric)) + "(";
   for (size_t i = 0; i < m.config.fingers.size(); ++i)
     s += (i ? "," : "") + std::to_string(m.config.fingers[i] + 1);

@@ -2,7 +2,6 @@
 #include "studies/sweep/sweep_store.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -12,12 +11,6 @@
 namespace foldhand::studies::sweep {
 
 namespace fs = std::filesystem;
-
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;

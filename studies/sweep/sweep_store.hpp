@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/io/number_text.hpp"
+
 namespace foldhand::studies::sweep {
 
 using Json = nlohmann::ordered_json;
@@ -53,9 +55,9 @@ std::optional<PointRecord> read_point(const std::string& path, const Manifest& m
 // The indices of the point files present in DIR/points (names <i>.json; temporaries ignored).
 std::vector<uint64_t> list_point_files(const std::string& dir);
 
-// Shortest text that reads back as the same double (std::to_chars): the CSV is compared byte for
-// byte between sharded and unsharded runs, and must not lose digits either.
-std::string number_text(double v);
+// Numbers in files: io::number_text, the shortest text that reads back as the same double (the
+// CSV is compared byte for byte between sharded and unsharded runs, and must not lose digits).
+using io::number_text;
 // RFC 4180 quoting: metric labels such as eta(1,2,3;F) and failure reasons contain commas.
 std::string csv_field(const std::string& s);
 

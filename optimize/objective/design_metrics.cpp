@@ -172,7 +172,12 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
       const double nan = std::nan("");
       switch (m.metric) {
         case Metric::kInHandTravel:
-          out.push_back(held ? (r->completed ? 1.0 : r->steps.back().palm_fraction) : 0.0);
+          // The last step held over the steps commanded (k/N, the palm fraction that step was
+          // commanded to; the recorded servo ratio differs from it by round-off).
+          out.push_back(held ? (r->completed ? 1.0
+                                             : static_cast<double>(r->steps.back().step) /
+                                                   model::inhand::InHandOptions{}.steps)
+                             : 0.0);
           break;
         case Metric::kInHandRotationDeg:
           out.push_back(held ? r->rotation_rad * 180.0 / M_PI : nan);

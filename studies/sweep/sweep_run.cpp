@@ -101,8 +101,11 @@ std::optional<model::PalmTable> shared_palm_table(const SweepInput& in) {
   for (const auto& m : in.spec.metrics)
     folding = folding || m.config.palm == model::grasp::PalmMode::kFolding;
   if (!folding) return std::nullopt;
-  for (const auto& p : in.spec.parameters)
-    if (model::parameter_moves_palm(p.path)) return std::nullopt;  // the table may change
+  for (const auto& p : in.spec.parameters) {
+    if (p.shift.empty() && model::parameter_moves_palm(p.path)) return std::nullopt;
+    for (const auto& path : p.shift)  // the table may change
+      if (model::parameter_moves_palm(path)) return std::nullopt;
+  }
   return model::palm_fold_table(in.hand, model::grasp::GraspOptions{}.palm_table_rows);
 }
 
@@ -117,10 +120,8 @@ PointRecord evaluate_point(const SweepInput& in, uint64_t index, int threads,
   // between shards started from different folders, and the reason is part of the results table.
   const std::string source = "point " + std::to_string(index);
   try {
-    std::vector<model::HandParameterValue> values;
-    for (size_t k = 0; k < p.values.size(); ++k)
-      values.push_back({in.spec.parameters[k].path, p.values[k]});
-    const model::Hand hand = model::set_hand_parameters(in.hand, values, source);
+    const model::Hand hand =
+        model::set_hand_parameters(in.hand, point_hand_values(in.spec, in.hand, p.values), source);
     model::grasp::GraspOptions go;
     go.samples = in.spec.samples;
     go.seed = in.spec.seed;

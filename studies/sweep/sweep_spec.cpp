@@ -100,6 +100,17 @@ uint64_t count(const YAML::Node& n, const std::string& file, const std::string& 
   return v;
 }
 
+// The unit a key path's number is written in, from its last key: "mm" for
+// `fingers[thumb].mount.position_mm[1]`, "nmm_per_rad" for `….spring.rate_nmm_per_rad`, "deg"
+// for `palm.frames[thumb].abduction_max_deg` (the file's convention: the unit ends the key).
+std::string key_unit(const std::string& path) {
+  std::string last = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  last = last.substr(0, last.find('['));
+  const size_t per = last.find("_per_");
+  const size_t cut = last.rfind('_', per == std::string::npos ? std::string::npos : per - 1);
+  return cut == std::string::npos ? last : last.substr(cut + 1);
+}
+
 }  // namespace
 
 const char* design_name(Design d) {
@@ -161,27 +172,70 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file,
     throw InputError(
         file, params ? line_of(params) : line_of(root), "parameters",
         "expected a non-empty list of {path, min, max" + std::string(sobol ? "}" : ", steps}"));
-  std::set<std::string> paths;
+  std::set<std::string> paths;  // every path set and every column name, once
   uint64_t grid_points = 1;
   for (size_t i = 0; i < params.size(); ++i) {
     const YAML::Node p = params[i];
     const std::string key = "parameters[" + std::to_string(i) + "]";
     if (!p.IsMap())
       throw InputError(file, line_of(p), key, "expected a mapping {path, min, max, steps}");
-    check_keys(p, file, key,
-               sobol ? std::vector<std::string>{"path", "min", "max"}
-                     : std::vector<std::string>{"path", "min", "max", "steps"});
+    const bool is_shift = static_cast<bool>(p["shift"]);
+    std::vector<std::string> allowed =
+        is_shift ? std::vector<std::string>{"name", "shift"} : std::vector<std::string>{"path"};
+    for (const char* k : {"min", "max"}) allowed.push_back(k);
+    if (!sobol) allowed.push_back("steps");
+    check_keys(p, file, key, allowed);
     SweepParameter sp;
     sp.line = line_of(p);
-    for (const char* k : {"path", "min", "max"})
-      if (!p[k]) throw InputError(file, sp.line, key + "." + k, "missing");
-    if (!p["path"].IsScalar())
-      throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
-    sp.path = p["path"].Scalar();
-    // Checked against the hand now, not at the first point: a typo must not cost a shard's run.
-    model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));
-    if (!paths.insert(sp.path).second)
-      throw InputError(file, line_of(p["path"]), key + ".path", "'" + sp.path + "' is swept twice");
+    for (const char* k : {is_shift ? "name" : "path", "min", "max"})
+      if (!p[k])
+        throw InputError(file, sp.line, key + "." + k,
+                         is_shift && std::string(k) == "name"
+                             ? "missing: a shift needs a name for its column, ending in its unit"
+                             : "missing");
+    auto claim = [&](const std::string& path, const YAML::Node& at, const std::string& k) {
+      if (!paths.insert(path).second)
+        throw InputError(file, line_of(at), k, "'" + path + "' is swept twice");
+    };
+    if (is_shift) {
+      const YAML::Node list = p["shift"];
+      if (!list.IsSequence() || list.size() == 0)
+        throw InputError(file, line_of(list), key + ".shift",
+                         "expected a non-empty list of hand-file key paths");
+      if (!p["name"].IsScalar() || p["name"].Scalar().empty())
+        throw InputError(file, line_of(p["name"]), key + ".name", "expected a column name");
+      sp.path = p["name"].Scalar();
+      std::string unit;
+      for (size_t j = 0; j < list.size(); ++j) {
+        const std::string k = key + ".shift[" + std::to_string(j) + "]";
+        if (!list[j].IsScalar()) throw InputError(file, line_of(list[j]), k, "expected a key path");
+        const std::string path = list[j].Scalar();
+        model::get_hand_parameter(hand, path, file, line_of(list[j]));
+        // One offset in one unit: a millimetre and a degree cannot be shifted by the same value.
+        const std::string u = key_unit(path);
+        if (j == 0) unit = u;
+        if (u != unit)
+          throw InputError(file, line_of(list[j]), k,
+                           "'" + path + "' is in " + u + ", the shift's first path in " + unit +
+                               "; a shift moves numbers of one unit");
+        claim(path, list[j], k);
+        sp.shift.push_back(path);
+      }
+      const std::string tail = "_" + unit;
+      if (sp.path.size() <= tail.size() ||
+          sp.path.compare(sp.path.size() - tail.size(), tail.size(), tail) != 0)
+        throw InputError(file, line_of(p["name"]), key + ".name",
+                         "'" + sp.path + "' must end in " + tail +
+                             ", the unit of its paths (the column carries the unit)");
+      claim(sp.path, p["name"], key + ".name");
+    } else {
+      if (!p["path"].IsScalar())
+        throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
+      sp.path = p["path"].Scalar();
+      // Checked against the hand now, not at the first point: a typo must not cost a shard's run.
+      model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));
+      claim(sp.path, p["path"], key + ".path");
+    }
     sp.min = number(p["min"], file, key + ".min");
     sp.max = number(p["max"], file, key + ".max");
     if (!(sp.min < sp.max))
@@ -241,6 +295,7 @@ nlohmann::ordered_json spec_canonical_json(const SweepSpec& s) {
   for (const auto& p : s.parameters) {
     nlohmann::ordered_json e;
     e["path"] = p.path;
+    if (!p.shift.empty()) e["shift"] = p.shift;  // absent for plain paths: their hashes stand
     e["min"] = p.min;
     e["max"] = p.max;
     if (s.design == Design::kGrid) e["steps"] = p.steps;
@@ -300,6 +355,22 @@ std::vector<double> design_point(const SweepSpec& spec, uint64_t index) {
     }
   }
   return v;
+}
+
+std::vector<model::HandParameterValue> point_hand_values(const SweepSpec& spec,
+                                                         const model::Hand& hand,
+                                                         const std::vector<double>& values) {
+  std::vector<model::HandParameterValue> out;
+  for (size_t k = 0; k < spec.parameters.size() && k < values.size(); ++k) {
+    const SweepParameter& p = spec.parameters[k];
+    if (p.shift.empty()) {
+      out.push_back({p.path, values[k]});
+      continue;
+    }
+    for (const auto& path : p.shift)
+      out.push_back({path, model::get_hand_parameter(hand, path) + values[k]});
+  }
+  return out;
 }
 
 }  // namespace foldhand::studies::sweep

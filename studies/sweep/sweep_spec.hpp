@@ -8,6 +8,8 @@
 //   design_seed: 7                   # sobol only: the scrambling of the design (default 1)
 //   parameters:
 //     - {path: "fingers[index].phalanges[0].length_mm", min: 35, max: 50, steps: 4}  # steps: grid
+//     - {name: bases_y_shift_mm, shift: ["fingers[index].mount.position_mm[1]", …], min: -20,
+//        max: 0, steps: 3}       # several numbers moved together by the same offset
 //   metrics:
 //     - {metric: eta, config: [1, 2, 3], palm: folding}
 //   samples: 16384                   # grasp postures per (Ω, palm) analysis
@@ -23,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/hand/hand.hpp"
+#include "model/hand/hand_parameter.hpp"
 #include "optimize/objective/design_metrics.hpp"
 
 namespace foldhand::studies::sweep {
@@ -31,7 +34,13 @@ enum class Design { kGrid, kSobol };
 const char* design_name(Design d);
 
 struct SweepParameter {
-  std::string path;  // a hand-file key path (model/hand/hand_parameter.hpp); its unit is in it
+  // The parameter's identity and results column: a hand-file key path
+  // (model/hand/hand_parameter.hpp), its unit in its name; for a shift, the entry's `name`.
+  std::string path;
+  // A shift: each of these key paths (one unit, the one `name` ends in) is set to its value in
+  // the sweep's hand plus the swept value, so one parameter moves several numbers together
+  // (e.g. every finger base nearer the fan axis). Empty: `path` itself is set to the value.
+  std::vector<std::string> shift;
   double min = 0, max = 0;
   int steps = 0;  // grid levels (≥ 1); 0 for sobol
   int line = 0;   // where the entry was written (for errors about this parameter later)
@@ -71,5 +80,11 @@ std::string spec_sha256(const SweepSpec& spec);
 // (n = 1: min). Sobol: min + u (max−min), u the i-th scrambled Sobol' point of design_seed.
 uint64_t design_size(const SweepSpec& spec);
 std::vector<double> design_point(const SweepSpec& spec, uint64_t index);
+
+// The hand-file values a design point sets on `hand` (the sweep's hand): one per plain parameter,
+// one per path of a shift (the path's value in `hand` plus the parameter's value).
+std::vector<model::HandParameterValue> point_hand_values(const SweepSpec& spec,
+                                                         const model::Hand& hand,
+                                                         const std::vector<double>& values);
 
 }  // namespace foldhand::studies::sweep

@@ -254,7 +254,9 @@ TEST(InHand, SweepMetricsAreTheSimulationsFigures) {
   ASSERT_FALSE(r.steps.empty());
   const auto v = opt::evaluate_metrics(h, m, {});
   ASSERT_EQ(v.size(), 3u);
-  EXPECT_DOUBLE_EQ(v[0], r.completed ? 1.0 : r.steps.back().palm_fraction);
+  EXPECT_DOUBLE_EQ(v[0], r.completed ? 1.0 : double(r.steps.back().step) / 10);
+  // k/N is the fraction step k was commanded to; the recorded servo ratio agrees to round-off.
+  EXPECT_NEAR(v[0], r.completed ? 1.0 : r.steps.back().palm_fraction, 1e-12);
   EXPECT_GT(v[0], 0.0);
   EXPECT_DOUBLE_EQ(v[1], r.rotation_rad * 180.0 / M_PI);
   EXPECT_DOUBLE_EQ(v[2], r.translation_norm_m * 1e3);

@@ -216,6 +216,15 @@ TEST(SweepCli, ExampleSpecIsValidAndDryRunWritesNothing) {
   ASSERT_EQ(q.status, 0) << q.out;
   EXPECT_NE(q.out.find("9 design points"), std::string::npos) << q.out;
   EXPECT_FALSE(fs::exists(t / "ih"));
+  // The fan-radius example: one shift parameter over the five finger bases, column named by it.
+  const std::string fan =
+      std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps/inhand_fan_radius.yaml";
+  const CliRun f = run_cli("study sweep " + fan + " --out " + (t / "fan") + " --dry-run");
+  ASSERT_EQ(f.status, 0) << f.out;
+  EXPECT_NE(f.out.find("7 design points"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("bases_y_shift_mm"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("\n3,-30\n"), std::string::npos) << f.out;
+  EXPECT_FALSE(fs::exists(t / "fan"));
 }
 
 }  // namespace

@@ -141,6 +141,98 @@ TEST(SweepSpec, ReadsInHandMetricsAndRefusesTheirBadKeys) {
   }
 }
 
+// A shift moves several numbers by one offset: each path keeps its own value plus the offset.
+const std::string kShift = R"(design: grid
+parameters:
+  - name: bases_y_shift_mm
+    shift: ["fingers[index].mount.position_mm[1]", "fingers[middle].mount.position_mm[1]"]
+    min: -20
+    max: 0
+    steps: 3
+metrics:
+  - {metric: instances, config: [1, 2, 3], palm: adducted}
+samples: 64
+)";
+
+TEST(SweepSpec, ShiftMovesEveryPathByTheSameOffset) {
+  const model::Hand hand = model::default_hand();
+  const SweepSpec s = parse_sweep_spec(kShift, "spec.yaml", hand);
+  ASSERT_EQ(s.parameters.size(), 1u);
+  EXPECT_EQ(s.parameters[0].path, "bases_y_shift_mm");  // the column
+  ASSERT_EQ(s.parameters[0].shift.size(), 2u);
+  EXPECT_EQ(design_point(s, 0), std::vector<double>{-20});
+  // Applied to the hand: each base y is its own default (86 and 88 mm) moved by −20 mm.
+  const double y_index = model::get_hand_parameter(hand, s.parameters[0].shift[0]);
+  const double y_middle = model::get_hand_parameter(hand, s.parameters[0].shift[1]);
+  const auto values = point_hand_values(s, hand, design_point(s, 0));
+  ASSERT_EQ(values.size(), 2u);
+  EXPECT_DOUBLE_EQ(values[0].value, y_index - 20);
+  EXPECT_DOUBLE_EQ(values[1].value, y_middle - 20);
+  const model::Hand moved = model::set_hand_parameters(hand, values);
+  EXPECT_NEAR(moved.fingers[1].mount.position_m.y(), hand.fingers[1].mount.position_m.y() - 0.020,
+              1e-12);
+  EXPECT_NEAR(moved.fingers[2].mount.position_m.y(), hand.fingers[2].mount.position_m.y() - 0.020,
+              1e-12);
+  EXPECT_EQ(moved.fingers[0].mount.position_m, hand.fingers[0].mount.position_m);
+  // The shifted paths are part of the spec's identity; a plain spec's hash has no shift key.
+  const SweepSpec one = parse_sweep_spec(
+      replace(kShift, ", \"fingers[middle].mount.position_mm[1]\"", ""), "spec.yaml", hand);
+  EXPECT_NE(spec_sha256(s), spec_sha256(one));
+  EXPECT_EQ(spec_canonical_json(parse_sweep_spec(kGrid, "spec.yaml", hand))["parameters"][0].count(
+                "shift"),
+            0u);
+  // A point evaluates the shifted hand (no failure reason), with its column named by `name`.
+  SweepInput in;
+  in.hand = hand;
+  in.spec = s;
+  const PointRecord p = evaluate_point(in, 0, 1);
+  EXPECT_TRUE(p.ok) << p.reason;
+}
+
+TEST(SweepSpec, ShiftErrorsNameLineAndKey) {
+  struct Case {
+    std::string from, to;
+    int line;
+    std::string key, says;
+  };
+  const std::vector<Case> cases = {
+      {"  - name: bases_y_shift_mm\n    shift", "  - shift", 3, "parameters[0].name",
+       "needs a name"},
+      {"name: bases_y_shift_mm", "name: bases_y_shift", 3, "parameters[0].name", "end in _mm"},
+      {"\"fingers[middle].mount.position_mm[1]\"", "\"fingers[middle].mount.rpy_deg[1]\"", 4,
+       "parameters[0].shift[1]", "one unit"},
+      {"\"fingers[middle].mount.position_mm[1]\"", "\"fingers[index].mount.position_mm[1]\"", 4,
+       "parameters[0].shift[1]", "swept twice"},
+      {"\"fingers[middle].mount.position_mm[1]\"", "\"fingers[middle].mount.position_mm[3]\"", 4,
+       "fingers[middle].mount.position_mm[3]", ""},
+      {"shift: [\"fingers[index].mount.position_mm[1]\", \"fingers[middle].mount.position_mm[1]\"]",
+       "shift: []", 4, "parameters[0].shift", "non-empty"},
+      {"    steps: 3\n", "    steps: 3\n    path: palm.layer_offset_d_mm\n", 8,
+       "parameters[0].path", "unknown key"},
+  };
+  for (const auto& c : cases) {
+    const InputError e = [&] {
+      try {
+        parse_sweep_spec(replace(kShift, c.from, c.to), "spec.yaml", model::default_hand());
+      } catch (const InputError& err) {
+        return err;
+      }
+      ADD_FAILURE() << "accepted: " << c.to;
+      return InputError("accepted");
+    }();
+    EXPECT_EQ(e.line(), c.line) << e.what();
+    EXPECT_EQ(e.key(), c.key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+  }
+  // A shifted path swept on its own as well.
+  const std::string twice = replace(
+      kShift, "metrics:",
+      "  - {path: \"fingers[middle].mount.position_mm[1]\", min: 60, max: 90, steps: 2}\nmetrics:");
+  const InputError e = error_of(twice);
+  EXPECT_EQ(e.key(), "parameters[1].path") << e.what();
+  EXPECT_NE(std::string(e.what()).find("swept twice"), std::string::npos) << e.what();
+}
+
 TEST(SweepSpec, UnquotedPathInFlowMappingGetsAHint) {
   // YAML reads [ ] inside { } as a list: the one mistake everybody makes with key paths.
   const std::string quoted = "\"fingers[index].phalanges[0].length_mm\"";

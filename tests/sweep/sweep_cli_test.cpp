@@ -225,6 +225,19 @@ TEST(SweepCli, ExampleSpecIsValidAndDryRunWritesNothing) {
   EXPECT_NE(f.out.find("bases_y_shift_mm"), std::string::npos) << f.out;
   EXPECT_NE(f.out.find("\n3,-30\n"), std::string::npos) << f.out;
   EXPECT_FALSE(fs::exists(t / "fan"));
+  // Every example spec stays valid against the hand file's keys.
+  int examples = 0;
+  for (const auto& e :
+       fs::directory_iterator(std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++examples;
+    const CliRun d =
+        run_cli("study sweep " + e.path().string() + " --out " + (t / "any") + " --dry-run");
+    EXPECT_EQ(d.status, 0) << e.path() << "\n" << d.out;
+    EXPECT_NE(d.out.find("design points"), std::string::npos) << d.out;
+  }
+  EXPECT_GE(examples, 4);
+  EXPECT_FALSE(fs::exists(t / "any"));
 }
 
 }  // namespace

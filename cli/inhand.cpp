@@ -9,6 +9,7 @@
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
+#include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/version.hpp"
@@ -27,6 +28,7 @@ struct InHandCliOptions {
   bool json = false;
   bool held_fingers = false;
   std::string out;
+  std::string plot;
 };
 
 nlohmann::ordered_json vec_json(const Eigen::Vector3d& v, double scale) {
@@ -57,6 +59,10 @@ void run(const InHandCliOptions& o) {
                      "the fingertip grasp cannot hold this object at the thumb force setpoint (" +
                          r.lost_reason + ")");
   const char* names[ih::kInHandFingers] = {"thumb", "index", "middle"};
+  // The plot first: if gnuplot fails, the command fails before any output is written.
+  if (!o.plot.empty())
+    ih::plot_inhand({{ih::inhand_series_label(obj, r.steps, r.completed), r.steps}}, o.plot,
+                    "In-hand rotation, " + h.name);
 
   if (o.json) {
     nlohmann::ordered_json j;
@@ -167,6 +173,9 @@ cli::Command reg(75, [](CLI::App& app) {
               "Hold index and middle at their grasp flexion (joints fixed) instead of letting "
               "them comply as underactuated fingers at a fixed tendon length");
   c->add_option("--out", opts->out, "Write the output to this file (atomically)");
+  c->add_option("--plot", opts->plot,
+                "Also draw rotation, translation, contact forces and base angles against the "
+                "palm's travel into this PNG (gnuplot)");
   c->callback([opts] { run(*opts); });
 });
 

@@ -10,6 +10,7 @@
 
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/paper_table1.hpp"
+#include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
@@ -340,14 +341,30 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
   doc.heading(2, "In-hand rotation (Sec. III.C, Table III)");
   {
     const std::string key = base_key + "|inhand|10";
+    const std::string png = "inhand.png";
     Json j;
-    if (cache.load("inhand", key, j)) {
+    auto any_simulated = [](const Json& rows) {
+      for (const auto& r : rows)
+        if (r["simulated"].get<bool>()) return true;
+      return false;
+    };
+    if (cache.load("inhand", key, j) &&
+        (!any_simulated(j) || fs::exists(opt.out_dir + "/" + png))) {
       progress("in-hand rotation: cached");
     } else {
       progress("in-hand rotation (Table III objects) ...");
       model::inhand::InHandOptions io;  // 10 palm steps, the hand's control gains
       j = Json::array();
-      for (const auto& r : model::inhand::inhand_table3(in.hand, io)) {
+      const auto table3 = model::inhand::inhand_table3(in.hand, io);
+      std::vector<model::inhand::InHandPlotSeries> series;
+      for (const auto& r : table3)
+        if (r.simulated)
+          series.push_back(
+              {model::inhand::inhand_series_label(r.object, r.steps, r.completed), r.steps});
+      if (!series.empty())
+        model::inhand::plot_inhand(series, opt.out_dir + "/" + png,
+                                   "In-hand rotation of the Table III spheres, " + in.hand.name);
+      for (const auto& r : table3) {
         j.push_back({{"object", r.name},
                      {"diameter_mm", r.object.diameter_m * 1e3},
                      {"mass_g", r.object.mass_kg * 1e3},
@@ -401,6 +418,10 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
           "75 mm spheres (`foldhand inhand --hand examples/hands/tripod_thumb.yaml`, "
           "model/inhand/README.md).");
     }
+    if (any_simulated(j))
+      doc.image(png,
+                "In-hand rotation per palm step: rotation, translation, contact normal forces "
+                "and compliant base angles of the simulated spheres");
     results["inhand"] = j;
   }
 

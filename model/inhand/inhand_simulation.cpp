@@ -1334,6 +1334,7 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
       row.rotation_rad = r.rotation_rad;
       row.translation_m = r.translation_norm_m;
       row.max_residual_n = r.max_residual_n;
+      row.steps = r.steps;
       if (!r.completed && !r.steps.empty()) {
         // Say how far the palm got: the figures are those of the last equilibrium.
         char buf[96];

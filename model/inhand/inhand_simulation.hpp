@@ -230,6 +230,7 @@ struct InHandTableRow {
   double translation_m = 0;  // ‖Δ centre‖ at the last step
   double max_residual_n = 0;
   std::string note;
+  std::vector<InHandStep> steps;  // the simulated steps (empty without a grasp)
 };
 std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {});
 

@@ -20,6 +20,12 @@ std::string shell_quote(const std::string& s) {
 }
 }  // namespace
 
+std::string gnuplot_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
 void render_png(const std::string& png_path, const std::string& script,
                 const std::vector<GnuplotData>& data, int width, int height) {
   namespace fs = std::filesystem;

@@ -13,6 +13,9 @@ struct GnuplotData {
   std::string content;  // whitespace-separated columns
 };
 
+// A gnuplot single-quoted string (titles, labels): only ' needs doubling.
+std::string gnuplot_quote(const std::string& s);
+
 // `script` must not set the terminal or output: they are prepended (pngcairo, width × height).
 // Throws std::runtime_error naming `png_path` when gnuplot is missing or fails.
 void render_png(const std::string& png_path, const std::string& script,

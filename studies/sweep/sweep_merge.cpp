@@ -46,13 +46,6 @@ std::string slug(const std::string& label) {
   return s;
 }
 
-// gnuplot single-quoted string: only ' needs doubling.
-std::string gp_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string short_number(double v) {
   return format("%.5g", v);
 }
@@ -83,9 +76,11 @@ void plot_metric(const std::string& png, const std::string& label, size_t m,
   std::string gp =
       "set termoption noenhanced\nset grid\nset key top left horizontal opaque box\n"
       "set offsets 0, 0, graph 0.15, graph 0.06\n";
-  gp += format("set multiplot layout %zu,%zu title %s\n", nrow, ncol, gp_quote(label).c_str());
+  gp += format("set multiplot layout %zu,%zu title %s\n", nrow, ncol,
+               io::gnuplot_quote(label).c_str());
   for (size_t k = 0; k < P; ++k) {
-    gp += "set xlabel " + gp_quote(cols[k].path) + "\nset ylabel " + gp_quote(label) + "\n";
+    gp += "set xlabel " + io::gnuplot_quote(cols[k].path) + "\nset ylabel " +
+          io::gnuplot_quote(label) + "\n";
     const double pad = 0.04 * (cols[k].max - cols[k].min);
     gp += "set xrange [" + number_text(cols[k].min - pad) + ":" + number_text(cols[k].max + pad) +
           "]\n";

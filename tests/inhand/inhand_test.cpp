@@ -290,9 +290,21 @@ TEST(InHand, CliJsonAndBadInput) {
         "\"tendon_tension_n\"", "\"passive_fingers\": true"})
     EXPECT_NE(j.find(k), std::string::npos) << k;
   // --held-fingers: index and middle keep their grasp flexion (the model records it).
+  // --plot draws the per-step PNG beside it.
+  const std::string png = tmp("plot") + ".png";
+  std::remove(png.c_str());
   r = run_cli("inhand --diameter-mm 65 --mass-g 11 --steps 1 --held-fingers --json --hand " +
-              kTripod + " --out " + file);
+              kTripod + " --out " + file + " --plot " + png);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(slurp(file).find("\"passive_fingers\": false"), std::string::npos);
+  EXPECT_EQ(slurp(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  std::remove(png.c_str());
+  // A plot that cannot be written fails the command before its output is written.
+  std::remove(file.c_str());
+  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --steps 1 --json --hand " + kTripod +
+              " --out " + file + " --plot /nonexistent-folder/p.png");
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("p.png"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::ifstream(file).good());
   std::remove(file.c_str());
 }

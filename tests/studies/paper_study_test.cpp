@@ -66,4 +66,28 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   fs::remove_all(d);
 }
 
+// On a hand with a tripod grasp (the tripod-thumb example) the in-hand section also plots its
+// steps; a report whose plot has gone is not served from the cache without it.
+TEST(PaperStudy, InHandSectionPlotsTheSimulatedSpheres) {
+  const fs::path d =
+      fs::temp_directory_path() / ("foldhand_study_tripod_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  const std::string cmd = "study paper --quick --hand " + std::string(FOLDHAND_SOURCE_DIR) +
+                          "/examples/hands/tripod_thumb.yaml --out " + d.string();
+  const CliRun a = run_cli(cmd);
+  ASSERT_EQ(a.status, 0) << a.out;
+  ASSERT_TRUE(fs::exists(d / "inhand.png"));
+  EXPECT_NE(slurp(d / "report.md").find("](inhand.png)"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(d / "results.json"));
+  ASSERT_EQ(j["inhand"].size(), 3u);
+  EXPECT_TRUE(j["inhand"][0]["simulated"].get<bool>());  // the 65 mm sphere is grasped
+  fs::remove(d / "inhand.png");
+  const CliRun b = run_cli(cmd);
+  ASSERT_EQ(b.status, 0) << b.out;
+  EXPECT_EQ(b.out.find("in-hand rotation: cached"), std::string::npos) << b.out;
+  EXPECT_TRUE(fs::exists(d / "inhand.png"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "results.json"))["inhand"], j["inhand"]);
+  fs::remove_all(d);
+}
+
 }  // namespace

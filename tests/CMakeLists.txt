@@ -20,3 +20,9 @@ foreach(area ${areas})
     endif()
   endif()
 endforeach()
+
+# The model exports are checked by the formats' own readers: urdfdom parses the URDF, MuJoCo loads
+# the MJCF and computes its forward kinematics (tests/export/). Test-only dependencies.
+find_package(urdfdom REQUIRED)
+find_package(mujoco REQUIRED)
+target_link_libraries(test_export PRIVATE urdfdom::urdfdom_model mujoco::mujoco)

@@ -5,7 +5,9 @@
 # the less the palm carries the sphere sideways. How far into the palm's travel the tripod holds
 # and how much the sphere turns and moves by then.
 #   foldhand study sweep examples/sweeps/inhand_fan_radius.yaml --out out/sweep/inhand_fan_radius
-# 7 points, two in-hand simulations with a grasp and one without each: ≈ 1.5 min on one core.
+# 13 points, two in-hand simulations with a grasp and one without each: ≈ 4 min on one core.
+# From −100 mm on, the bases lie behind the fan axis: no palm is built so, but it shows where the
+# sphere must sit for the tripod to hold (model/inhand/README.md).
 hand: ../hands/tripod_thumb.yaml
 design: grid
 parameters:
@@ -16,9 +18,9 @@ parameters:
       - "fingers[middle].mount.position_mm[1]"
       - "fingers[ring].mount.position_mm[1]"
       - "fingers[little].mount.position_mm[1]"
-    min: -60
+    min: -120
     max: 0
-    steps: 7
+    steps: 13
 metrics:
   - {metric: inhand_travel, diameter_mm: 65, mass_g: 11}
   - {metric: inhand_rotation_deg, diameter_mm: 65, mass_g: 11}

@@ -221,9 +221,9 @@ TEST(SweepCli, ExampleSpecIsValidAndDryRunWritesNothing) {
       std::string(FOLDHAND_SOURCE_DIR) + "/examples/sweeps/inhand_fan_radius.yaml";
   const CliRun f = run_cli("study sweep " + fan + " --out " + (t / "fan") + " --dry-run");
   ASSERT_EQ(f.status, 0) << f.out;
-  EXPECT_NE(f.out.find("7 design points"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("13 design points"), std::string::npos) << f.out;
   EXPECT_NE(f.out.find("bases_y_shift_mm"), std::string::npos) << f.out;
-  EXPECT_NE(f.out.find("\n3,-30\n"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("\n9,-30\n"), std::string::npos) << f.out;
   EXPECT_FALSE(fs::exists(t / "fan"));
   // Every example spec stays valid against the hand file's keys.
   int examples = 0;

@@ -3,35 +3,14 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "model/io/xml_escape.hpp"
+
 namespace foldhand::studies {
 namespace {
 
-std::string escape_html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
 // The inline Markdown we emit: `code` and **bold**.
 std::string inline_html(const std::string& s) {
-  std::string e = escape_html(s), o;
+  std::string e = io::xml_escape(s), o;
   bool code = false, bold = false;
   for (size_t i = 0; i < e.size(); ++i) {
     if (e[i] == '`') {
@@ -121,7 +100,7 @@ std::string ReportDocument::markdown() const {
 
 std::string ReportDocument::html(const std::string& title) const {
   std::string o =
-      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape_html(title) +
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + io::xml_escape(title) +
       "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em "
       "auto;line-height:1.4}table{border-collapse:collapse;margin:1em "
       "0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
@@ -138,10 +117,10 @@ std::string ReportDocument::html(const std::string& title) const {
         o += "<p>" + inline_html(b.text) + "</p>\n";
         break;
       case ReportBlock::Kind::kCode:
-        o += "<pre>" + escape_html(b.text) + "</pre>\n";
+        o += "<pre>" + io::xml_escape(b.text) + "</pre>\n";
         break;
       case ReportBlock::Kind::kImage:
-        o += "<figure><img src=\"" + escape_html(b.path) + "\" alt=\"" + escape_html(b.text) +
+        o += "<figure><img src=\"" + io::xml_escape(b.path) + "\" alt=\"" + io::xml_escape(b.text) +
              "\"><figcaption>" + inline_html(b.text) + "</figcaption></figure>\n";
         break;
       case ReportBlock::Kind::kTable:

@@ -1,10 +1,11 @@
 #pragma once
 // Text pieces shared by the URDF and MJCF writers: numbers in shortest round-trip form (no "-0"),
-// 3-vectors, XML-escaped attribute text and comment-safe text.
+// 3-vectors, attribute text (io::xml_escape) and comment-safe text.
 #include <Eigen/Core>
 #include <string>
 
 #include "model/io/number_text.hpp"
+#include "model/io/xml_escape.hpp"
 
 namespace foldhand::model::exporting {
 
@@ -17,26 +18,7 @@ inline std::string xml_vector(const Eigen::Vector3d& v) {
 }
 
 inline std::string xml_attribute(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
+  return io::xml_escape(s);
 }
 
 // An XML comment may not contain "--".

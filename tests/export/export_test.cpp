@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "model/export/hand_description.hpp"
@@ -70,6 +71,22 @@ std::vector<std::vector<double>> random_posture(const Hand& hand, std::mt19937_6
 std::string temp_file(const std::string& tag) {
   return (fs::temp_directory_path() / ("foldhand_export_" + tag + "_" + std::to_string(getpid())))
       .string();
+}
+
+// The hand's MJCF loaded by MuJoCo from a temporary file (removed again); null with `error` set
+// when MuJoCo refuses it.
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+MjModelPtr load_mjcf(const ex::HandDescription& d, const std::string& tag, std::string& error) {
+  const std::string path = temp_file(tag) + ".xml";
+  { std::ofstream(path) << ex::write_mjcf(d, "test"); }
+  char err[1000] = "";
+  MjModelPtr m(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
+  fs::remove(path);
+  error = err;
+  return m;
 }
 
 // Forward kinematics composed from the parsed URDF alone: from a link up to the root, each joint
@@ -141,12 +158,10 @@ TEST(Export, UrdfAndMujocoPutEveryTipAndPadWhereFoldhandDoes) {
     const ex::HandDescription d = ex::describe_hand(hand);
     const urdf::ModelInterfaceSharedPtr um = urdf::parseURDF(ex::write_urdf(d, "test"));
     ASSERT_TRUE(um) << hand.name;
-    const std::string path = temp_file("mjcf") + ".xml";
-    { std::ofstream(path) << ex::write_mjcf(d, "test"); }
-    char err[1000] = "";
-    mjModel* mm = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-    fs::remove(path);
-    ASSERT_NE(mm, nullptr) << hand.name << ": " << err;
+    std::string err;
+    const MjModelPtr model = load_mjcf(d, "mjcf", err);
+    ASSERT_TRUE(model) << hand.name << ": " << err;
+    mjModel* mm = model.get();
     mjData* md = mj_makeData(mm);
     for (int trial = 0; trial < 20; ++trial) {
       const auto q = random_posture(hand, rng);
@@ -183,33 +198,39 @@ TEST(Export, UrdfAndMujocoPutEveryTipAndPadWhereFoldhandDoes) {
       }
     }
     mj_deleteData(md);
-    mj_deleteModel(mm);
   }
 }
 
 TEST(Export, MujocoCarriesTheSpringsLimitsAndServoForce) {
   const Hand hand = default_hand();
   const ex::HandDescription d = ex::describe_hand(hand);
-  const std::string path = temp_file("springs") + ".xml";
-  { std::ofstream(path) << ex::write_mjcf(d, "test"); }
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-  fs::remove(path);
-  ASSERT_NE(m, nullptr) << err;
+  std::string err;
+  const MjModelPtr model = load_mjcf(d, "springs", err);
+  ASSERT_TRUE(model) << err;
+  const mjModel* m = model.get();
   const Finger& index = hand.fingers[1];
   const int base = mj_name2id(m, mjOBJ_JOINT, "index_base");
   ASSERT_GE(base, 0);
   EXPECT_DOUBLE_EQ(m->jnt_stiffness[base], index.base.spring.rate_nm_per_rad);
   EXPECT_DOUBLE_EQ(m->jnt_range[2 * base + 1], index.base.max_rad);
   EXPECT_EQ(m->jnt_limited[base], 1);
-  // The dorsal spring's line: within its stated error of Eq. 3 over the range, at both ends.
+  // The dorsal spring's line follows Eq. 3 over the joint's range to 5 % of the torque's span
+  // (checked at 201 points, not the fit's 65), and its stated error is that deviation.
   const Phalanx& p = index.phalanges[0];
   const ex::Joint& j1 = *std::find_if(d.joints.begin(), d.joints.end(),
                                       [](const ex::Joint& j) { return j.name == "index_j1"; });
-  for (double g : {p.joint_min_rad, p.joint_max_rad}) {
-    const double line = -j1.stiffness_nm_per_rad * (g - j1.spring_reference_rad);
-    EXPECT_LE(std::abs(line - dorsal_spring_torque(p.dorsal, g)), j1.spring_fit_error_nm + 1e-15);
+  double lo = 1e9, hi = -1e9, worst = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const double g = p.joint_min_rad + (p.joint_max_rad - p.joint_min_rad) * k / 200;
+    const double tau = dorsal_spring_torque(p.dorsal, g);
+    lo = std::min(lo, tau);
+    hi = std::max(hi, tau);
+    worst =
+        std::max(worst, std::abs(-j1.stiffness_nm_per_rad * (g - j1.spring_reference_rad) - tau));
   }
+  EXPECT_GT(hi - lo, 0.0);
+  EXPECT_LT(worst, 0.05 * (hi - lo));
+  EXPECT_NEAR(j1.spring_fit_error_nm, worst, 0.01 * (hi - lo));
   const int jid = mj_name2id(m, mjOBJ_JOINT, "index_j1");
   EXPECT_DOUBLE_EQ(m->jnt_stiffness[jid], j1.stiffness_nm_per_rad);
   // The finger servo pulls its tendon with at most stall torque / pulley radius.
@@ -219,7 +240,6 @@ TEST(Export, MujocoCarriesTheSpringsLimitsAndServoForce) {
   EXPECT_NEAR(m->actuator_forcerange[2 * a + 1], sv.stall_torque_nm / index.tendon_pulley_radius_m,
               1e-12);
   EXPECT_EQ(m->actuator_forcerange[2 * a], 0.0);
-  mj_deleteModel(m);
 }
 
 // The MJCF simulates: gravity off, the index servo commanded to half its tendon range, the finger
@@ -227,12 +247,10 @@ TEST(Export, MujocoCarriesTheSpringsLimitsAndServoForce) {
 TEST(Export, MujocoModelSimulatesAServoClosingAFinger) {
   const Hand hand = default_hand();
   const ex::HandDescription d = ex::describe_hand(hand);
-  const std::string path = temp_file("sim") + ".xml";
-  { std::ofstream(path) << ex::write_mjcf(d, "test"); }
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-  fs::remove(path);
-  ASSERT_NE(m, nullptr) << err;
+  std::string err;
+  const MjModelPtr model = load_mjcf(d, "sim", err);
+  ASSERT_TRUE(model) << err;
+  mjModel* m = model.get();
   m->opt.gravity[2] = 0;
   mjData* data = mj_makeData(m);
   const int a = mj_name2id(m, mjOBJ_ACTUATOR, hand.fingers[1].servo.c_str());
@@ -246,7 +264,6 @@ TEST(Export, MujocoModelSimulatesAServoClosingAFinger) {
   const int j1 = mj_name2id(m, mjOBJ_JOINT, "index_j1");
   EXPECT_GT(data->qpos[m->jnt_qposadr[j1]], 0.1);  // flexed
   mj_deleteData(data);
-  mj_deleteModel(m);
 }
 
 TEST(Export, CliWritesEitherFormatAndRefusesBadOptions) {

@@ -301,8 +301,8 @@ TEST(InHand, CliJsonAndBadInput) {
   std::remove(png.c_str());
   // A plot that cannot be written fails the command before its output is written.
   std::remove(file.c_str());
-  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --steps 1 --json --hand " + kTripod +
-              " --out " + file + " --plot /nonexistent-folder/p.png");
+  r = run_cli("inhand --diameter-mm 65 --mass-g 11 --steps 1 --json --hand " + kTripod + " --out " +
+              file + " --plot /nonexistent-folder/p.png");
   EXPECT_NE(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("p.png"), std::string::npos) << r.out;
   EXPECT_FALSE(std::ifstream(file).good());

@@ -1,13 +1,16 @@
 // `foldhand hand export --format urdf|mjcf [FILE] [--density-kg-m3 R] [--out PATH]`: the hand as
 // a URDF (ROS: RViz, MoveIt, Gazebo) or an MJCF (MuJoCo) model (model/export/). A subcommand of
 // `hand` (cli/hand.cpp), in its own file.
+#include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
 #include "model/export/hand_description.hpp"
 #include "model/export/mjcf_writer.hpp"
+#include "model/export/palm_coupling.hpp"
 #include "model/export/urdf_writer.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/version.hpp"
@@ -35,8 +38,22 @@ void run(const ExportOptions& o) {
   const ex::HandDescription d = ex::describe_hand(in.hand, dopt);
   const std::string provenance =
       std::string("foldhand ") + kVersion + ", hand " + in.source + ", sha256 " + in.sha256;
-  cli::emit(o.format == "urdf" ? ex::write_urdf(d, provenance) : ex::write_mjcf(d, provenance),
-            o.out);
+  if (o.format == "urdf") {
+    cli::emit(ex::write_urdf(d, provenance), o.out);
+    return;
+  }
+  // MJCF: the palm's one servo through the fold table (≈ 0.5 s of palm equilibria); a palm
+  // without equilibria gets one actuator per frame instead, and says so.
+  std::optional<ex::PalmCoupling> palm;
+  try {
+    palm = ex::fit_palm_coupling(in.hand);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr,
+                 "foldhand hand export: no palm fold table (%s); each frame gets its own "
+                 "actuator\n",
+                 e.what());
+  }
+  cli::emit(ex::write_mjcf(d, provenance, palm ? &*palm : nullptr), o.out);
 }
 
 cli::Command reg(21, [](CLI::App& app) {

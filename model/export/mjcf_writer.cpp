@@ -1,6 +1,7 @@
 #include "model/export/mjcf_writer.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -22,6 +23,7 @@ std::string quat(const Eigen::Vector3d& rpy) {
 struct Writer {
   const HandDescription& d;
   const MjcfOptions& options;
+  const PalmCoupling* palm;
   std::map<std::string, const Link*> links;
   std::multimap<std::string, const Joint*> children;  // parent link → joints to its children
   std::multimap<std::string, const Site*> sites;
@@ -62,6 +64,17 @@ struct Writer {
         << xml_vector(it->second->position_m) << "\" size=\"0.002\"/>\n";
     for (auto [it, end] = children.equal_range(name); it != end; ++it)
       body(it->second->child, it->second, depth + 1);
+    if (palm && name == d.root) {
+      // The palm servo's pulley as a hinge of its own (a small sphere that touches nothing): the
+      // frames follow it through the equalities below.
+      o << pad << "  <body name=\"palm_servo_pulley\">\n"
+        << pad << "    <joint name=\"palm_servo\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" "
+        << "range=\"0 " << xml_number(palm->servo_max_rad) << "\" damping=\""
+        << xml_number(options.palm_servo_damping_nms_per_rad) << "\" armature=\""
+        << xml_number(options.palm_servo_armature_kg_m2) << "\"/>\n"
+        << pad << "    <geom type=\"sphere\" size=\"0.004\" contype=\"0\" conaffinity=\"0\"/>\n"
+        << pad << "  </body>\n";
+    }
     o << pad << "</body>\n";
   }
 };
@@ -69,8 +82,8 @@ struct Writer {
 }  // namespace
 
 std::string write_mjcf(const HandDescription& d, const std::string& provenance,
-                       const MjcfOptions& options) {
-  Writer w{d, options, {}, {}, {}, {}};
+                       const PalmCoupling* palm, const MjcfOptions& options) {
+  Writer w{d, options, palm, {}, {}, {}, {}};
   for (const Link& l : d.links) w.links[l.name] = &l;
   for (const Joint& j : d.joints) w.children.insert({j.parent, &j});
   for (const Site& s : d.sites) w.sites.insert({s.link, &s});
@@ -79,10 +92,12 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
     << ").\n"
     << "     SI units, radians. Joint angles as in foldhand: <frame>_abduction = φ, <finger>_base\n"
     << "     = β, <finger>_jk = θ_k. Tendon <finger>_tendon: length Σ r_j θ_j, the excursion the\n"
-    << "     finger servo pulls in. The palm is one servo in the hand; here each frame has its "
-       "own\n"
-    << "     position actuator (set them from foldhand palm table). Masses: solid boxes of "
-    << xml_number(d.density_kg_m3) << " kg/m^3 [estimate];\n"
+    << "     finger servo pulls in. "
+    << (palm ? "The palm: hinge palm_servo (the servo's pulley) and its actuator; the frames\n"
+               "     follow it through quartic joint equalities fitted to foldhand palm table."
+             : "The palm is one servo in the hand; here each frame has its own position\n"
+               "     actuator (set them from foldhand palm table).")
+    << " Masses: solid boxes of " << xml_number(d.density_kg_m3) << " kg/m^3 [estimate];\n"
     << "     actuator gains [estimate]: tendon kp " << xml_number(options.tendon_servo_kp_n_per_m)
     << " N/m, palm kp " << xml_number(options.palm_servo_kp_nm_per_rad)
     << " N·m/rad, joint damping " << xml_number(options.joint_damping_nms_per_rad)
@@ -105,6 +120,21 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
     o << "    </fixed>\n";
   }
   o << "  </tendon>\n";
+  if (palm) {
+    // Each frame's angle a quartic in the servo angle (fitted to the fold table): MuJoCo's
+    // joint equality φ = Σ a_k s^k, with both reference positions 0.
+    o << "  <equality>\n";
+    for (const FrameCoupling& f : palm->frames) {
+      o << "    <joint joint1=\"" << xml_attribute(f.joint)
+        << "\" joint2=\"palm_servo\" polycoef=\"";
+      for (size_t k = 0; k < f.coef.size(); ++k) o << (k ? " " : "") << xml_number(f.coef[k]);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "\"/> <!-- fold table within %.3g deg -->\n",
+                    f.fit_error_rad * 180 / M_PI);
+      o << buf;
+    }
+    o << "  </equality>\n";
+  }
   o << "  <actuator>\n";
   for (const Tendon& t : d.tendons) {
     o << "    <position name=\"" << xml_attribute(t.servo.empty() ? t.name + "_servo" : t.servo)
@@ -116,8 +146,12 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
       o << " forcelimited=\"true\" forcerange=\"0 " << xml_number(t.max_force_n) << "\"";
     o << "/>\n";
   }
+  if (palm)
+    o << "    <position name=\"" << xml_attribute(palm->servo.empty() ? "palm_servo" : palm->servo)
+      << "\" joint=\"palm_servo\" kp=\"" << xml_number(options.palm_servo_kp_nm_per_rad)
+      << "\" ctrllimited=\"true\" ctrlrange=\"0 " << xml_number(palm->servo_max_rad) << "\"/>\n";
   for (const Joint& j : d.joints)
-    if (j.type == Joint::Type::kRevolute && j.name.size() > 10 &&
+    if (!palm && j.type == Joint::Type::kRevolute && j.name.size() > 10 &&
         j.name.compare(j.name.size() - 10, 10, "_abduction") == 0)
       o << "    <position name=\"" << xml_attribute(j.name) << "_servo\" joint=\""
         << xml_attribute(j.name) << "\" kp=\"" << xml_number(options.palm_servo_kp_nm_per_rad)

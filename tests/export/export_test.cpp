@@ -19,11 +19,13 @@
 
 #include "model/export/hand_description.hpp"
 #include "model/export/mjcf_writer.hpp"
+#include "model/export/palm_coupling.hpp"
 #include "model/export/urdf_writer.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
+#include "model/palm/palm_table.hpp"
 #include "model/statics/dorsal_spring.hpp"
 #include "tests/support/cli_run.hpp"
 
@@ -263,6 +265,51 @@ TEST(Export, MujocoModelSimulatesAServoClosingAFinger) {
   EXPECT_NEAR(data->ten_length[t], target, 0.05 * target);
   const int j1 = mj_name2id(m, mjOBJ_JOINT, "index_j1");
   EXPECT_GT(data->qpos[m->jnt_qposadr[j1]], 0.1);  // flexed
+  mj_deleteData(data);
+}
+
+// With the palm coupling one actuator folds the palm: commanded to half the servo travel, every
+// frame settles where the quasi-static fold table (model/palm/palm_table.hpp, solved here
+// independently of the fit, at other servo angles) puts it, within the quartic's stated error
+// and 0.3° of constraint softness.
+TEST(Export, MujocoPalmFoldsWithOneServoAsTheFoldTable) {
+  const Hand hand = default_hand();
+  const ex::HandDescription d = ex::describe_hand(hand);
+  const ex::PalmCoupling palm = ex::fit_palm_coupling(hand);
+  ASSERT_EQ(palm.frames.size(), 4u);
+  const std::string path = temp_file("palm") + ".xml";
+  { std::ofstream(path) << ex::write_mjcf(d, "test", &palm); }
+  char err[1000] = "";
+  const MjModelPtr model(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
+  fs::remove(path);
+  ASSERT_TRUE(model) << err;
+  mjModel* m = model.get();
+  m->opt.gravity[2] = 0;
+  mjData* data = mj_makeData(m);
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, hand.palm.servo.c_str());
+  ASSERT_GE(a, 0);
+  const double s = 0.45 * palm.servo_max_rad;
+  data->ctrl[a] = s;
+  for (int k = 0; k < 3000; ++k) mj_step(m, data);
+  const int servo = mj_name2id(m, mjOBJ_JOINT, "palm_servo");
+  EXPECT_NEAR(data->qpos[m->jnt_qposadr[servo]], s, 1e-3);
+  // The table at 37 rows (the fit used 41): linear interpolation at s.
+  const PalmTable table = palm_fold_table(hand, 37);
+  size_t r = 1;
+  while (r + 1 < table.rows.size() && table.rows[r].servo_angle_rad < s) ++r;
+  const auto& r0 = table.rows[r - 1];
+  const auto& r1 = table.rows[r];
+  const double t = (s - r0.servo_angle_rad) / (r1.servo_angle_rad - r0.servo_angle_rad);
+  for (const auto& fc : palm.frames) {
+    const size_t f =
+        static_cast<size_t>(hand.frame_index(fc.joint.substr(0, fc.joint.size() - 10)));
+    const double want = (1 - t) * r0.frame_angles_rad[f] + t * r1.frame_angles_rad[f];
+    const int j = mj_name2id(m, mjOBJ_JOINT, fc.joint.c_str());
+    ASSERT_GE(j, 0) << fc.joint;
+    EXPECT_LT(fc.fit_error_rad, 0.05) << fc.joint;  // the quartic follows the table to < 3°
+    EXPECT_NEAR(data->qpos[m->jnt_qposadr[j]], want, fc.fit_error_rad + 0.3 * M_PI / 180)
+        << fc.joint;
+  }
   mj_deleteData(data);
 }
 

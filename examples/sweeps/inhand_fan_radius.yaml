@@ -5,7 +5,8 @@
 # the less the palm carries the sphere sideways. How far into the palm's travel the tripod holds
 # and how much the sphere turns and moves by then.
 #   foldhand study sweep examples/sweeps/inhand_fan_radius.yaml --out out/sweep/inhand_fan_radius
-# 13 points, two in-hand simulations with a grasp and one without each: ≈ 4 min on one core.
+# 13 points, two in-hand simulations with a grasp and one without each: ≈ 2.3 min of CPU (two
+# shards on two cores: 75 s).
 # From −100 mm on, the bases lie behind the fan axis: no palm is built so, but it shows where the
 # sphere must sit for the tripod to hold (model/inhand/README.md).
 hand: ../hands/tripod_thumb.yaml

@@ -4,7 +4,7 @@
 # normalised by the reader: (0, t, 1) tilts it from the mount's z (t = 0, the example) towards
 # the palm normal, which it reaches at t = tan 60° = 1.732 (the mount's roll is 60°).
 #   foldhand study sweep examples/sweeps/inhand_thumb_axis_fan.yaml --out out/sweep/thumb_axis_fan
-# 12 points, ≈ 2.5 min on one core (two shards: 80 s on two).
+# 12 points, ≈ 2.5 min of CPU (two shards on two cores: 87 s).
 hand: ../hands/tripod_thumb.yaml
 design: grid
 parameters:

@@ -8,8 +8,13 @@
 #include <optional>
 #include <sstream>
 
+#include "model/export/hand_description.hpp"
+#include "model/export/mjcf_writer.hpp"
+#include "model/export/palm_coupling.hpp"
+#include "model/export/urdf_writer.hpp"
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/paper_table1.hpp"
+#include "model/hand/hand_yaml.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/atomic_file.hpp"
@@ -416,13 +421,39 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
           "along the fingers) never faces index and middle, so no tripod grasp exists; "
           "examples/hands/tripod_thumb.yaml turns it into palmar abduction and grasps the 65 and "
           "75 mm spheres (`foldhand inhand --hand examples/hands/tripod_thumb.yaml`, "
-          "model/inhand/README.md).");
+          "model/inhand/README.md). Where the grasp holds depends on geometry the paper does not "
+          "publish: examples/sweeps/inhand_fan_radius.yaml moves the finger bases towards the "
+          "fan axis, and only once the sphere sits near that axis does the tripod hold over the "
+          "whole travel.");
     }
     if (any_simulated(j))
       doc.image(png,
                 "In-hand rotation per palm step: rotation, translation, contact normal forces "
                 "and compliant base angles of the simulated spheres");
     results["inhand"] = j;
+  }
+
+  // ---- The hand itself, for the tools a lab already has (model/export/) ----
+  doc.heading(2, "Model files");
+  {
+    namespace ex = model::exporting;
+    const std::string provenance = std::string("foldhand ") + kVersion + ", hand " +
+                                   in.hand_source + ", sha256 " + in.hand_sha256;
+    const ex::HandDescription desc = ex::describe_hand(in.hand);
+    std::optional<ex::PalmCoupling> coupling;
+    try {
+      coupling = ex::fit_palm_coupling(in.hand);
+    } catch (const std::exception&) {  // no fold table: one actuator per frame (the MJCF says so)
+    }
+    io::write_file_atomic(opt.out_dir + "/hand.yaml", model::hand_to_yaml(in.hand));
+    io::write_file_atomic(opt.out_dir + "/hand.urdf", ex::write_urdf(desc, provenance));
+    io::write_file_atomic(opt.out_dir + "/hand.mjcf.xml",
+                          ex::write_mjcf(desc, provenance, coupling ? &*coupling : nullptr));
+    doc.paragraph(
+        "The hand this report is about: `hand.yaml` (canonical, its sha256 the one below), "
+        "`hand.urdf` (ROS: RViz, MoveIt, Gazebo) and `hand.mjcf.xml` (MuJoCo, with springs, "
+        "tendons, servos and the palm's one servo), as `foldhand hand export` writes them "
+        "(model/export/README.md).");
   }
 
   // ---- Provenance ----

@@ -31,14 +31,21 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   fs::remove_all(d);
   const CliRun a = run_cli("study paper --quick --out " + d.string());
   ASSERT_EQ(a.status, 0) << a.out;
-  for (const char* f :
-       {"report.md", "report.html", "results.json", "workspace_fixed.png",
-        "workspace_compliant.png", "workspace_folding.png", "grasping_workspace.png"})
+  for (const char* f : {"report.md", "report.html", "results.json", "workspace_fixed.png",
+                        "workspace_compliant.png", "workspace_folding.png",
+                        "grasping_workspace.png", "hand.yaml", "hand.urdf", "hand.mjcf.xml"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
+  // The model files are the analysed hand: its YAML reads back to the recorded hash, the exports
+  // carry it in their headers and the MJCF has the palm's one servo.
+  EXPECT_EQ(foldhand::model::canonical_hand_sha256(
+                foldhand::model::load_hand_file((d / "hand.yaml").string())),
+            foldhand::model::canonical_hand_sha256(foldhand::model::default_hand()));
+  EXPECT_NE(slurp(d / "hand.urdf").find("<robot name="), std::string::npos);
+  EXPECT_NE(slurp(d / "hand.mjcf.xml").find("joint2=\"palm_servo\""), std::string::npos);
   const std::string md = slurp(d / "report.md");
-  for (const char* h :
-       {"Reachable workspace (Fig. 3b–d)", "Palm fold table", "Table I",
-        "Grasping workspace (Fig. 3e)", "In-hand rotation (Sec. III.C, Table III)", "Provenance"})
+  for (const char* h : {"Reachable workspace (Fig. 3b–d)", "Palm fold table", "Table I",
+                        "Grasping workspace (Fig. 3e)", "In-hand rotation (Sec. III.C, Table III)",
+                        "Model files", "Provenance"})
     EXPECT_NE(md.find(h), std::string::npos) << h;
   const auto j = nlohmann::json::parse(slurp(d / "results.json"));
   EXPECT_EQ(j["hand_sha256"],

@@ -1,19 +1,15 @@
 // `foldhand hand export --format urdf|mjcf [FILE] [--density-kg-m3 R] [--out PATH]`: the hand as
 // a URDF (ROS: RViz, MoveIt, Gazebo) or an MJCF (MuJoCo) model (model/export/). A subcommand of
 // `hand` (cli/hand.cpp), in its own file.
+#include <cmath>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
-#include "model/export/hand_description.hpp"
-#include "model/export/mjcf_writer.hpp"
-#include "model/export/palm_coupling.hpp"
-#include "model/export/urdf_writer.hpp"
+#include "model/export/export_hand.hpp"
 #include "model/io/input_error.hpp"
-#include "model/io/version.hpp"
 
 namespace {
 
@@ -31,29 +27,16 @@ void run(const ExportOptions& o) {
   if (o.format != "urdf" && o.format != "mjcf")
     throw InputError("", 0, "--format",
                      "'" + o.format + "' is not a format; expected urdf or mjcf");
-  if (!(o.density_kg_m3 > 0)) throw InputError("", 0, "--density-kg-m3", "must be a number > 0");
+  if (!(o.density_kg_m3 > 0) || !std::isfinite(o.density_kg_m3))
+    throw InputError("", 0, "--density-kg-m3", "must be a finite number > 0");
   const cli::HandInput in = cli::load_hand_input(o.file);
   ex::DescriptionOptions dopt;
   dopt.density_kg_m3 = o.density_kg_m3;
-  const ex::HandDescription d = ex::describe_hand(in.hand, dopt);
-  const std::string provenance =
-      std::string("foldhand ") + kVersion + ", hand " + in.source + ", sha256 " + in.sha256;
-  if (o.format == "urdf") {
-    cli::emit(ex::write_urdf(d, provenance), o.out);
-    return;
-  }
-  // MJCF: the palm's one servo through the fold table (≈ 0.5 s of palm equilibria); a palm
-  // without equilibria gets one actuator per frame instead, and says so.
-  std::optional<ex::PalmCoupling> palm;
-  try {
-    palm = ex::fit_palm_coupling(in.hand);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr,
-                 "foldhand hand export: no palm fold table (%s); each frame gets its own "
-                 "actuator\n",
-                 e.what());
-  }
-  cli::emit(ex::write_mjcf(d, provenance, palm ? &*palm : nullptr), o.out);
+  const ex::ExportedHand e = ex::export_hand(
+      in.hand, o.format == "urdf" ? ex::ExportFormat::kUrdf : ex::ExportFormat::kMjcf, in.source,
+      in.sha256, dopt);
+  if (!e.warning.empty()) std::fprintf(stderr, "foldhand hand export: %s\n", e.warning.c_str());
+  cli::emit(e.text, o.out);
 }
 
 cli::Command reg(21, [](CLI::App& app) {

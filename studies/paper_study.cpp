@@ -8,10 +8,7 @@
 #include <optional>
 #include <sstream>
 
-#include "model/export/hand_description.hpp"
-#include "model/export/mjcf_writer.hpp"
-#include "model/export/palm_coupling.hpp"
-#include "model/export/urdf_writer.hpp"
+#include "model/export/export_hand.hpp"
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/paper_table1.hpp"
 #include "model/hand/hand_yaml.hpp"
@@ -437,23 +434,31 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
   doc.heading(2, "Model files");
   {
     namespace ex = model::exporting;
-    const std::string provenance = std::string("foldhand ") + kVersion + ", hand " +
-                                   in.hand_source + ", sha256 " + in.hand_sha256;
-    const ex::HandDescription desc = ex::describe_hand(in.hand);
-    std::optional<ex::PalmCoupling> coupling;
-    try {
-      coupling = ex::fit_palm_coupling(in.hand);
-    } catch (const std::exception&) {  // no fold table: one actuator per frame (the MJCF says so)
+    const std::string key = base_key + "|model_files";
+    Json j;
+    const bool have = fs::exists(opt.out_dir + "/hand.yaml") &&
+                      fs::exists(opt.out_dir + "/hand.urdf") &&
+                      fs::exists(opt.out_dir + "/hand.mjcf.xml");
+    if (have && cache.load("model_files", key, j)) {
+      progress("model files: cached");
+    } else {
+      auto file = [&](ex::ExportFormat f) {
+        return ex::export_hand(in.hand, f, in.hand_source, in.hand_sha256, {}, &table());
+      };
+      const ex::ExportedHand mjcf = file(ex::ExportFormat::kMjcf);
+      io::write_file_atomic(opt.out_dir + "/hand.yaml", model::hand_to_yaml(in.hand));
+      io::write_file_atomic(opt.out_dir + "/hand.urdf", file(ex::ExportFormat::kUrdf).text);
+      io::write_file_atomic(opt.out_dir + "/hand.mjcf.xml", mjcf.text);
+      j = {{"mjcf_warning", mjcf.warning}};
+      cache.store("model_files", key, j);
     }
-    io::write_file_atomic(opt.out_dir + "/hand.yaml", model::hand_to_yaml(in.hand));
-    io::write_file_atomic(opt.out_dir + "/hand.urdf", ex::write_urdf(desc, provenance));
-    io::write_file_atomic(opt.out_dir + "/hand.mjcf.xml",
-                          ex::write_mjcf(desc, provenance, coupling ? &*coupling : nullptr));
+    const std::string warning = j["mjcf_warning"].get<std::string>();
     doc.paragraph(
         "The hand this report is about: `hand.yaml` (canonical, its sha256 the one below), "
-        "`hand.urdf` (ROS: RViz, MoveIt, Gazebo) and `hand.mjcf.xml` (MuJoCo, with springs, "
-        "tendons, servos and the palm's one servo), as `foldhand hand export` writes them "
-        "(model/export/README.md).");
+        "`hand.urdf` (ROS: RViz, MoveIt, Gazebo) and `hand.mjcf.xml` (MuJoCo: springs, tendons, "
+        "servos" +
+        (warning.empty() ? std::string(", the palm folding with its one servo") : "; " + warning) +
+        "), as `foldhand hand export` writes them (model/export/README.md).");
   }
 
   // ---- Provenance ----

@@ -22,7 +22,13 @@ foreach(area ${areas})
 endforeach()
 
 # The model exports are checked by the formats' own readers: urdfdom parses the URDF, MuJoCo loads
-# the MJCF and computes its forward kinematics (tests/export/). Test-only dependencies.
-find_package(urdfdom REQUIRED)
-find_package(mujoco REQUIRED)
-target_link_libraries(test_export PRIVATE urdfdom::urdfdom_model mujoco::mujoco)
+# the MJCF and computes its forward kinematics (tests/export/). Test-only dependencies: only the
+# test build needs them (FOLDHAND_BUILD_TESTS), the tool itself links neither.
+find_package(urdfdom QUIET)
+find_package(mujoco QUIET)
+if(urdfdom_FOUND AND mujoco_FOUND)
+  target_link_libraries(test_export PRIVATE urdfdom::urdfdom_model mujoco::mujoco)
+else()
+  message(FATAL_ERROR "urdfdom or MuJoCo not found (liburdfdom-dev, libmujoco-dev): the export "
+                      "tests need them; scripts/install-deps installs them")
+endif()

@@ -88,6 +88,8 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
       j.axis = Eigen::Vector3d(0, 0, -double(f.side));
       j.lower_rad = f.abduction_min_rad;
       j.upper_rad = f.abduction_max_rad;
+      const int ps = hand.servo_index(palm.servo);
+      if (ps >= 0) j.effort_nm = hand.servos[static_cast<size_t>(ps)].stall_torque_nm;
     }
     d.joints.push_back(j);
     // The frame's plate, from the axis to its finger's base, at its layer's height.
@@ -150,6 +152,7 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
       j.lower_rad = p.joint_min_rad;
       j.upper_rad = p.joint_max_rad;
       fit_dorsal(p.dorsal, p.joint_min_rad, p.joint_max_rad, j);
+      j.effort_nm = t.max_force_n * p.tendon_moment_arm_m;
       d.joints.push_back(j);
       // The phalanx: along +y from its joint, palmar face at +z (finger_pose's frame).
       Link l;

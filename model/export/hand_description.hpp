@@ -12,9 +12,10 @@
 //
 // What the formats cannot hold is approximated and said so in each file's header comment: the
 // dorsal springs (Eq. 3, nonlinear) become linear joint springs fitted over the joint's range,
-// the palm's single servo and tendons (Eq. 9, a nonlinear coupling of the frames) are left to the
-// user (one position actuator per frame in MJCF; `foldhand palm table` gives the frame angles per
-// servo angle), and masses come from solid boxes of one density.
+// the palm's single servo and tendons (Eq. 9) become quartic joint equalities in MJCF
+// (palm_coupling.hpp) and independent frames in URDF, and masses come from solid boxes of one
+// density. A frame carries one plate, towards the (last) finger mounted on it; a frame without a
+// finger gets a 50 mm plate along its +y.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ struct Joint {
   double stiffness_nm_per_rad = 0;
   double spring_reference_rad = 0;
   double spring_fit_error_nm = 0;  // largest |τ_Eq.3 − τ_line| over the range (dorsal springs)
+  // The largest torque the joint's drive can apply (URDF's effort limit): a flexion joint its
+  // servo's tendon force × moment arm, a palm frame the palm servo's stall torque (an upper
+  // bound); 0 for the passive compliant bases and where the servo's torque is not known.
+  double effort_nm = 0;
 };
 
 // A finger's flexor tendon: length Σ r_j θ_j (the excursion its servo pulls in), driven by the

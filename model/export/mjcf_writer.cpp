@@ -93,10 +93,11 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
     << "     SI units, radians. Joint angles as in foldhand: <frame>_abduction = φ, <finger>_base\n"
     << "     = β, <finger>_jk = θ_k. Tendon <finger>_tendon: length Σ r_j θ_j, the excursion the\n"
     << "     finger servo pulls in. "
-    << (palm ? "The palm: hinge palm_servo (the servo's pulley) and its actuator; the frames\n"
-               "     follow it through quartic joint equalities fitted to foldhand palm table."
-             : "The palm is one servo in the hand; here each frame has its own position\n"
-               "     actuator (set them from foldhand palm table).")
+    << (palm
+            ? "The palm: hinge palm_servo (the servo's pulley) and its actuator palm_fold;\n"
+              "     the frames follow it through quartic joint equalities fitted to the fold table."
+            : "The palm is one servo in the hand; here each frame has its own position\n"
+              "     actuator: the hand's fold table could not be solved.")
     << " Masses: solid boxes of " << xml_number(d.density_kg_m3) << " kg/m^3 [estimate];\n"
     << "     actuator gains [estimate]: tendon kp " << xml_number(options.tendon_servo_kp_n_per_m)
     << " N/m, palm kp " << xml_number(options.palm_servo_kp_nm_per_rad)
@@ -137,19 +138,23 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
   }
   o << "  <actuator>\n";
   for (const Tendon& t : d.tendons) {
-    o << "    <position name=\"" << xml_attribute(t.servo.empty() ? t.name + "_servo" : t.servo)
-      << "\" tendon=\"" << xml_attribute(t.name) << "\" kp=\""
-      << xml_number(options.tendon_servo_kp_n_per_m) << "\" ctrllimited=\"true\" ctrlrange=\""
-      << xml_number(t.length_min_m) << " " << xml_number(t.length_max_m) << "\"";
+    // Named after the finger, not its servo: two fingers may share a servo in a hand file, and
+    // MuJoCo refuses repeated names. The servo is named in a comment.
+    const std::string finger = t.name.substr(0, t.name.size() - std::string("_tendon").size());
+    o << "    <position name=\"" << xml_attribute(finger) << "_flexor\" tendon=\""
+      << xml_attribute(t.name) << "\" kp=\"" << xml_number(options.tendon_servo_kp_n_per_m)
+      << "\" ctrllimited=\"true\" ctrlrange=\"" << xml_number(t.length_min_m) << " "
+      << xml_number(t.length_max_m) << "\"";
     // A tendon only pulls: the force is limited to [0, stall torque / pulley radius].
     if (t.max_force_n > 0)
       o << " forcelimited=\"true\" forcerange=\"0 " << xml_number(t.max_force_n) << "\"";
-    o << "/>\n";
+    o << "/> <!-- servo " << xml_comment(t.servo) << " -->\n";
   }
   if (palm)
-    o << "    <position name=\"" << xml_attribute(palm->servo.empty() ? "palm_servo" : palm->servo)
-      << "\" joint=\"palm_servo\" kp=\"" << xml_number(options.palm_servo_kp_nm_per_rad)
-      << "\" ctrllimited=\"true\" ctrlrange=\"0 " << xml_number(palm->servo_max_rad) << "\"/>\n";
+    o << "    <position name=\"palm_fold\" joint=\"palm_servo\" kp=\""
+      << xml_number(options.palm_servo_kp_nm_per_rad) << "\" ctrllimited=\"true\" ctrlrange=\"0 "
+      << xml_number(palm->servo_max_rad) << "\"/> <!-- servo " << xml_comment(palm->servo)
+      << " -->\n";
   for (const Joint& j : d.joints)
     if (!palm && j.type == Joint::Type::kRevolute && j.name.size() > 10 &&
         j.name.compare(j.name.size() - 10, 10, "_abduction") == 0)

@@ -3,10 +3,10 @@
 // density), hinge joints with their ranges and springs (compliant bases exactly; dorsal springs
 // as lines fitted over each joint's range, the fit error in a comment), a site at every pad and
 // fingertip, each finger's flexor as a fixed tendon (length Σ r_j θ_j) driven by a position
-// actuator (the finger servo; force limited to its stall torque over its pulley radius when
-// known). The palm: one servo whose tendons couple the frames nonlinearly (Eq. 9), carried as
-// quartic joint equalities fitted to the fold table (palm_coupling.hpp). Hand geoms collide with
-// objects but not with each other (contype 2, conaffinity 1).
+// actuator `<finger>_flexor` (the finger servo; force limited to its stall torque over its pulley
+// radius when known). The palm: one servo whose tendons couple the frames nonlinearly (Eq. 9),
+// carried as quartic joint equalities fitted to the fold table (palm_coupling.hpp). Hand geoms
+// collide with objects but not with each other (contype 2, conaffinity 1).
 #include <string>
 
 #include "model/export/hand_description.hpp"

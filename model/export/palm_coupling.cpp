@@ -1,38 +1,53 @@
 #include "model/export/palm_coupling.hpp"
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <cmath>
-
-#include "model/palm/palm_table.hpp"
 
 namespace foldhand::model::exporting {
 
 PalmCoupling fit_palm_coupling(const Hand& hand, int rows) {
-  const PalmTable table = palm_fold_table(hand, rows);
+  return fit_palm_coupling(hand, palm_fold_table(hand, rows));
+}
+
+PalmCoupling fit_palm_coupling(const Hand& hand, const PalmTable& table) {
   PalmCoupling c;
   c.servo = hand.palm.servo;
   c.servo_max_rad = table.rows.back().servo_angle_rad;
   const int n = static_cast<int>(table.rows.size());
-  // Least squares in the scaled angle u = s / s_max (well conditioned), then back to s.
-  Eigen::MatrixXd a(n, 5);
-  for (int i = 0; i < n; ++i) {
-    const double u = c.servo_max_rad > 0
-                         ? table.rows[static_cast<size_t>(i)].servo_angle_rad / c.servo_max_rad
-                         : 0;
-    for (int k = 0; k < 5; ++k) a(i, k) = std::pow(u, k);
-  }
+  // In the scaled angle u = s / s_max the quartic through both end rows exactly (so the frames
+  // rest on the table's adducted and abducted angles, not a little past a stop) is
+  //   φ(u) = φ0 + (φ1 − φ0) u + u (1 − u) (c0 + c1 u + c2 u²),
+  // c fitted by least squares to the other rows; one QR of the basis serves every frame.
+  Eigen::VectorXd u(n);
+  for (int i = 0; i < n; ++i)
+    u(i) = c.servo_max_rad > 0
+               ? table.rows[static_cast<size_t>(i)].servo_angle_rad / c.servo_max_rad
+               : 0;
+  Eigen::MatrixXd basis(n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) basis(i, k) = u(i) * (1 - u(i)) * std::pow(u(i), k);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(basis);
   for (size_t f = 0; f < hand.palm.frames.size(); ++f) {
     if (hand.palm.frames[f].side == 0) continue;
     Eigen::VectorXd phi(n);
     for (int i = 0; i < n; ++i) phi(i) = table.rows[static_cast<size_t>(i)].frame_angles_rad[f];
-    const Eigen::VectorXd b = a.colPivHouseholderQr().solve(phi);
+    const double p0 = phi(0), p1 = phi(n - 1);
+    const Eigen::VectorXd rest = phi - (Eigen::VectorXd::Constant(n, p0) + (p1 - p0) * u);
+    const Eigen::Vector3d cc = n > 3 ? Eigen::Vector3d(qr.solve(rest)) : Eigen::Vector3d::Zero();
+    // Monomials in u: φ0, (φ1 − φ0) + c0, c1 − c0, c2 − c1, −c2; then u = s / s_max.
+    const std::array<double, 5> in_u = {p0, p1 - p0 + cc(0), cc(1) - cc(0), cc(2) - cc(1), -cc(2)};
     FrameCoupling fc;
     fc.joint = hand.palm.frames[f].name + "_abduction";
-    for (int k = 0; k < 5; ++k)
-      fc.coef[static_cast<size_t>(k)] =
-          c.servo_max_rad > 0 ? b(k) / std::pow(c.servo_max_rad, k) : (k == 0 ? b(0) : 0.0);
-    fc.fit_error_rad = (a * b - phi).cwiseAbs().maxCoeff();
+    for (size_t k = 0; k < 5; ++k)
+      fc.coef[k] = c.servo_max_rad > 0 ? in_u[k] / std::pow(c.servo_max_rad, double(k))
+                                       : (k == 0 ? p0 : 0.0);
+    double err = 0;
+    for (int i = 0; i < n; ++i) {
+      double v = 0;
+      for (size_t k = 5; k-- > 0;) v = v * u(i) + in_u[k];
+      err = std::max(err, std::abs(v - phi(i)));
+    }
+    fc.fit_error_rad = err;
     c.frames.push_back(fc);
   }
   return c;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/hand/hand.hpp"
+#include "model/palm/palm_table.hpp"
 
 namespace foldhand::model::exporting {
 
@@ -24,8 +25,11 @@ struct PalmCoupling {
   std::vector<FrameCoupling> frames;  // every moving frame
 };
 
-// Solves the fold table (`rows` servo angles) and fits the quartics. Throws std::runtime_error
-// when the palm has no equilibrium at some row (palm_fold_table's error).
+// Fits the quartics to a fold table of `hand` (at least its two end rows; the quartic passes
+// through both exactly and is fitted to the rest).
+PalmCoupling fit_palm_coupling(const Hand& hand, const PalmTable& table);
+// Solves the fold table (`rows` servo angles) first. Throws std::runtime_error when the palm has
+// no equilibrium at some row (palm_fold_table's error).
 PalmCoupling fit_palm_coupling(const Hand& hand, int rows = 41);
 
 }  // namespace foldhand::model::exporting

@@ -1,5 +1,6 @@
 #include "model/export/urdf_writer.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -7,6 +8,16 @@
 
 namespace foldhand::model::exporting {
 namespace {
+
+// Joint speed limit written for every revolute joint: the hand file has no servo speeds.
+constexpr double kVelocity = 10;  // rad/s, a placeholder
+
+// A robot name tools accept everywhere (ROS parameter names, file names): letters, digits, _.
+std::string identifier(const std::string& s) {
+  std::string o;
+  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return o.empty() ? std::string("hand") : o;
+}
 
 void box_elements(std::ostringstream& o, const LinkBox& b) {
   const std::string origin =
@@ -27,9 +38,19 @@ std::string write_urdf(const HandDescription& d, const std::string& provenance) 
     << "     <finger>_base = β (compliant base), <finger>_jk = θ_k (flexion, about x).\n"
     << "     Not expressible in URDF, see the MJCF export: the base torsion springs, the dorsal\n"
     << "     springs (Eq. 3), the flexor tendons (length Σ r_j θ_j) and the palm's single servo\n"
-    << "     (its frames' angles per servo angle: foldhand palm table). Masses: solid boxes of "
-    << xml_number(d.density_kg_m3) << " kg/m^3 [estimate]. -->\n";
-  o << "<robot name=\"" << xml_attribute(d.name) << "\">\n";
+    << "     (its frames' angles per servo angle: foldhand palm table). Joint effort limits from "
+       "the\n"
+    << "     servos (flexion: tendon force x moment arm; palm frames: the palm servo's stall "
+       "torque;\n"
+    << "     compliant bases 0, passive); velocity limits " << xml_number(kVelocity)
+    << " rad/s are placeholders. Masses: solid boxes of " << xml_number(d.density_kg_m3)
+    << " kg/m^3 [estimate]. -->\n";
+  o << "<robot name=\"" << identifier(d.name) << "\">\n";
+  // A massless root, as KDL (robot_state_publisher, MoveIt) wants: it ignores a root's inertia.
+  o << "  <link name=\"base_link\"/>\n";
+  o << "  <joint name=\"base_link_to_" << xml_attribute(d.root) << "\" type=\"fixed\">\n"
+    << "    <parent link=\"base_link\"/><child link=\"" << xml_attribute(d.root) << "\"/>\n"
+    << "    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n";
   auto link_open = [&](const std::string& name) {
     o << "  <link name=\"" << xml_attribute(name) << "\">\n";
   };
@@ -54,9 +75,11 @@ std::string write_urdf(const HandDescription& d, const std::string& provenance) 
       << "\"/>\n";
     if (rev) {
       o << "    <axis xyz=\"" << xml_vector(j.axis) << "\"/>\n";
-      // effort/velocity are required by the format; the hand file has no joint-level figures.
+      // The format requires effort and velocity: effort from the drive (Joint::effort_nm),
+      // velocity a placeholder (kVelocity, named in the header), the hand file has no speeds.
       o << "    <limit lower=\"" << xml_number(j.lower_rad) << "\" upper=\""
-        << xml_number(j.upper_rad) << "\" effort=\"0\" velocity=\"0\"/>\n";
+        << xml_number(j.upper_rad) << "\" effort=\"" << xml_number(j.effort_nm) << "\" velocity=\""
+        << xml_number(kVelocity) << "\"/>\n";
     }
     o << "  </joint>\n";
   }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/io/gnuplot.hpp"
+#include "model/io/number_text.hpp"
 
 namespace foldhand::model::inhand {
 namespace {
@@ -17,9 +18,10 @@ constexpr const char* kFingers[kInHandFingers] = {"thumb", "index", "middle"};
 
 std::string inhand_series_label(const InHandObject& object, const std::vector<InHandStep>& steps,
                                 bool completed) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%.0f mm, %.0f g", object.diameter_m * 1e3, object.mass_kg * 1e3);
-  std::string s = buf;
+  // Shortest round-trip numbers: 65 and 65.5 mm must not print alike.
+  std::string s = io::number_text(object.diameter_m * 1e3) + " mm, " +
+                  io::number_text(object.mass_kg * 1e3) + " g";
+  char buf[96];
   if (!completed && !steps.empty()) {
     std::snprintf(buf, sizeof buf, " (lost after palm %.2f)", steps.back().palm_fraction);
     s += buf;
@@ -73,7 +75,9 @@ void plot_inhand(const std::vector<InHandPlotSeries>& series, const std::string&
              (k ? std::string("notitle") : "title " + io::gnuplot_quote(kFingers[i]));
     return p + "\n";
   };
-  std::string gp = "set multiplot layout 2,2 title " + io::gnuplot_quote(title) + "\n";
+  // Plain text labels: hand names may hold _ ^ { } @, which enhanced mode would typeset.
+  std::string gp = "set termoption noenhanced\n";
+  gp += "set multiplot layout 2,2 title " + io::gnuplot_quote(title) + "\n";
   gp += "set grid\nset key left top font ',8'\nset xlabel 'palm travel (servo fraction)'\n";
   gp += "set xrange [0:1]\n";
   gp += "set title 'Object rotation about z (Eq. 12)'\nset ylabel 'rotation [deg]'\n" + per_run(2);

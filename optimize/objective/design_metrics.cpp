@@ -151,6 +151,8 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
   // One grasp analysis per distinct (Ω, palm); one fold table for all folding ones.
   std::map<std::pair<std::vector<int>, int>, model::grasp::GraspResult> done;
   std::map<std::pair<double, double>, std::optional<model::inhand::InHandResult>> inhand;
+  // The in-hand metrics' model: its defaults (10 palm steps over the full travel, Sec. IV.B).
+  const model::inhand::InHandOptions inhand_options{};
   std::optional<model::PalmTable> table;
   std::vector<double> out;
   out.reserve(metrics.size());
@@ -162,7 +164,7 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
       if (ih == inhand.end()) {
         std::optional<model::inhand::InHandResult> r;
         try {
-          r = model::inhand::simulate_inhand(hand, m.object);
+          r = model::inhand::simulate_inhand(hand, m.object, inhand_options);
         } catch (const std::invalid_argument&) {
         }
         ih = inhand.emplace(k, std::move(r)).first;
@@ -176,7 +178,7 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
           // commanded to; the recorded servo ratio differs from it by round-off).
           out.push_back(held ? (r->completed ? 1.0
                                              : static_cast<double>(r->steps.back().step) /
-                                                   model::inhand::InHandOptions{}.steps)
+                                                   inhand_options.steps)
                              : 0.0);
           break;
         case Metric::kInHandRotationDeg:

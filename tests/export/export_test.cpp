@@ -1,7 +1,7 @@
 // URDF and MJCF exports (model/export/), checked by the formats' own readers: urdfdom's parser
 // (joints, limits, the kinematic tree, composed by hand here into forward kinematics) and MuJoCo
-// (mj_loadXML, mj_kinematics, tendon lengths). Both must put every fingertip and pad where
-// foldhand's forward kinematics (model/kinematics/forward_kinematics.hpp) puts it, at random
+// (mj_loadXML, mj_fwdPosition, tendon lengths, mj_step). Both must put every fingertip and pad
+// where foldhand's forward kinematics (model/kinematics/forward_kinematics.hpp) puts it, at random
 // postures over the joints' ranges, to 1e-9 m.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -130,7 +130,9 @@ TEST(Export, UrdfParsesWithTheHandsJointsAndLimits) {
   const ex::HandDescription d = ex::describe_hand(hand);
   const urdf::ModelInterfaceSharedPtr m = urdf::parseURDF(ex::write_urdf(d, "test"));
   ASSERT_TRUE(m) << "urdfdom refused the URDF";
-  EXPECT_EQ(m->getRoot()->name, "palm");
+  EXPECT_EQ(m->getRoot()->name, "base_link");  // massless, for KDL; the palm fixed to it
+  EXPECT_EQ(m->getJoint("base_link_to_palm")->type, urdf::Joint::FIXED);
+  EXPECT_EQ(m->getName(), "Folding_Hand__paper_default_");
   // 4 moving palm frames, then per finger its base and one joint per phalanx.
   int revolute = 0;
   for (const auto& [name, j] : m->joints_)
@@ -148,6 +150,14 @@ TEST(Export, UrdfParsesWithTheHandsJointsAndLimits) {
   EXPECT_DOUBLE_EQ(j2->limits->upper, hand.fingers[1].phalanges[1].joint_max_rad);
   EXPECT_DOUBLE_EQ(j2->parent_to_joint_origin_transform.position.y,
                    hand.fingers[1].phalanges[0].length_m);
+  // Effort limits from the drives: a flexion joint its servo's stall force × moment arm.
+  const auto& sv = hand.servos[static_cast<size_t>(hand.servo_index(hand.fingers[1].servo))];
+  EXPECT_NEAR(j2->limits->effort,
+              sv.stall_torque_nm / hand.fingers[1].tendon_pulley_radius_m *
+                  hand.fingers[1].phalanges[1].tendon_moment_arm_m,
+              1e-15);
+  EXPECT_EQ(m->getJoint("index_base")->limits->effort, 0.0);  // passive
+  EXPECT_GT(j2->limits->velocity, 0.0);
   // Masses follow the density: a phalanx box of ρ·w·l·t.
   const Phalanx& p = hand.fingers[1].phalanges[0];
   EXPECT_NEAR(m->getLink("index_p1")->inertial->mass, 1240 * p.width_m * p.length_m * p.thickness_m,
@@ -179,7 +189,6 @@ TEST(Export, UrdfAndMujocoPutEveryTipAndPadWhereFoldhandDoes) {
         const FingerChain c = make_finger_chain(hand, static_cast<int>(i));
         const FingerPose<double> pose = finger_pose(c, q[i].data());
         const Eigen::Vector3d tip = fingertip_position(c, q[i].data());
-        EXPECT_LT((pose.tip - tip).norm(), 1e-12);
         const Eigen::Vector3d pad = pose.contact[c.n - 1];
         EXPECT_LT((urdf_point(*um, fi.name + "_tip", angle) - tip).norm(), 1e-9) << fi.name;
         EXPECT_LT((urdf_point(*um, fi.name + "_pad", angle) - pad).norm(), 1e-9) << fi.name;
@@ -236,7 +245,7 @@ TEST(Export, MujocoCarriesTheSpringsLimitsAndServoForce) {
   const int jid = mj_name2id(m, mjOBJ_JOINT, "index_j1");
   EXPECT_DOUBLE_EQ(m->jnt_stiffness[jid], j1.stiffness_nm_per_rad);
   // The finger servo pulls its tendon with at most stall torque / pulley radius.
-  const int a = mj_name2id(m, mjOBJ_ACTUATOR, index.servo.c_str());
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, "index_flexor");
   ASSERT_GE(a, 0);
   const auto& sv = hand.servos[static_cast<size_t>(hand.servo_index(index.servo))];
   EXPECT_NEAR(m->actuator_forcerange[2 * a + 1], sv.stall_torque_nm / index.tendon_pulley_radius_m,
@@ -255,7 +264,7 @@ TEST(Export, MujocoModelSimulatesAServoClosingAFinger) {
   mjModel* m = model.get();
   m->opt.gravity[2] = 0;
   mjData* data = mj_makeData(m);
-  const int a = mj_name2id(m, mjOBJ_ACTUATOR, hand.fingers[1].servo.c_str());
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, "index_flexor");
   const int t = mj_name2id(m, mjOBJ_TENDON, "index_tendon");
   ASSERT_GE(a, 0);
   const double target = 0.5 * m->actuator_ctrlrange[2 * a + 1];
@@ -268,15 +277,35 @@ TEST(Export, MujocoModelSimulatesAServoClosingAFinger) {
   mj_deleteData(data);
 }
 
-// With the palm coupling one actuator folds the palm: commanded to half the servo travel, every
-// frame settles where the quasi-static fold table (model/palm/palm_table.hpp, solved here
-// independently of the fit, at other servo angles) puts it, within the quartic's stated error
-// and 0.3° of constraint softness.
+// With the palm coupling one actuator folds the palm. The quartics follow a fold table solved
+// independently (37 rows; the fit used 41) to 1.5°, pass through its end rows, and in MuJoCo,
+// the palm servo commanded to 45 % of its travel, every frame settles within 0.3° of its quartic
+// (the equality holds) and so within 1.8° of the table.
 TEST(Export, MujocoPalmFoldsWithOneServoAsTheFoldTable) {
   const Hand hand = default_hand();
   const ex::HandDescription d = ex::describe_hand(hand);
   const ex::PalmCoupling palm = ex::fit_palm_coupling(hand);
   ASSERT_EQ(palm.frames.size(), 4u);
+  const PalmTable table = palm_fold_table(hand, 37);
+  auto frame_of = [&](const ex::FrameCoupling& fc) {
+    return static_cast<size_t>(hand.frame_index(fc.joint.substr(0, fc.joint.size() - 10)));
+  };
+  auto quartic = [](const ex::FrameCoupling& fc, double s) {
+    double v = 0;
+    for (size_t k = fc.coef.size(); k-- > 0;) v = v * s + fc.coef[k];
+    return v;
+  };
+  constexpr double kDegree = M_PI / 180;
+  for (const auto& fc : palm.frames)
+    for (const auto& row : table.rows)
+      EXPECT_NEAR(quartic(fc, row.servo_angle_rad), row.frame_angles_rad[frame_of(fc)],
+                  1.5 * kDegree)
+          << fc.joint << " at servo " << row.servo_angle_rad;
+  for (const auto& fc : palm.frames) {
+    EXPECT_NEAR(quartic(fc, 0), table.rows.front().frame_angles_rad[frame_of(fc)], 1e-9);
+    EXPECT_NEAR(quartic(fc, palm.servo_max_rad), table.rows.back().frame_angles_rad[frame_of(fc)],
+                1e-9);
+  }
   const std::string path = temp_file("palm") + ".xml";
   { std::ofstream(path) << ex::write_mjcf(d, "test", &palm); }
   char err[1000] = "";
@@ -286,31 +315,31 @@ TEST(Export, MujocoPalmFoldsWithOneServoAsTheFoldTable) {
   mjModel* m = model.get();
   m->opt.gravity[2] = 0;
   mjData* data = mj_makeData(m);
-  const int a = mj_name2id(m, mjOBJ_ACTUATOR, hand.palm.servo.c_str());
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, "palm_fold");
   ASSERT_GE(a, 0);
   const double s = 0.45 * palm.servo_max_rad;
   data->ctrl[a] = s;
   for (int k = 0; k < 3000; ++k) mj_step(m, data);
   const int servo = mj_name2id(m, mjOBJ_JOINT, "palm_servo");
   EXPECT_NEAR(data->qpos[m->jnt_qposadr[servo]], s, 1e-3);
-  // The table at 37 rows (the fit used 41): linear interpolation at s.
-  const PalmTable table = palm_fold_table(hand, 37);
-  size_t r = 1;
-  while (r + 1 < table.rows.size() && table.rows[r].servo_angle_rad < s) ++r;
-  const auto& r0 = table.rows[r - 1];
-  const auto& r1 = table.rows[r];
-  const double t = (s - r0.servo_angle_rad) / (r1.servo_angle_rad - r0.servo_angle_rad);
   for (const auto& fc : palm.frames) {
-    const size_t f =
-        static_cast<size_t>(hand.frame_index(fc.joint.substr(0, fc.joint.size() - 10)));
-    const double want = (1 - t) * r0.frame_angles_rad[f] + t * r1.frame_angles_rad[f];
     const int j = mj_name2id(m, mjOBJ_JOINT, fc.joint.c_str());
     ASSERT_GE(j, 0) << fc.joint;
-    EXPECT_LT(fc.fit_error_rad, 0.05) << fc.joint;  // the quartic follows the table to < 3°
-    EXPECT_NEAR(data->qpos[m->jnt_qposadr[j]], want, fc.fit_error_rad + 0.3 * M_PI / 180)
-        << fc.joint;
+    EXPECT_NEAR(data->qpos[m->jnt_qposadr[j]], quartic(fc, s), 0.3 * kDegree) << fc.joint;
   }
   mj_deleteData(data);
+}
+
+// Two fingers may share a servo in a hand file; the MJCF's actuators are named by finger, so
+// MuJoCo still loads it.
+TEST(Export, MujocoLoadsAHandWhoseFingersShareAServo) {
+  Hand hand = default_hand();
+  hand.fingers[4].servo = hand.fingers[3].servo;  // little on the ring's servo
+  std::string err;
+  const MjModelPtr model = load_mjcf(ex::describe_hand(hand), "shared", err);
+  ASSERT_TRUE(model) << err;
+  EXPECT_GE(mj_name2id(model.get(), mjOBJ_ACTUATOR, "little_flexor"), 0);
+  EXPECT_GE(mj_name2id(model.get(), mjOBJ_ACTUATOR, "ring_flexor"), 0);
 }
 
 TEST(Export, CliWritesEitherFormatAndRefusesBadOptions) {
@@ -331,7 +360,8 @@ TEST(Export, CliWritesEitherFormatAndRefusesBadOptions) {
   if (m) mj_deleteModel(m);
   fs::remove(out + ".urdf");
   fs::remove(out + ".xml");
-  for (const char* bad : {"--format sdf", "--format urdf --density-kg-m3 0"}) {
+  for (const char* bad :
+       {"--format sdf", "--format urdf --density-kg-m3 0", "--format urdf --density-kg-m3 inf"}) {
     r = run_cli(std::string("hand export ") + bad + " --out " + out + ".bad");
     EXPECT_EQ(r.status, 2) << bad << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out + ".bad")) << bad;

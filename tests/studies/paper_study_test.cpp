@@ -67,7 +67,7 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   const CliRun b = run_cli("study paper --quick --out " + d.string());
   ASSERT_EQ(b.status, 0) << b.out;
   for (const char* s : {"workspace fixed: cached", "palm table: cached", "Table I: cached",
-                        "Fig. 3e: cached", "in-hand rotation: cached"})
+                        "Fig. 3e: cached", "in-hand rotation: cached", "model files: cached"})
     EXPECT_NE(b.out.find(s), std::string::npos) << s << "\n" << b.out;
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "results.json")), j);
   fs::remove_all(d);

@@ -187,6 +187,7 @@ TEST(SweepSpec, ShiftMovesEveryPathByTheSameOffset) {
   in.spec = s;
   const PointRecord p = evaluate_point(in, 0, 1);
   EXPECT_TRUE(p.ok) << p.reason;
+  EXPECT_EQ(p.values, std::vector<double>{-20});  // the shift, not a base's absolute y
 }
 
 TEST(SweepSpec, ShiftErrorsNameLineAndKey) {

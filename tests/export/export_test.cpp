@@ -81,9 +81,10 @@ struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };
 using MjModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-MjModelPtr load_mjcf(const ex::HandDescription& d, const std::string& tag, std::string& error) {
+MjModelPtr load_mjcf(const ex::HandDescription& d, const std::string& tag, std::string& error,
+                     const ex::PalmCoupling* palm = nullptr) {
   const std::string path = temp_file(tag) + ".xml";
-  { std::ofstream(path) << ex::write_mjcf(d, "test"); }
+  { std::ofstream(path) << ex::write_mjcf(d, "test", palm); }
   char err[1000] = "";
   MjModelPtr m(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
   fs::remove(path);
@@ -306,11 +307,8 @@ TEST(Export, MujocoPalmFoldsWithOneServoAsTheFoldTable) {
     EXPECT_NEAR(quartic(fc, palm.servo_max_rad), table.rows.back().frame_angles_rad[frame_of(fc)],
                 1e-9);
   }
-  const std::string path = temp_file("palm") + ".xml";
-  { std::ofstream(path) << ex::write_mjcf(d, "test", &palm); }
-  char err[1000] = "";
-  const MjModelPtr model(mj_loadXML(path.c_str(), nullptr, err, sizeof err));
-  fs::remove(path);
+  std::string err;
+  const MjModelPtr model = load_mjcf(d, "palm", err, &palm);
   ASSERT_TRUE(model) << err;
   mjModel* m = model.get();
   m->opt.gravity[2] = 0;

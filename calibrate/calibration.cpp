@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "calibrate/dates.hpp"
 #include "calibrate/models.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
@@ -15,7 +16,7 @@ namespace foldhand::calibrate {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr const char* kSchema = "foldhand.calibration/1";
+constexpr const char* kSchemaV1 = "foldhand.calibration/1";
 
 // Two-sided 95 % quantile: Student t with the fit's residual degrees of freedom (the covariance is
 // scaled by the residual variance, so t is the right reference), the normal 1.96 when unknown.
@@ -97,7 +98,7 @@ Json metrics_json(const FitMetrics& m, const std::string& where) {
 
 std::string calibration_to_json(const CalibrationSet& set) {
   Json root;
-  root["schema"] = kSchema;
+  root["schema"] = kCalibrationSchema;
   root["tool_version"] = set.tool_version;
   root["options"] = set.options;
   Json inputs = Json::array();
@@ -108,18 +109,20 @@ std::string calibration_to_json(const CalibrationSet& set) {
     inputs.push_back(in);
   }
   root["inputs"] = inputs;
-  Json fit;
-  fit["seed"] = set.seed;
-  fit["cv_folds"] = set.cv_folds;
-  fit["cv_fold_method"] = set.cv_fold_method;
-  fit["loss"] = set.loss;
-  fit["loss_scale_n"] = finite_or_throw(set.loss_scale_n, "fit.loss_scale_n");
-  if (set.has_time_offset) {
-    fit["time_offset_s"] = finite_or_throw(set.time_offset_s, "fit.time_offset_s");
-    fit["time_offset_sigma_s"] =
-        finite_or_throw(set.time_offset_sigma_s, "fit.time_offset_sigma_s");
+  if (set.has_fit) {
+    Json fit;
+    fit["seed"] = set.seed;
+    fit["cv_folds"] = set.cv_folds;
+    fit["cv_fold_method"] = set.cv_fold_method;
+    fit["loss"] = set.loss;
+    fit["loss_scale_n"] = finite_or_throw(set.loss_scale_n, "fit.loss_scale_n");
+    if (set.has_time_offset) {
+      fit["time_offset_s"] = finite_or_throw(set.time_offset_s, "fit.time_offset_s");
+      fit["time_offset_sigma_s"] =
+          finite_or_throw(set.time_offset_sigma_s, "fit.time_offset_sigma_s");
+    }
+    root["fit"] = fit;
   }
-  root["fit"] = fit;
   Json sensors = Json::array();
   for (const auto& s : set.sensors) {
     const std::string where = "sensors[" + s.sensor + "]";
@@ -156,6 +159,21 @@ std::string calibration_to_json(const CalibrationSet& set) {
     j["loss"] = s.loss;
     j["loss_scale_n"] = finite_or_throw(s.loss_scale_n, where + ".loss_scale_n");
     j["metrics"] = metrics_json(s.metrics, where + ".metrics");
+    Json pv;
+    if (!s.date.empty()) pv["date"] = s.date;
+    pv["tool_version"] = s.fit_tool_version;
+    pv["options"] = s.fit_options;
+    Json pin = Json::array();
+    for (size_t i = 0; i < s.input_files.size(); ++i)
+      pin.push_back({{"file", s.input_files[i]},
+                     {"sha256", i < s.input_sha256.size() ? s.input_sha256[i] : std::string()}});
+    pv["inputs"] = pin;
+    if (s.has_time_offset) {
+      pv["time_offset_s"] = finite_or_throw(s.time_offset_s, where + ".provenance.time_offset_s");
+      pv["time_offset_sigma_s"] =
+          finite_or_throw(s.time_offset_sigma_s, where + ".provenance.time_offset_sigma_s");
+    }
+    j["provenance"] = pv;
     sensors.push_back(j);
   }
   root["sensors"] = sensors;
@@ -229,8 +247,11 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
   CalibrationSet set;
   if (!root.is_object()) r.fail("", "expected a JSON object at the top level");
   const std::string schema = r.str(root, "", "schema");
-  if (schema != kSchema)
-    r.fail("schema", "expected \"" + std::string(kSchema) + "\", got \"" + schema + "\"");
+  if (schema != kCalibrationSchema && schema != kSchemaV1)
+    r.fail("schema", "expected \"" + std::string(kCalibrationSchema) + "\" (or the older \"" +
+                         kSchemaV1 + "\"), got \"" + schema +
+                         "\"; a newer foldhand may have written it");
+  const bool v1 = schema == kSchemaV1;
   set.tool_version = r.str(root, "", "tool_version");
   set.options = r.str(root, "", "options");
   const Json& inputs = r.member(root, "", "inputs");
@@ -240,6 +261,7 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
     set.input_files.push_back(r.str(inputs[i], path, "file"));
     set.input_sha256.push_back(r.str(inputs[i], path, "sha256"));
   }
+  set.has_fit = root.contains("fit");
   if (root.contains("fit")) {
     const Json& fit = root["fit"];
     if (!fit.is_object()) r.fail("fit", "expected an object");
@@ -339,6 +361,43 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
     s.metrics.bic = r.num(m, mp, "bic");
     s.metrics.samples_used = r.integer(m, mp, "samples_used");
     s.metrics.samples_saturated = r.integer(m, mp, "samples_saturated");
+    if (v1) {
+      // Schema 1 kept provenance per file only: every sensor was fitted by that run from (a
+      // subset of) its inputs, on an unknown day.
+      s.fit_tool_version = set.tool_version;
+      s.fit_options = set.options;
+      s.input_files = set.input_files;
+      s.input_sha256 = set.input_sha256;
+      s.has_time_offset = set.has_time_offset;
+      s.time_offset_s = set.time_offset_s;
+      s.time_offset_sigma_s = set.time_offset_sigma_s;
+    } else {
+      const std::string pp = path + ".provenance";
+      const Json& pv = r.member(js, path, "provenance");
+      if (!pv.is_object()) r.fail(pp, "expected an object");
+      if (pv.contains("date")) {
+        s.date = r.str(pv, pp, "date");
+        if (!valid_date(s.date))
+          r.fail(pp + ".date", "expected a date YYYY-MM-DD, got \"" + s.date + "\"");
+      }
+      s.fit_tool_version = r.str(pv, pp, "tool_version");
+      s.fit_options = r.str(pv, pp, "options");
+      const Json& pin = r.member(pv, pp, "inputs");
+      if (!pin.is_array()) r.fail(pp + ".inputs", "expected an array");
+      for (size_t k = 0; k < pin.size(); ++k) {
+        const std::string ip = pp + ".inputs[" + std::to_string(k) + "]";
+        s.input_files.push_back(r.str(pin[k], ip, "file"));
+        const std::string h = r.str(pin[k], ip, "sha256");
+        if (h.size() != 64 || h.find_first_not_of("0123456789abcdef") != std::string::npos)
+          r.fail(ip + ".sha256", "expected 64 lower-case hex digits");
+        s.input_sha256.push_back(h);
+      }
+      if (pv.contains("time_offset_s")) {
+        s.has_time_offset = true;
+        s.time_offset_s = r.num(pv, pp, "time_offset_s");
+        s.time_offset_sigma_s = r.num(pv, pp, "time_offset_sigma_s");
+      }
+    }
     set.sensors.push_back(std::move(s));
   }
   return set;

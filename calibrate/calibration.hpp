@@ -49,6 +49,19 @@ struct SensorCalibration {
   // Standard errors of `parameters` (square roots of the covariance diagonal).
   std::vector<double> standard_errors;
 
+  // Provenance of this sensor's fit, kept through `calibrate merge` (schema 2; a schema-1 file's
+  // sensors get the file's top-level tool version, options and inputs, and no date): the day the
+  // logs were recorded (YYYY-MM-DD, `fit --date`; "" = undated), the tool and options of the fit,
+  // the log files it was fitted from with their SHA-256, and for two-stream logs the clock offset.
+  std::string date;
+  std::string fit_tool_version;
+  std::string fit_options;
+  std::vector<std::string> input_files;
+  std::vector<std::string> input_sha256;
+  bool has_time_offset = false;
+  double time_offset_s = 0;
+  double time_offset_sigma_s = 0;
+
   // Conductance in µS for an ADC code (see above).
   double conductance_us(double adc) const;
   // Force on one branch (+1 loading, −1 unloading, 0 mean); equals force_n for models without
@@ -76,14 +89,21 @@ struct CalibrationSet {
   std::string cv_fold_method = "cycle";
   std::string loss = "none";  // "none" | "huber" | "cauchy"
   double loss_scale_n = 0;    // scale of the robust loss (N); 0 for "none"
+  // False for a merged file: its sensors come from several fits, each with its own provenance,
+  // so there is no run-level `fit` block.
+  bool has_fit = true;
   // Two-stream logs: controller clock − tester clock, by cross-correlation; sigma from block
-  // bootstrap. has_time_offset is false for single-file logs.
+  // bootstrap. has_time_offset is false for single-file logs (and for runs with several pairs:
+  // then each sensor carries its own).
   bool has_time_offset = false;
   double time_offset_s = 0;
   double time_offset_sigma_s = 0;
 
   const SensorCalibration* find(const std::string& sensor) const;
 };
+
+// The schema this build writes ("foldhand.calibration/2"); "foldhand.calibration/1" is still read.
+inline constexpr const char* kCalibrationSchema = "foldhand.calibration/2";
 
 // Reads a calibration JSON; throws foldhand::InputError naming the file and key on bad input.
 CalibrationSet read_calibration_json(const std::string& path);

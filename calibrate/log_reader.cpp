@@ -131,6 +131,48 @@ bool split_unit(const std::string& header, std::string& name, std::string& unit)
   return false;
 }
 
+bool is_force_unit_name(const std::string& u);
+
+// A unit word as labs and pandas exports append it to a column name. Time: s, sec, ms, min;
+// counts: counts, count, lsb; force: every unit force_unit_to_n knows.
+bool is_unit_word(const std::string& u) {
+  const std::string l = lower(u);
+  return l == "s" || l == "sec" || l == "ms" || l == "min" || l == "counts" || l == "count" ||
+         l == "lsb" || is_force_unit_name(l);
+}
+
+// A unit carried by the name itself, when no brackets give one: a snake-case suffix (`force_n`,
+// `Load_kN`, `time_ms`), a camel-case suffix (`forceN`, `loadKgf`, `timeMs`) or a whole name that
+// is an unambiguous force unit of two or more letters (`lbs`, `kgf`; a lone `N` could be a sample
+// count and is not taken as one).
+bool unit_from_name(const std::string& header, std::string& name, std::string& unit) {
+  const std::string h = trim(header);
+  const size_t us = h.find_last_of("_-");
+  if (us != std::string::npos && us > 0 && us + 1 < h.size() && is_unit_word(h.substr(us + 1))) {
+    name = trim(h.substr(0, us));
+    unit = h.substr(us + 1);
+    return !name.empty();
+  }
+  for (size_t i = h.size(); i-- > 1;) {
+    const unsigned char c = static_cast<unsigned char>(h[i]),
+                        p = static_cast<unsigned char>(h[i - 1]);
+    if (std::isupper(c) && std::islower(p)) {
+      if (is_unit_word(h.substr(i))) {
+        name = h.substr(0, i);
+        unit = h.substr(i);
+        return true;
+      }
+      break;
+    }
+  }
+  if (h.size() >= 2 && is_force_unit_name(h) && lower(h) != "mn") {
+    name = h;
+    unit = h;
+    return true;
+  }
+  return false;
+}
+
 bool is_units_row(const std::vector<std::string>& f) {
   bool any = false;
   for (const auto& s : f) {
@@ -204,10 +246,21 @@ double force_unit_to_n(const std::string& unit) {
   if (u == "kn") return 1e3;
   if (u == "gf" || u == "g") return 9.80665e-3;
   if (u == "kgf" || u == "kg") return 9.80665;
-  if (u == "lbf" || u == "lb") return 4.4482216152605;
+  if (u == "lbf" || u == "lb" || u == "lbs") return 4.4482216152605;
   throw std::invalid_argument("unknown force unit '" + unit +
-                              "' (expected N, mN, kN, gf, kgf or lbf)");
+                              "' (expected N, mN, kN, gf, kgf, lbf or lbs)");
 }
+
+namespace {
+bool is_force_unit_name(const std::string& u) {
+  try {
+    force_unit_to_n(u);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+}  // namespace
 
 double time_unit_to_s(const std::string& unit) {
   const std::string u = lower(trim(unit));
@@ -217,7 +270,7 @@ double time_unit_to_s(const std::string& unit) {
   throw std::invalid_argument("unknown time unit '" + unit + "' (expected s, ms or min)");
 }
 
-Table parse_table(const std::string& text, const std::string& source) {
+Table parse_table(const std::string& text, const std::string& source, const ParseOptions& opt) {
   const std::vector<Line> lines = split_lines(text);
   Layout lay{};
   if (!find_layout(lines, lay))
@@ -236,10 +289,17 @@ Table parse_table(const std::string& text, const std::string& source) {
   for (size_t c = 0; c < f.size(); ++c) {
     TableColumn col;
     col.header = f[c];
-    split_unit(f[c], col.name, col.unit);
+    if (!split_unit(f[c], col.name, col.unit))
+      col.unit_from_name = unit_from_name(f[c], col.name, col.unit);
     if (lay.units_row && c < unit_fields.size() && !unit_fields[c].empty()) {
       std::string n, u;
       split_unit(unit_fields[c], n, u);
+      // A unit read from the name is a guess; an explicit units row overrides it.
+      if (col.unit_from_name) {
+        col.name = trim(f[c]);
+        col.unit.clear();
+        col.unit_from_name = false;
+      }
       if (!col.unit.empty() && lower(col.unit) != lower(u))
         throw InputError(source, lines[lay.units].number, col.name,
                          "units row says '" + u + "' but the header says '" + col.unit + "'");
@@ -254,32 +314,58 @@ Table parse_table(const std::string& text, const std::string& source) {
   for (size_t i = next_content(lines, lay.first_data); i < lines.size();
        i = next_content(lines, i + 1)) {
     const Line& l = lines[i];
-    if (!split_fields(l.text, lay.delim, f))
-      throw InputError(source, l.number, "", "unterminated quote");
-    if (f.size() != t.columns.size())
-      throw InputError(source, l.number, "",
-                       "expected " + std::to_string(t.columns.size()) + " fields separated by " +
-                           delim_name(lay.delim) + " (as in the header on line " +
-                           std::to_string(t.header_line) + "), found " + std::to_string(f.size()));
-    for (size_t c = 0; c < f.size(); ++c) {
-      double v;
-      if (f[c].empty())
-        throw InputError(source, l.number, t.columns[c].name, "empty value (expected a number)");
-      if (!parse_number(f[c], lay.decimal_comma, v))
-        throw InputError(
-            source, l.number, t.columns[c].name,
+    // A malformed line is refused (default) or, with skip_bad_lines, recorded and skipped.
+    auto bad = [&](const std::string& key, const std::string& msg) {
+      if (!opt.skip_bad_lines)
+        throw InputError(source, l.number, key, msg + " (--skip-bad-lines skips such lines)");
+      if (t.skipped_lines.empty())
+        t.first_skip_reason = "line " + std::to_string(l.number) + ": " +
+                              (key.empty() ? "" : "'" + key + "': ") + msg;
+      t.skipped_lines.push_back(l.number);
+    };
+    if (!split_fields(l.text, lay.delim, f)) {
+      bad("", "unterminated quote");
+      continue;
+    }
+    if (f.size() != t.columns.size()) {
+      bad("", "expected " + std::to_string(t.columns.size()) + " fields separated by " +
+                  delim_name(lay.delim) + " (as in the header on line " +
+                  std::to_string(t.header_line) + "), found " + std::to_string(f.size()));
+      continue;
+    }
+    std::vector<double> row(f.size());
+    bool ok = true;
+    for (size_t c = 0; c < f.size() && ok; ++c) {
+      if (f[c].empty()) {
+        bad(t.columns[c].name, "empty value (expected a number)");
+        ok = false;
+      } else if (!parse_number(f[c], lay.decimal_comma, row[c])) {
+        bad(t.columns[c].name,
             "'" + f[c] + "' is not a number" +
                 (lay.decimal_comma ? " (decimal comma expected with this separator)" : ""));
-      t.values[c].push_back(v);
+        ok = false;
+      }
     }
+    if (!ok) continue;
+    for (size_t c = 0; c < f.size(); ++c) t.values[c].push_back(row[c]);
     t.lines.push_back(l.number);
   }
   // find_layout guarantees at least one data row after the header.
   return t;
 }
 
-Table read_table(const std::string& path) {
-  return parse_table(io::read_file(path), path);
+Table read_table(const std::string& path, const ParseOptions& opt) {
+  return parse_table(io::read_file(path), path, opt);
+}
+
+std::string skipped_lines_summary(const Table& t) {
+  if (t.skipped_lines.empty()) return "";
+  const size_t n = t.skipped_lines.size();
+  std::string s = "skipped " + std::to_string(n) + " malformed line" + (n == 1 ? "" : "s") + " (";
+  for (size_t i = 0; i < std::min<size_t>(n, 10); ++i)
+    s += (i ? ", " : "") + std::to_string(t.skipped_lines[i]);
+  if (n > 10) s += ", …";
+  return s + "); first: " + t.first_skip_reason;
 }
 
 namespace {
@@ -289,12 +375,7 @@ bool contains(const std::string& hay, const char* needle) {
 }
 
 bool is_force_unit(const std::string& u) {
-  try {
-    force_unit_to_n(u);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
+  return is_force_unit_name(u);
 }
 
 int find_named(const Table& t, const std::string& want, const std::string& role) {
@@ -382,7 +463,7 @@ LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_t
                      "choose with --time-col)");
   if (need_force && force_col < 0)
     throw InputError(t.source, t.header_line, "force",
-                     "no force column found (expected a force unit N/kN/gf/kgf/lbf or a name "
+                     "no force column found (expected a force unit N/kN/gf/kgf/lbf/lbs or a name "
                      "containing 'force' or 'load'; choose with --force-col)");
   if (need_adc && adc_cols.empty())
     throw InputError(t.source, t.header_line, "adc",
@@ -410,8 +491,8 @@ LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_t
     const TableColumn& col = t.columns[force_col];
     if (col.unit.empty())
       throw InputError(t.source, t.header_line, col.name,
-                       "force column has no unit: give it in the header ('Force (N)') or in a "
-                       "units row");
+                       "force column has no unit: give it in the header ('Force (N)', "
+                       "'force_n', 'Load_kN') or in a units row");
     double k;
     try {
       k = force_unit_to_n(col.unit);
@@ -435,6 +516,47 @@ LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_t
     out.adc.push_back(t.values[c]);
   }
   return out;
+}
+
+int sensor_column(const LogStream& ls, const std::string& sensor, int header_line,
+                  const std::vector<std::string>& hand_sensors) {
+  const int n = static_cast<int>(ls.adc_names.size());
+  std::string have;
+  for (const auto& a : ls.adc_names) have += (have.empty() ? "'" : ", '") + a + "'";
+  if (n == 0) throw InputError(ls.source, header_line, "adc", "no ADC column");
+  if (sensor.empty()) {
+    if (n == 1) return 0;
+    throw InputError(ls.source, header_line, "adc",
+                     "several ADC columns (" + have +
+                         "): choose the sensor with --sensor, --log SENSOR=FILE or --adc-col");
+  }
+  const std::string want = lower(sensor);
+  if (n == 1) {
+    // The one column is this sensor's whatever it is called, but a column named after another
+    // sensor of the hand is most likely the wrong log.
+    const std::string col = lower(ls.adc_names[0]);
+    if (col != want)
+      for (const auto& h : hand_sensors)
+        if (lower(h) == col && col != want)
+          throw InputError(ls.source, header_line, sensor,
+                           "the only ADC column, '" + ls.adc_names[0] +
+                               "', is another sensor of the hand: is this the right log?");
+    return 0;
+  }
+  for (int c = 0; c < n; ++c)
+    if (lower(ls.adc_names[c]) == want) return c;
+  std::vector<int> cand;
+  for (int c = 0; c < n; ++c)
+    if (lower(ls.adc_names[c]).find(want) != std::string::npos) cand.push_back(c);
+  if (cand.size() == 1) return cand[0];
+  if (cand.empty())
+    throw InputError(ls.source, header_line, sensor,
+                     "no ADC column of that name, nor one containing it (columns: " + have + ")");
+  std::string amb;
+  for (int c : cand) amb += (amb.empty() ? "'" : ", '") + ls.adc_names[c] + "'";
+  throw InputError(
+      ls.source, header_line, sensor,
+      "ambiguous: several ADC columns contain the name (" + amb + "): choose with --adc-col");
 }
 
 }  // namespace foldhand::calibrate

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "calibrate/dates.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
@@ -67,6 +68,9 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
   set.cv_folds = req.fit.cv_folds;
   set.loss = loss_name(req.fit.loss);
   set.loss_scale_n = req.fit.loss_scale_n;
+  if (!req.date.empty() && !valid_date(req.date))
+    throw InputError("", 0, "--date",
+                     "expected the day the logs were taken as YYYY-MM-DD, got '" + req.date + "'");
   const std::vector<std::string> names = sensor_names(hand);
   const int full = common_full_code(hand);
   std::map<std::string, size_t> by_name;
@@ -78,76 +82,81 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
     run.series.back().sensor = name;
     return run.series.back();
   };
-  auto record_input = [&](const std::string& path, const std::string& text) {
-    set.input_files.push_back(path);
-    set.input_sha256.push_back(io::sha256_hex(text));
+  std::map<std::string, std::string> sha_of;  // path → SHA-256 of its bytes
+  std::map<std::string, int> pairs_of;        // sensor → two-stream pairs fitted
+  std::map<std::string, Alignment> offset_of;
+  ParseOptions popt;
+  popt.skip_bad_lines = req.skip_bad_lines;
+  auto read_log = [&](const std::string& path) {
+    const std::string text = io::read_file(path);
+    if (!sha_of.count(path)) {
+      sha_of[path] = io::sha256_hex(text);
+      set.input_files.push_back(path);
+      set.input_sha256.push_back(sha_of[path]);
+    }
+    Table t = parse_table(text, path, popt);
+    const std::string skipped = skipped_lines_summary(t);
+    if (!skipped.empty() && req.progress) req.progress(path + ": " + skipped);
+    return t;
   };
 
+  // Every input as a (sensor, log | pair) job; the sensor "" means "as the column says".
+  std::vector<SensorLog> jobs;
+  for (const auto& path : req.logs) jobs.push_back({req.sensor, path, "", ""});
   const bool two_stream = !req.tester_log.empty() || !req.controller_log.empty();
   if (two_stream && (req.tester_log.empty() || req.controller_log.empty()))
     throw InputError("", 0, req.tester_log.empty() ? "--tester-log" : "--controller-log",
                      "two-stream logs need both --tester-log and --controller-log");
-  if (!two_stream && req.logs.empty())
-    throw InputError("", 0, "LOG", "no input: give LOG files or --tester-log/--controller-log");
-
-  for (const auto& path : req.logs) {
-    const std::string text = io::read_file(path);
-    record_input(path, text);
-    const Table t = parse_table(text, path);
-    ColumnChoice ch = req.columns;
-    LogStream ls = select_columns(t, ch, false, true, true, full, names);
-    if (!ls.has_time) {  // row index as time: only the order matters for segmentation
-      ls.time_s.resize(ls.force_n.size());
-      for (size_t i = 0; i < ls.time_s.size(); ++i) ls.time_s[i] = static_cast<double>(i);
-    }
-    if (ls.adc.size() > 1 && req.sensor.empty())
-      throw InputError(path, t.header_line, "adc",
-                       "several ADC columns: choose one with --sensor or --adc-col");
-    for (size_t c = 0; c < ls.adc.size(); ++c) {
-      if (ls.adc.size() > 1 && ls.adc_names[c] != req.sensor) continue;
-      const std::string name = req.sensor.empty() ? ls.adc_names[c] : req.sensor;
-      append(series_for(name), path, ls.time_s, ls.force_n, ls.adc[c]);
-    }
-    if (ls.adc.size() > 1 && by_name.find(req.sensor) == by_name.end())
-      throw InputError(path, t.header_line, req.sensor, "no ADC column of that name");
+  if (two_stream) jobs.push_back({req.sensor, "", req.tester_log, req.controller_log});
+  for (const auto& sl : req.sensor_logs) {
+    if (sl.sensor.empty())
+      throw InputError("", 0, "--log", "expected SENSOR=FILE with a non-empty sensor name");
+    jobs.push_back(sl);
   }
+  if (jobs.empty())
+    throw InputError("", 0, "LOG",
+                     "no input: give LOG files, --log SENSOR=FILE, --pair SENSOR=TESTER,CONTROLLER "
+                     "or --tester-log/--controller-log");
 
-  if (two_stream) {
-    const std::string ttext = io::read_file(req.tester_log);
-    const std::string ctext = io::read_file(req.controller_log);
-    record_input(req.tester_log, ttext);
-    record_input(req.controller_log, ctext);
-    const Table tt = parse_table(ttext, req.tester_log);
-    const Table ct = parse_table(ctext, req.controller_log);
+  for (const auto& job : jobs) {
+    if (!job.log.empty()) {
+      const std::string& path = job.log;
+      const Table t = read_log(path);
+      LogStream ls = select_columns(t, req.columns, false, true, true, full, names);
+      if (!ls.has_time) {  // row index as time: only the order matters for segmentation
+        ls.time_s.resize(ls.force_n.size());
+        for (size_t i = 0; i < ls.time_s.size(); ++i) ls.time_s[i] = static_cast<double>(i);
+      }
+      if (job.sensor.empty() && !req.columns.adc.empty() && ls.adc.size() > 1) {
+        // Several --adc-col columns without a sensor name: each column is its own sensor.
+        for (size_t c = 0; c < ls.adc.size(); ++c)
+          append(series_for(ls.adc_names[c]), path, ls.time_s, ls.force_n, ls.adc[c]);
+        continue;
+      }
+      const int c = sensor_column(ls, job.sensor, t.header_line, names);
+      const std::string name = job.sensor.empty() ? ls.adc_names[c] : job.sensor;
+      append(series_for(name), path, ls.time_s, ls.force_n, ls.adc[c]);
+      continue;
+    }
+    const Table tt = read_log(job.tester_log);
+    const Table ct = read_log(job.controller_log);
     ColumnChoice tch = req.columns, cch = req.columns;
     tch.adc.clear();
     cch.force.clear();
     const LogStream tester = select_columns(tt, tch, true, true, false, full, {});
     const LogStream ctrl = select_columns(ct, cch, true, false, true, full, names);
-    int col = -1;
-    if (!req.sensor.empty()) {
-      for (size_t c = 0; c < ctrl.adc_names.size(); ++c)
-        if (ctrl.adc_names[c] == req.sensor) col = static_cast<int>(c);
-      if (col < 0)
-        throw InputError(req.controller_log, ct.header_line, req.sensor,
-                         "no ADC column of that name in the controller log");
-    } else if (ctrl.adc.size() == 1) {
-      col = 0;
-    } else {
-      throw InputError(req.controller_log, ct.header_line, "adc",
-                       "several ADC columns: choose the sensor under test with --sensor");
-    }
+    const int col = sensor_column(ctrl, job.sensor, ct.header_line, names);
+    const std::string name = job.sensor.empty() ? ctrl.adc_names[col] : job.sensor;
     Alignment al;
     try {
       al =
           estimate_offset(tester.time_s, tester.force_n, ctrl.time_s, ctrl.adc[col], req.alignment);
     } catch (const std::invalid_argument& e) {
-      throw InputError(req.controller_log, 0, "time", std::string("cannot align: ") + e.what());
+      throw InputError(job.controller_log, 0, "time", std::string("cannot align: ") + e.what());
     }
-    run.alignment = al;
-    set.has_time_offset = true;
-    set.time_offset_s = al.offset_s;
-    set.time_offset_sigma_s = al.sigma_s;
+    run.alignments.emplace_back(name, al);
+    ++pairs_of[name];
+    offset_of[name] = al;
     // Resample the tester force at the controller's sample times (tester clock).
     std::vector<double> tq(ctrl.time_s.size());
     for (size_t i = 0; i < tq.size(); ++i) tq[i] = ctrl.time_s[i] - al.offset_s;
@@ -159,7 +168,14 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
         f2.push_back(f[i]);
         a2.push_back(ctrl.adc[col][i]);
       }
-    append(series_for(ctrl.adc_names[col]), req.controller_log, t2, f2, a2);
+    SensorSeries& ser = series_for(name);
+    append(ser, job.controller_log, t2, f2, a2);
+    append(ser, job.tester_log, {}, {}, {});
+  }
+  if (run.alignments.size() == 1) {
+    set.has_time_offset = true;
+    set.time_offset_s = run.alignments[0].second.offset_s;
+    set.time_offset_sigma_s = run.alignments[0].second.sigma_s;
   }
 
   for (auto& s : run.series) {
@@ -175,6 +191,22 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
       set.cv_fold_method = fit.fold_method;
     else if (set.cv_fold_method != fit.fold_method)
       set.cv_fold_method = "mixed";
+    SensorCalibration& c = fit.calibration;
+    c.date = req.date;
+    c.fit_tool_version = kVersion;
+    c.fit_options = req.options_text;
+    for (const auto& src : s.sources) {
+      c.input_files.push_back(src);
+      c.input_sha256.push_back(sha_of.at(src));
+    }
+    if (pairs_of.count(s.sensor) && pairs_of[s.sensor] == 1) {
+      c.has_time_offset = true;
+      c.time_offset_s = offset_of[s.sensor].offset_s;
+      c.time_offset_sigma_s = offset_of[s.sensor].sigma_s;
+    }
+    if (hand.sensor_index(s.sensor) < 0 && req.progress)
+      req.progress("note: '" + s.sensor +
+                   "' is not a sensor of the hand; foldhand firmware will not use it");
     set.sensors.push_back(fit.calibration);
     run.fits.push_back(std::move(fit));
   }

@@ -56,10 +56,9 @@ std::string report_markdown(const CalibrationRun& run, bool plots) {
   md << "\nOptions: `" << set.options << "`\n\n";
   md << "Cross-validation: " << set.cv_folds << " folds by " << set.cv_fold_method << " (seed "
      << set.seed << "). Loss: " << set.loss << ".\n\n";
-  if (run.alignment) {
-    const Alignment& a = *run.alignment;
-    md << "## Two-stream alignment\n\nController clock − tester clock = **" << num(a.offset_s, 6)
-       << " s ± " << num(a.sigma_s, 2)
+  for (const auto& [sensor, a] : run.alignments) {
+    md << "## Two-stream alignment (`" << sensor << "`)\n\nController clock − tester clock = **"
+       << num(a.offset_s, 6) << " s ± " << num(a.sigma_s, 2)
        << " s** (cross-correlation peak, parabolic refinement; uncertainty = standard deviation "
           "over a moving-block bootstrap). Peak correlation "
        << num(a.peak_correlation, 4) << ", grid step " << num(a.grid_dt_s, 4) << " s.\n\n";
@@ -68,6 +67,11 @@ std::string report_markdown(const CalibrationRun& run, bool plots) {
     const SensorCalibration& c = set.sensors[k];
     const SensorFit& f = run.fits[k];
     md << "## Sensor `" << c.sensor << "`\n\n";
+    md << "Logs" << (c.date.empty() ? "" : " of " + c.date) << ":";
+    for (size_t i = 0; i < c.input_files.size(); ++i)
+      md << (i ? ", `" : " `") << c.input_files[i] << "` (SHA-256 `"
+         << c.input_sha256[i].substr(0, 16) << "…`)";
+    md << ".\n\n";
     md << "Model **" << c.model
        << "** (F in N, G = conductance in µS from the front end V_ref = " << num(c.v_ref_v)
        << " V, R_F = " << num(c.feedback_resistance_ohm) << " Ω, " << c.adc_bits << "-bit ADC at "

@@ -1,5 +1,7 @@
-// `foldhand calibrate fit|eval|generate`: FlexiForce calibration from tensile-test logs
+// `foldhand calibrate fit|eval|generate` (merge and check: cli/calibrate_merge.cpp,
+// cli/calibrate_check.cpp): FlexiForce calibration from tensile-test logs
 // (calibrate/README.md).
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -21,6 +23,9 @@ using namespace foldhand::calibrate;
 
 struct FitCli {
   std::vector<std::string> logs;
+  std::vector<std::string> sensor_logs, pairs;  // SENSOR=FILE, SENSOR=TESTER,CONTROLLER
+  std::string date;
+  bool skip_bad_lines = false;
   std::string tester, controller, sensor, model = "auto", loss = "none", folds_by = "auto";
   std::string time_col, force_col;
   std::vector<std::string> adc_cols;
@@ -39,6 +44,8 @@ std::string options_text(const FitCli& o) {
     << " --skip-cycles " << o.skip_cycles << " --saturation-code " << o.saturation_code
     << " --turn-fraction " << o.turn_fraction << " --max-offset-s " << o.max_offset_s;
   if (!o.sensor.empty()) s << " --sensor " << o.sensor;
+  if (!o.date.empty()) s << " --date " << o.date;
+  if (o.skip_bad_lines) s << " --skip-bad-lines";
   if (!o.time_col.empty()) s << " --time-col '" << o.time_col << "'";
   if (!o.force_col.empty()) s << " --force-col '" << o.force_col << "'";
   for (const auto& a : o.adc_cols) s << " --adc-col '" << a << "'";
@@ -46,9 +53,31 @@ std::string options_text(const FitCli& o) {
   return s.str();
 }
 
+// "SENSOR=REST" → {SENSOR, REST}; the sensor name is everything before the first '='.
+std::pair<std::string, std::string> split_mapping(const std::string& arg, const char* option,
+                                                  const char* expected) {
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+    throw InputError("", 0, option, "expected " + std::string(expected) + ", got '" + arg + "'");
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
 void run_fit(const FitCli& o) {
   FitRequest req;
   req.logs = o.logs;
+  for (const auto& a : o.sensor_logs) {
+    const auto [sensor, file] = split_mapping(a, "--log", "SENSOR=FILE");
+    req.sensor_logs.push_back({sensor, file, "", ""});
+  }
+  for (const auto& a : o.pairs) {
+    const auto [sensor, files] = split_mapping(a, "--pair", "SENSOR=TESTER,CONTROLLER");
+    const size_t comma = files.find(',');
+    if (comma == std::string::npos || comma == 0 || comma + 1 == files.size())
+      throw InputError("", 0, "--pair", "expected SENSOR=TESTER,CONTROLLER, got '" + a + "'");
+    req.sensor_logs.push_back({sensor, "", files.substr(0, comma), files.substr(comma + 1)});
+  }
+  req.date = o.date;
+  req.skip_bad_lines = o.skip_bad_lines;
   req.tester_log = o.tester;
   req.controller_log = o.controller;
   req.sensor = o.sensor;
@@ -83,6 +112,8 @@ void run_fit(const FitCli& o) {
   std::cerr << "foldhand calibrate: fitting";
   if (!o.tester.empty()) std::cerr << " " << o.tester << " + " << o.controller;
   for (const auto& l : o.logs) std::cerr << " " << l;
+  for (const auto& l : o.sensor_logs) std::cerr << " " << l;
+  for (const auto& l : o.pairs) std::cerr << " " << l;
   std::cerr << " (model " << o.model << ", loss " << o.loss << ")\n";
   const CalibrationRun run = run_calibration(req, hand);
   const std::string text = calibration_to_json(run.set);
@@ -92,14 +123,19 @@ void run_fit(const FitCli& o) {
               << s.metrics.rmse_percent_fs << " % FS), CV RMSE " << s.metrics.cv_rmse_n << " N, "
               << s.metrics.samples_used << " samples, " << s.metrics.samples_saturated
               << " saturated\n";
-  if (run.alignment)
-    std::cerr << "  time offset " << run.alignment->offset_s << " s ± " << run.alignment->sigma_s
-              << " s\n";
+  for (const auto& [sensor, a] : run.alignments)
+    std::cerr << "  " << sensor << ": time offset " << a.offset_s << " s ± " << a.sigma_s << " s\n";
   if (!o.report.empty()) {
     write_report(run, o.report);
     std::cerr << "  report: " << o.report << "/report.md\n";
   }
   if (o.json) cli::emit(text);
+}
+
+std::string cli_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
 struct EvalCli {
@@ -129,6 +165,14 @@ void run_eval(const EvalCli& o) {
   j["sensor"] = s->sensor;
   j["model"] = s->model;
   j["adc"] = o.adc;
+  // A code the sensor's ADC cannot produce is an input error, not a number to extrapolate to.
+  const double full = std::ldexp(1.0, s->adc_bits) - 1.0;
+  for (double a : o.adc)
+    if (!(a >= 0 && a <= full))
+      throw InputError(o.file, 0, "--adc",
+                       "ADC code " + cli_number(a) + " is outside 0…" + cli_number(full) +
+                           " (sensor '" + s->sensor + "' is read by a " +
+                           std::to_string(s->adc_bits) + "-bit ADC)");
   std::vector<double> f, b;
   std::vector<bool> in_range;
   for (double a : o.adc) {
@@ -160,6 +204,17 @@ foldhand::cli::Command reg(300, [](CLI::App& app) {
   auto fo = std::make_shared<FitCli>();
   auto* fit = c->add_subcommand("fit", "Fit calibration curves (Ceres) to lab logs");
   fit->add_option("LOG", fo->logs, "Single-file logs (time, force, ADC)");
+  fit->add_option("--log", fo->sensor_logs,
+                  "SENSOR=FILE: a single-file log of that sensor (repeatable; the sensor's ADC "
+                  "column is the only one, or the one named or uniquely containing SENSOR)");
+  fit->add_option("--pair", fo->pairs,
+                  "SENSOR=TESTER,CONTROLLER: a two-stream pair of that sensor (repeatable)");
+  fit->add_option("--date", fo->date,
+                  "Day the logs were taken, YYYY-MM-DD (recorded per sensor; checked by "
+                  "calibrate check / firmware --max-age-days)");
+  fit->add_flag("--skip-bad-lines", fo->skip_bad_lines,
+                "Skip malformed lines (reported: count and first line numbers) instead of "
+                "refusing the log");
   fit->add_option("--tester-log", fo->tester, "Two-stream: tester log (time, force)");
   fit->add_option("--controller-log", fo->controller,
                   "Two-stream: controller log (time, one ADC column per sensor)");

@@ -3,12 +3,15 @@
 #include <iostream>
 
 #include "calibrate/calibration.hpp"
+#include "calibrate/coverage.hpp"
+#include "calibrate/dates.hpp"
 #include "cli/command.hpp"
 #include "firmware_params/header_generator.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
 
 namespace {
@@ -19,6 +22,8 @@ struct Options {
   std::string out_file;
   bool json = false;
   bool no_palm = false;
+  int max_age_days = -1;
+  std::string today;
   foldhand::firmware::HeaderOptions header;
 };
 
@@ -34,8 +39,26 @@ void run(const Options& o) {
   }
   in.calibration = calibrate::read_calibration_json(o.calib_file);
   in.calibration_source = o.calib_file;
+  // The same verdict and reasons as `foldhand calibrate check` (calibrate/coverage.hpp).
+  calibrate::CoverageOptions cov;
+  cov.max_age_days = o.max_age_days;
+  if (o.today.empty()) {
+    cov.today_days = calibrate::today_days_utc();
+  } else {
+    const auto d = calibrate::parse_date_days(o.today);
+    if (!d) throw InputError("", 0, "--today", "expected YYYY-MM-DD, got '" + o.today + "'");
+    cov.today_days = *d;
+  }
+  const calibrate::CoverageReport coverage =
+      calibrate::check_coverage(in.hand, in.hand_source, in.calibration, cov);
+  calibrate::require_coverage(coverage, o.calib_file);
+  for (const auto& e : coverage.extra)
+    std::cerr << "foldhand firmware: note: calibration of '" << e
+              << "' ignored (not a sensor of the hand)\n";
   if (o.no_palm) {
     in.palm_note = "generated with --no-palm";
+  } else if (!model::palm_folds(in.hand)) {
+    in.palm_note = model::palm_fold_refusal(in.hand);  // a fixed palm: HAND_PALM_FOLDS 0
   } else {
     try {
       in.palm = model::palm_fold_table(in.hand, o.header.palm_rows);
@@ -77,6 +100,11 @@ foldhand::cli::Command reg(500, [](CLI::App& app) {
                 "Refuse a force table less accurate than this (% of full scale)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--no-palm", o->no_palm, "Leave the palm fold table out of the header");
+  c->add_option("--max-age-days", o->max_age_days,
+                "Refuse sensor calibrations dated more than N days before today (and undated "
+                "ones), as calibrate check does")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--today", o->today, "Today's date YYYY-MM-DD (default: the system clock, UTC)");
   c->callback([o] { run(*o); });
 });
 

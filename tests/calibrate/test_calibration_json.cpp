@@ -111,8 +111,8 @@ TEST(CalibrationErrors, InvalidJsonNamesLine) {
 
 TEST(CalibrationErrors, EachBadKey) {
   const std::string good = calibration_to_json(sample_set());
-  expect_error(replace(good, "\"schema\": \"foldhand.calibration/1\"", "\"schema\": \"x/2\""),
-               "schema", "expected \"foldhand.calibration/1\"");
+  expect_error(replace(good, "\"schema\": \"foldhand.calibration/2\"", "\"schema\": \"x/2\""),
+               "schema", "expected \"foldhand.calibration/2\" (or the older");
   expect_error(replace(good, "\"model\": \"linear\"", "\"model\": \"spline\""), "sensors[0].model",
                "unknown model 'spline'");
   expect_error(replace(good, "\"model\": \"linear\"", "\"model\": \"poly2\""),

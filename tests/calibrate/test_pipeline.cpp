@@ -79,10 +79,17 @@ TEST(PipelineErrors, ControllerColumnMissingAndConstant) {
   std::string ctrl = "Time (s),thumb_tip\n";
   for (int i = 0; i < 100; ++i) ctrl += std::to_string(i * 0.1) + ",7\n";
   r.controller_log = write(d / "ctrl.csv", ctrl);
+  // The only ADC column carries another hand sensor's name: a likely mix-up, refused.
   r.sensor = "index_tip";
-  expect_error(r, "index_tip", "no ADC column of that name in the controller log");
+  expect_error(r, "index_tip", "is another sensor of the hand");
   r.sensor = "thumb_tip";
   expect_error(r, "time", "constant");
+  // With several columns, a name that none holds is refused.
+  std::string two = "Time (s),thumb_tip,ring_tip\n";
+  for (int i = 0; i < 100; ++i) two += std::to_string(i * 0.1) + ",7,8\n";
+  r.controller_log = write(d / "ctrl2.csv", two);
+  r.sensor = "index_tip";
+  expect_error(r, "index_tip", "no ADC column of that name");
 }
 
 TEST(Pipeline, FilesOfOneSensorAreConcatenated) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli/command.hpp"
 #include "model/io/atomic_file.hpp"
@@ -39,15 +40,32 @@ int main(int argc, char** argv) {
   std::stable_sort(reg.begin(), reg.end(),
                    [](const auto& a, const auto& b) { return a.order < b.order; });
   for (auto& c : reg) c.setup(app);
+  // One error path: every refusal of input — a file, a spec, a log, or the command line itself —
+  // prints `foldhand: error: …` and exits 2. Only --help and --version (CLI11's Success
+  // exceptions) print through CLI11 and exit 0; anything else escaping is an internal error: 1.
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Success& e) {
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes (105 missing option, 106 bad value, 109 extra arguments, …) become 2;
+    // its message names the option, and the hint names the (sub)command whose --help to read.
+    std::string cmd = "foldhand";
+    for (const CLI::App* a = &app; a;) {
+      const auto subs = a->get_subcommands();
+      a = subs.empty() ? nullptr : subs.front();
+      if (a) cmd += " " + a->get_name();
+    }
+    std::cerr << "foldhand: error: " << e.what() << " (see '" << cmd << " --help')\n";
+    return 2;
   } catch (const InputError& e) {
     std::cerr << "foldhand: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "foldhand: error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "foldhand: error: unknown internal error\n";
     return 1;
   }
   return 0;

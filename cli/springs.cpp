@@ -39,6 +39,12 @@ void require_finite(const Opt& o, const char* name) {
     throw InputError("command line", 0, name, "must be a finite number");
 }
 
+void require_min_index(double min_index) {
+  if (!std::isfinite(min_index) || min_index <= 1)
+    throw InputError("command line", 0, "--min-index",
+                     "must be a number above 1 (C = 1 has no bore; the default is 4)");
+}
+
 void require_given(const Opt& o, const char* name, const std::string& why) {
   if (!o.given()) throw InputError("command line", 0, name, "is required " + why);
 }
@@ -68,7 +74,9 @@ void add_common(CLI::App* c, Common& o) {
       ->capture_default_str();
   c->add_option("--coil-step", o.coil_step, "Tuner: coil-count grid step")->capture_default_str();
   c->add_option("--min-coils", o.min_coils, "Tuner: smallest coil count")->capture_default_str();
-  c->add_option("--min-index", o.min_index, "Tuner: smallest spring index C = D/d")
+  c->add_option("--min-index", o.min_index,
+                "Smallest spring index C = D/d: the tuner's floor, and an analysed spring below "
+                "it is refused (default 4, Shigley §10-2 / SMI; never below 1)")
       ->capture_default_str();
   c->add_option("--max-index", o.max_index, "Tuner: largest spring index C = D/d")
       ->capture_default_str();
@@ -184,8 +192,12 @@ void run_torsion(TorsionOpts& o) {
   const sp::TorsionKeys keys{"--wire-mm", "--od-mm", "--coils", "--leg1-mm", "--leg2-mm"};
   const double leg1 = o.leg1_mm * 1e-3, leg2 = o.leg2_mm * 1e-3;
 
+  // Springs that cannot be wound are refused before any number is printed (torsion.hpp,
+  // kMinSpringIndex): below the minimum index the Wahl factor, stress and safe deflection lose
+  // their meaning (negative at C < 1).
+  require_min_index(o.common.min_index);
   auto analyse = [&](const sp::TorsionSpringDesign& s, nlohmann::json extra, std::string head) {
-    sp::validate(s, keys);
+    sp::validate(s, keys, o.common.min_index);
     const auto a = sp::analyse_torsion(s, theta, rm, arbor);
     nlohmann::json j = sp::to_json(s, a);
     for (auto& [k, v] : extra.items()) j[k] = v;
@@ -206,7 +218,7 @@ void run_torsion(TorsionOpts& o) {
   const int geom = o.wire.given() + o.od.given() + o.coils.given();
   if (geom == 2 && !o.coils.given()) {
     sp::TorsionSpringDesign s0{o.wire.value * 1e-3, o.od.value * 1e-3, 1.0, leg1, leg2, mat};
-    sp::validate(s0, keys);
+    sp::validate(s0, keys, o.common.min_index);
     const double n = sp::torsion_coils_for_rate(s0.wire_diameter_m, s0.outer_diameter_m, target,
                                                 mat, rm, leg1, leg2, "--target-nmm-per-rad");
     sp::TorsionSpringDesign s = s0;
@@ -343,8 +355,9 @@ void run_extension(ExtensionOpts& o) {
     s.material = mat;
     return s;
   };
+  require_min_index(o.common.min_index);
   auto analyse = [&](const sp::ExtensionSpringDesign& s, nlohmann::json extra, std::string head) {
-    sp::validate(s, keys);
+    sp::validate(s, keys, o.common.min_index);
     const auto a = sp::analyse_extension(s, y);
     nlohmann::json j = sp::to_json(s, a);
     for (auto& [k, v] : extra.items()) j[k] = v;
@@ -363,7 +376,7 @@ void run_extension(ExtensionOpts& o) {
   const int geom = o.wire.given() + o.od.given() + o.coils.given();
   if (geom == 2 && !o.coils.given()) {
     auto s = make(o.wire.value * 1e-3, o.od.value * 1e-3, 1.0);
-    sp::validate(s, keys);
+    sp::validate(s, keys, o.common.min_index);
     s.body_coils = sp::extension_coils_for_rate(s.wire_diameter_m, s.outer_diameter_m, target, mat,
                                                 "--target-n-per-mm");
     analyse(s, {{"mode", "coils_for_rate"}, {"target_n_per_mm", o.target.value}},

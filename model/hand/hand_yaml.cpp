@@ -20,6 +20,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
+#include "model/io/utf8.hpp"
 
 namespace foldhand::model {
 namespace {
@@ -63,6 +64,116 @@ std::string format_number(double x) {
   if (!fixed.empty() && fixed.size() <= sci.size() + 4 && fixed.size() <= 24) return fixed;
   return sci;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Plausibility bounds, in the FILE's unit of each key (the table in hand-file.md, "Plausibility
+// bounds", lists the same numbers; a test reads that table and checks every row against this
+// code). They are generous for any hand a designer could build and refuse nonsense such as a
+// 1e308 mm phalanx, which is finite but overflows inertia and hull computations downstream.
+// Keys are dotted paths with list indices removed ("fingers[].phalanges[].length_mm").
+struct Bound {
+  double lo, hi;
+  bool either_sign = false;  // |x| in [lo, hi], for a value whose sign carries meaning (v_ref)
+  bool admits(double x) const {
+    if (!std::isfinite(x)) return false;
+    const double a = either_sign ? std::fabs(x) : x;
+    return a >= lo && a <= hi;
+  }
+  std::string expected(const Unit& u) const {
+    const std::string range = format_number(lo) + "…" + format_number(hi) + unit_suffix(u);
+    return either_sign ? "expected ±" + range + " (either sign, not 0)" : "expected " + range;
+  }
+};
+
+const std::map<std::string, Bound>& bounds() {
+  static const std::map<std::string, Bound> table = [] {
+    std::map<std::string, Bound> t = {
+        {"palm.hole_radius_l1_mm", {0.5, 500}},
+        {"palm.layer_offset_d_mm", {0.1, 100}},
+        {"palm.plate_thickness_b_mm", {0, 100}},
+        {"palm.pulley_radius_mm", {0.5, 200}},
+        {"palm.frames[].abduction_min_deg", {-180, 180}},
+        {"palm.frames[].abduction_max_deg", {-180, 180}},
+        {"palm.frames[].hole_angle_deg", {-180, 180}},
+        {"fingers[].mount.position_mm[]", {-1000, 1000}},
+        {"fingers[].mount.rpy_deg[]", {-360, 360}},
+        {"fingers[].base.axis[]", {-1e6, 1e6}},
+        {"fingers[].base.min_deg", {-180, 180}},
+        {"fingers[].base.max_deg", {-180, 180}},
+        {"fingers[].tendon_pulley_radius_mm", {0.5, 200}},
+        {"fingers[].phalanges[].length_mm", {1, 500}},
+        {"fingers[].phalanges[].thickness_mm", {0.5, 200}},
+        {"fingers[].phalanges[].width_mm", {0.5, 200}},
+        {"fingers[].phalanges[].joint_min_deg", {-180, 180}},
+        {"fingers[].phalanges[].joint_max_deg", {-180, 180}},
+        {"fingers[].phalanges[].contact_at", {0, 1}},
+        {"fingers[].phalanges[].tendon_moment_arm_mm", {0.1, 100}},
+        {"fingers[].phalanges[].dorsal_spring.anchor_proximal_mm", {0.1, 500}},
+        {"fingers[].phalanges[].dorsal_spring.anchor_distal_mm", {0.1, 500}},
+        {"fingers[].phalanges[].dorsal_spring.bearing_radius_mm", {0.05, 100}},
+        {"fingers[].phalanges[].dorsal_spring.alpha0_deg", {0.01, 180}},
+        {"fingers[].phalanges[].dorsal_spring.rate_n_per_mm", {1e-5, 10000}},
+        {"fingers[].phalanges[].dorsal_spring.free_length_mm", {0.1, 1000}},
+        {"servos[].pulse_min_us", {10, 100000}},
+        {"servos[].pulse_neutral_us", {10, 100000}},
+        {"servos[].pulse_max_us", {10, 100000}},
+        {"servos[].period_us", {1000, 100000}},
+        {"servos[].travel_deg", {0.1, 360}},
+        {"servos[].stall_torque_nmm", {0.1, 1e6}},
+        {"sensors[].full_scale_n", {0.01, 100000}},
+        {"sensors[].front_end.v_ref_v", {0.01, 50, true}},
+        {"sensors[].front_end.feedback_resistance_ohm", {1, 1e9}},
+        {"sensors[].front_end.adc_reference_v", {0.1, 50}},
+        {"contact.friction_mu", {0.001, 10}},
+        {"control.thumb_force_setpoint_n", {0, 10000}},
+        {"control.kp_deg_per_n", {0, 10000}},
+        {"control.kd_deg_s_per_n", {0, 10000}},
+        {"control.loop_period_ms", {0.01, 10000}},
+        {"control.output_clamp_deg", {0.001, 360}},
+        {"control.max_fingertip_force_n", {0.01, 10000}},
+        {"control.max_tendon_tension_n", {0.01, 100000}},
+        {"envelope.length_mm", {1, 5000}},
+        {"envelope.width_mm", {1, 5000}},
+        {"envelope.thickness_mm", {1, 5000}},
+    };
+    // Torsion springs: the same bounds wherever one appears.
+    for (const char* at : {"palm.springs[].spring.", "fingers[].base.spring."}) {
+      const std::string p = at;
+      t[p + "rate_nmm_per_rad"] = {1e-3, 1e6};
+      t[p + "wire_diameter_mm"] = {0.05, 20};
+      t[p + "outer_diameter_mm"] = {0.2, 300};
+      t[p + "total_coils"] = {0.25, 1000};
+      t[p + "free_leg_angle_deg"] = {0, 360};
+      t[p + "unloaded_angle_deg"] = {-360, 360};
+    }
+    return t;
+  }();
+  return table;
+}
+
+// "fingers[2].phalanges[0].length_mm" -> "fingers[].phalanges[].length_mm".
+std::string key_pattern(const std::string& path) {
+  std::string out;
+  for (size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+const Bound* bound_of(const std::string& path) {
+  const auto& t = bounds();
+  auto it = t.find(key_pattern(path));
+  return it == t.end() ? nullptr : &it->second;
+}
+
+// Integer keys and list sizes (documented beside the number bounds).
+constexpr int kMaxLayer = 64;          // |layer|
+constexpr size_t kMaxFingers = 16;     // fingers[]
+constexpr size_t kMaxPhalanges = 8;    // fingers[].phalanges[]
+constexpr size_t kMaxTextBytes = 256;  // every string
 
 // The file value to write for SI value v. Among doubles f near v/to_si, take those whose f·to_si
 // is the nearest achievable SI value t to v, and of those the one with the shortest text (ties:
@@ -184,11 +295,16 @@ int line_of(const YAML::Node& n) {
   return n.Mark().line + 1;
 }  // null mark: line −1 → 0
 
+// User text echoed in a message: invalid UTF-8 and control bytes shown as \xNN.
+std::string shown(const std::string& s) {
+  return io::utf8_printable(s);
+}
+
 std::string kind_of(const YAML::Node& n) {
   if (n.IsMap()) return "a mapping";
   if (n.IsSequence()) return "a sequence";
   if (n.IsNull()) return "nothing (null)";
-  return "'" + n.Scalar() + "'";
+  return "'" + shown(n.Scalar()) + "'";
 }
 
 class Reader {
@@ -225,14 +341,14 @@ class MapView {
       const int kline = line_of(k);
       if (!k.IsScalar()) r.fail(kline, path_, "keys must be plain names, got " + kind_of(k));
       const std::string name = k.Scalar();
-      const std::string p = child(path_, name);
+      const std::string p = child(path_, shown(name));
       if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
         const std::string near = nearest(name, keys);
-        std::string msg = "unknown key '" + name + "'; did you mean '" + near + "'?";
+        std::string msg = "unknown key '" + shown(name) + "'; did you mean '" + near + "'?";
         if (edit_distance(name, near) > 3) msg += " (valid keys here: " + join_list(keys) + ")";
         r.fail(kline, p, msg);
       }
-      if (entries_.count(name)) r.fail(kline, p, "duplicate key '" + name + "'");
+      if (entries_.count(name)) r.fail(kline, p, "duplicate key '" + shown(name) + "'");
       const YAML::Node v = kv.second;
       const int vline = (v.IsNull() || line_of(v) <= 0) ? kline : line_of(v);
       entries_[name] = {v, vline};
@@ -307,7 +423,7 @@ class MapView {
     if (!n.IsScalar()) r_.fail(line, p, "expected " + what + ", got " + kind_of(n));
     const std::string& s = n.Scalar();
     if (n.Tag() == "!")
-      r_.fail(line, p, "expected " + what + ", got the quoted string \"" + s + "\"");
+      r_.fail(line, p, "expected " + what + ", got the quoted string \"" + shown(s) + "\"");
     if (is_nonfinite_word(s)) r_.fail(line, p, "every number must be finite, got '" + s + "'");
     std::string_view sv(s);
     if (!sv.empty() && sv[0] == '+') sv.remove_prefix(1);
@@ -316,9 +432,16 @@ class MapView {
     if (res.ec == std::errc::result_out_of_range)
       r_.fail(line, p, "every number must be finite, '" + s + "' is out of the double range");
     if (res.ec != std::errc() || res.ptr != sv.data() + sv.size() || sv.empty())
-      r_.fail(line, p, "expected " + what + ", got '" + s + "'");
+      r_.fail(line, p, "expected " + what + ", got '" + shown(s) + "'");
     if (!std::isfinite(x)) r_.fail(line, p, "every number must be finite, got '" + s + "'");
-    return x * u.to_si;
+    // Plausibility in the file's own unit, before any conversion can overflow or hide it.
+    if (const Bound* b = bound_of(p)) {
+      if (!b->admits(x)) r_.fail(line, p, b->expected(u) + ", got " + format_number(x));
+    }
+    const double si = x * u.to_si;
+    if (!std::isfinite(si))
+      r_.fail(line, p, "'" + s + "' " + unit_suffix(u) + " is out of the double range in SI");
+    return si;
   }
   int to_integer(const YAML::Node& n, const std::string& p, int line) const {
     if (n.IsNull()) r_.fail(line, p, "missing value (expected an integer)");
@@ -329,7 +452,7 @@ class MapView {
     auto res = std::from_chars(sv.data(), sv.data() + sv.size(), x);
     if (res.ec != std::errc() || res.ptr != sv.data() + sv.size() || sv.empty() ||
         x < -1000000000LL || x > 1000000000LL)
-      r_.fail(line, p, "expected an integer, got '" + n.Scalar() + "'");
+      r_.fail(line, p, "expected an integer, got '" + shown(n.Scalar()) + "'");
     return static_cast<int>(x);
   }
   std::string to_string(const YAML::Node& n, const std::string& p, int line) const {
@@ -388,8 +511,8 @@ TorsionSpring read_torsion(Reader& r, const YAML::Node& n, const std::string& pa
       g.material = WireMaterial::kStainless302;
     else
       r.fail(m.line_of_key("material"), child(path, "material"),
-             "unknown wire material '" + mat + "'; did you mean '" + nearest(mat, kMaterials) +
-                 "'? (one of: " + join_list(kMaterials) + ")");
+             "unknown wire material '" + shown(mat) + "'; did you mean '" +
+                 nearest(mat, kMaterials) + "'? (one of: " + join_list(kMaterials) + ")");
     s.geometry = g;
     s.rate_nm_per_rad = torsion_rate_nm_per_rad(g);
     const bool geometry_sane =
@@ -479,11 +602,7 @@ Finger read_finger(Reader& r, const YAML::Node& n, const std::string& path, int 
 Palm read_palm(Reader& r, const YAML::Node& n, const std::string& path, int hint) {
   MapView m(r, n, path, kPalmKeys, hint);
   Palm p;
-  p.hole_radius_l1_m = m.number("hole_radius_l1_mm", kMm);
-  p.layer_offset_d_m = m.number("layer_offset_d_mm", kMm);
-  p.plate_thickness_b_m = m.number("plate_thickness_b_mm", kMm);
-  p.pulley_radius_m = m.number("pulley_radius_mm", kMm);
-  p.servo = m.string("servo");
+  p.servo = m.string_or("servo", "");
   for_each_elem(m, "frames", "frame mappings",
                 [&](const YAML::Node& e, const std::string& ep, int l) {
                   MapView f(r, e, ep, kFrameKeys, l);
@@ -519,6 +638,19 @@ Palm read_palm(Reader& r, const YAML::Node& n, const std::string& path, int hint
                                   });
                     p.tendons.push_back(pt);
                   });
+  // A fixed palm (only the side-0 frame) without a palm servo has no fan mechanism: l1, d, b and
+  // the pulley then mean nothing and may be left out (0 = not given). Otherwise they are
+  // required; a missing palm servo of a moving palm is reported by validate_hand.
+  const bool moves =
+      std::any_of(p.frames.begin(), p.frames.end(), [](const PalmFrame& f) { return f.side != 0; });
+  const bool optional = !moves && p.servo.empty();
+  auto dim = [&](const char* key) {
+    return optional ? m.number_or(key, kMm, 0.0) : m.number(key, kMm);
+  };
+  p.hole_radius_l1_m = dim("hole_radius_l1_mm");
+  p.layer_offset_d_m = dim("layer_offset_d_mm");
+  p.plate_thickness_b_m = dim("plate_thickness_b_mm");
+  p.pulley_radius_m = dim("pulley_radius_mm");
   return p;
 }
 
@@ -626,19 +758,24 @@ class Validator {
   void finite(const std::string& key, double v) const {
     if (!std::isfinite(v)) fail(key, "every number must be finite, got " + num(v));
   }
-  void positive(const std::string& key, double v, const Unit& u) const {
+  // The key's plausibility bound (bounds()), checked on the value in the file's unit. A value
+  // read from a file passed the same check in the reader; the slack of 1e-12 only absorbs the
+  // rounding of SI → file unit, so that a file's exact bound stays accepted here.
+  void bounded(const std::string& key, double v, const Unit& u) const {
     finite(key, v);
-    if (!(v > 0)) fail(key, "must be > 0" + unit_suffix(u) + ", got " + num(v / u.to_si));
+    const Bound* b = bound_of(key);
+    if (!b) return;
+    const double f = v / u.to_si;
+    const double a = b->either_sign ? std::fabs(f) : f;
+    const double slack = 1e-12 * std::max({std::fabs(b->lo), std::fabs(b->hi), 1e-300});
+    const bool ok =
+        std::isfinite(f) && a >= b->lo - slack && a <= b->hi + slack && !(b->either_sign && f == 0);
+    if (!ok) fail(key, b->expected(u) + ", got " + format_number(file_value(v, u)));
   }
-  void non_negative(const std::string& key, double v, const Unit& u) const {
-    finite(key, v);
-    if (!(v >= 0)) fail(key, "must be >= 0" + unit_suffix(u) + ", got " + num(v / u.to_si));
-  }
-  void within(const std::string& key, double v, double lo, double hi, const Unit& u) const {
-    finite(key, v);
-    if (!(v >= lo && v <= hi))
-      fail(key, "must lie in [" + num(lo / u.to_si) + ", " + num(hi / u.to_si) + "]" +
-                    unit_suffix(u) + ", got " + num(v / u.to_si));
+  // A key that a fixed palm without servo may leave out (0 = not given).
+  void bounded_or_absent(const std::string& key, double v, const Unit& u, bool optional) const {
+    if (optional && v == 0) return;
+    bounded(key, v, u);
   }
   void less(const std::string& key_lo, double lo, const std::string& key_hi, double hi,
             const Unit& u, bool strict) const {
@@ -646,6 +783,14 @@ class Validator {
       fail(key_hi, std::string("must be ") + (strict ? "greater than " : "at least ") + key_lo +
                        " (" + num(lo / u.to_si) + unit_suffix(u) + "), got " + num(hi / u.to_si) +
                        unit_suffix(u));
+  }
+  // Every string of the file: well-formed UTF-8 (JSON, URDF and MJCF writers need it), no
+  // control characters (XML 1.0 cannot carry them), at most kMaxTextBytes bytes.
+  void text(const std::string& key, const std::string& s) const {
+    io::require_utf8_text(s, file_, line(key), key);
+    if (s.size() > kMaxTextBytes)
+      fail(key, "must be at most " + std::to_string(kMaxTextBytes) + " bytes long, got " +
+                    std::to_string(s.size()));
   }
   void name(const std::string& key, const std::string& n) const {
     if (n.empty()) fail(key, "must not be empty");
@@ -672,18 +817,17 @@ class Validator {
   }
 
   void torsion(const std::string& p, const TorsionSpring& s) const {
-    finite(p + ".unloaded_angle_deg", s.unloaded_angle_rad);
-    within(p + ".unloaded_angle_deg", s.unloaded_angle_rad, -2 * M_PI, 2 * M_PI, kDeg);
+    bounded(p + ".unloaded_angle_deg", s.unloaded_angle_rad, kDeg);
     if (s.geometry) {
       const auto& g = *s.geometry;
-      positive(p + ".wire_diameter_mm", g.wire_diameter_m, kMm);
-      positive(p + ".outer_diameter_mm", g.outer_diameter_m, kMm);
+      bounded(p + ".wire_diameter_mm", g.wire_diameter_m, kMm);
+      bounded(p + ".outer_diameter_mm", g.outer_diameter_m, kMm);
       if (!(g.outer_diameter_m > 2 * g.wire_diameter_m))
         fail(p + ".outer_diameter_mm",
              "must exceed twice the wire diameter (" + num(2e3 * g.wire_diameter_m) +
                  " mm) so the coil has an inner bore, got " + num(g.outer_diameter_m * 1e3));
-      positive(p + ".total_coils", g.total_coils, kNone);
-      within(p + ".free_leg_angle_deg", g.free_leg_angle_rad, 0, 2 * M_PI, kDeg);
+      bounded(p + ".total_coils", g.total_coils, kNone);
+      bounded(p + ".free_leg_angle_deg", g.free_leg_angle_rad, kDeg);
       if (g.material != WireMaterial::kMusicWire && g.material != WireMaterial::kStainless302)
         fail(p + ".material", "unknown wire material");
       const double k = torsion_rate_nm_per_rad(g);
@@ -692,11 +836,54 @@ class Validator {
                     " N·mm/rad does not match the rate from its wire geometry, " + num(k * 1e3) +
                     " N·mm/rad");
     }
-    positive(p + ".rate_nmm_per_rad", s.rate_nm_per_rad, kNmmPerRad);
+    if (!s.geometry) {
+      bounded(p + ".rate_nmm_per_rad", s.rate_nm_per_rad, kNmmPerRad);
+    } else if (const Bound* b = bound_of(p + ".rate_nmm_per_rad");
+               b && !b->admits(s.rate_nm_per_rad / kNmmPerRad.to_si)) {
+      // The rate is resolved, not written: name the spring and say where the number came from.
+      fail(p, "its wire geometry resolves to a rate of " + num(s.rate_nm_per_rad * 1e3) +
+                  " N·mm/rad; " + b->expected(kNmmPerRad));
+    }
+  }
+
+  // Every string first, so that no later message echoes ill-formed text.
+  void texts() const {
+    const Hand& h = h_;
+    text("name", h.name);
+    text("palm.servo", h.palm.servo);
+    for (size_t i = 0; i < h.palm.frames.size(); ++i)
+      text(elem("palm.frames", i) + ".name", h.palm.frames[i].name);
+    for (size_t i = 0; i < h.palm.springs.size(); ++i) {
+      text(elem("palm.springs", i) + ".inner", h.palm.springs[i].inner);
+      text(elem("palm.springs", i) + ".outer", h.palm.springs[i].outer);
+    }
+    for (size_t i = 0; i < h.palm.tendons.size(); ++i) {
+      const std::string p = elem("palm.tendons", i);
+      text(p + ".name", h.palm.tendons[i].name);
+      for (size_t j = 0; j < h.palm.tendons[i].route.size(); ++j)
+        text(elem(p + ".route", j), h.palm.tendons[i].route[j]);
+    }
+    for (size_t i = 0; i < h.fingers.size(); ++i) {
+      const std::string p = elem("fingers", i);
+      text(p + ".name", h.fingers[i].name);
+      text(p + ".frame", h.fingers[i].frame);
+      text(p + ".servo", h.fingers[i].servo);
+      text(p + ".sensor", h.fingers[i].sensor);
+    }
+    for (size_t i = 0; i < h.servos.size(); ++i) {
+      text(elem("servos", i) + ".name", h.servos[i].name);
+      text(elem("servos", i) + ".model", h.servos[i].model);
+    }
+    for (size_t i = 0; i < h.sensors.size(); ++i) {
+      text(elem("sensors", i) + ".name", h.sensors[i].name);
+      text(elem("sensors", i) + ".finger", h.sensors[i].finger);
+      text(elem("sensors", i) + ".model", h.sensors[i].model);
+    }
   }
 
   void run() const {
     const Hand& h = h_;
+    texts();
     name("name", h.name);
     std::vector<std::string> frame_names, finger_names, servo_names, sensor_names;
     for (const auto& f : h.palm.frames) frame_names.push_back(f.name);
@@ -718,35 +905,45 @@ class Validator {
         fail(p + ".channel", "PWM channel " + std::to_string(s.channel) + " is already used by " +
                                  elem("servos", it->second) + " ('" + h.servos[it->second].name +
                                  "')");
-      positive(p + ".pulse_min_us", s.pulse_min_us, kUs);
-      finite(p + ".pulse_neutral_us", s.pulse_neutral_us);
-      finite(p + ".pulse_max_us", s.pulse_max_us);
-      finite(p + ".period_us", s.period_us);
+      bounded(p + ".pulse_min_us", s.pulse_min_us, kUs);
+      bounded(p + ".pulse_neutral_us", s.pulse_neutral_us, kUs);
+      bounded(p + ".pulse_max_us", s.pulse_max_us, kUs);
+      bounded(p + ".period_us", s.period_us, kUs);
       less("pulse_min_us", s.pulse_min_us, p + ".pulse_neutral_us", s.pulse_neutral_us, kUs, true);
       less("pulse_neutral_us", s.pulse_neutral_us, p + ".pulse_max_us", s.pulse_max_us, kUs, true);
       less("pulse_max_us", s.pulse_max_us, p + ".period_us", s.period_us, kUs, false);
-      finite(p + ".travel_deg", s.travel_rad);
-      within(p + ".travel_deg", s.travel_rad, 1e-9, 2 * M_PI, kDeg);
+      bounded(p + ".travel_deg", s.travel_rad, kDeg);
       if (s.direction != 1 && s.direction != -1)
         fail(p + ".direction", "must be 1 or -1, got " + std::to_string(s.direction));
-      positive(p + ".stall_torque_nmm", s.stall_torque_nm, kNmm);
+      bounded(p + ".stall_torque_nmm", s.stall_torque_nm, kNmm);
     }
 
     // ---- palm ----
     const Palm& pm = h.palm;
-    positive("palm.hole_radius_l1_mm", pm.hole_radius_l1_m, kMm);
-    positive("palm.layer_offset_d_mm", pm.layer_offset_d_m, kMm);
-    non_negative("palm.plate_thickness_b_mm", pm.plate_thickness_b_m, kMm);
-    if (!(pm.plate_thickness_b_m < pm.layer_offset_d_m))
+    if (pm.frames.empty())
+      fail("palm.frames", "at least the fixed middle frame (side 0) is required");
+    // A fixed palm (only the side-0 frame) needs no palm servo; without one, l1, d, b and the
+    // pulley may be absent (0). A palm with a moving frame needs its servo and all four.
+    const PalmFrame* moving = nullptr;
+    for (const auto& f : pm.frames)
+      if (f.side != 0 && !moving) moving = &f;
+    const bool fixed_without_servo = !moving && pm.servo.empty();
+    if (moving && pm.servo.empty())
+      fail("palm.servo", "a palm with moving frames (frame '" + moving->name + "', side " +
+                             std::to_string(moving->side) +
+                             ") needs its palm servo: name one of the servos (a fixed palm, "
+                             "with only the side-0 frame, may leave it out)");
+    bounded_or_absent("palm.hole_radius_l1_mm", pm.hole_radius_l1_m, kMm, fixed_without_servo);
+    bounded_or_absent("palm.layer_offset_d_mm", pm.layer_offset_d_m, kMm, fixed_without_servo);
+    bounded_or_absent("palm.plate_thickness_b_mm", pm.plate_thickness_b_m, kMm, true);
+    if (pm.layer_offset_d_m > 0 && !(pm.plate_thickness_b_m < pm.layer_offset_d_m))
       fail("palm.plate_thickness_b_mm",
            "must be less than layer_offset_d_mm (" + num(pm.layer_offset_d_m * 1e3) +
                " mm) or adjacent plates collide, got " + num(pm.plate_thickness_b_m * 1e3));
-    positive("palm.pulley_radius_mm", pm.pulley_radius_m, kMm);
-    name("palm.servo", pm.servo);
-    reference("palm.servo", pm.servo, h.servo_index(pm.servo), "servo", servo_names);
+    bounded_or_absent("palm.pulley_radius_mm", pm.pulley_radius_m, kMm, fixed_without_servo);
+    if (!pm.servo.empty())
+      reference("palm.servo", pm.servo, h.servo_index(pm.servo), "servo", servo_names);
 
-    if (pm.frames.empty())
-      fail("palm.frames", "at least the fixed middle frame (side 0) is required");
     unique_names("palm.frames", pm.frames, "frame");
     int middle = -1;
     std::map<int, size_t> layers;
@@ -762,20 +959,21 @@ class Validator {
                                 pm.frames[middle].name + "' already has it");
         middle = static_cast<int>(i);
       }
+      if (f.layer < -kMaxLayer || f.layer > kMaxLayer)
+        fail(p + ".layer", "must lie in [" + std::to_string(-kMaxLayer) + ", " +
+                               std::to_string(kMaxLayer) + "], got " + std::to_string(f.layer));
       auto [it, fresh] = layers.emplace(f.layer, i);
       if (!fresh)
         fail(p + ".layer", "layer " + std::to_string(f.layer) + " is already taken by frame '" +
                                pm.frames[it->second].name + "' (each frame has its own plate)");
-      finite(p + ".abduction_min_deg", f.abduction_min_rad);
-      finite(p + ".abduction_max_deg", f.abduction_max_rad);
-      within(p + ".abduction_min_deg", f.abduction_min_rad, -M_PI, M_PI, kDeg);
-      within(p + ".abduction_max_deg", f.abduction_max_rad, -M_PI, M_PI, kDeg);
+      bounded(p + ".abduction_min_deg", f.abduction_min_rad, kDeg);
+      bounded(p + ".abduction_max_deg", f.abduction_max_rad, kDeg);
       less("abduction_min_deg", f.abduction_min_rad, p + ".abduction_max_deg", f.abduction_max_rad,
            kDeg, false);
       if (f.side == 0 && (f.abduction_min_rad != 0 || f.abduction_max_rad != 0))
         fail(p + ".abduction_max_deg",
              "the fixed middle frame (side 0) does not rotate: its abduction limits must be 0");
-      within(p + ".hole_angle_deg", f.hole_angle_rad, -M_PI, M_PI, kDeg);
+      bounded(p + ".hole_angle_deg", f.hole_angle_rad, kDeg);
     }
     if (middle < 0)
       fail("palm.frames", "exactly one frame must have side 0 (the fixed middle frame); none has");
@@ -791,7 +989,6 @@ class Validator {
     for (size_t i = 0; i < pm.frames.size(); ++i) {
       const PalmFrame& f = pm.frames[i];
       if (f.side == 0) continue;
-      const int dl = f.layer - mid.layer;
       bool has_inner = false;
       for (const auto& g : pm.frames) has_inner = has_inner || outward_of(g, f);
       if (!has_inner)
@@ -799,7 +996,7 @@ class Validator {
              "frame '" + f.name + "' (side " + std::to_string(f.side) + ", layer " +
                  std::to_string(f.layer) + ") has no inner neighbour: layers must step by one " +
                  "outward from the middle frame's layer " + std::to_string(mid.layer) +
-                 " on the frame's own side" + (dl == 0 ? "" : ""));
+                 " on the frame's own side");
     }
 
     std::vector<bool> sprung(pm.frames.size(), false), routed(pm.frames.size(), false);
@@ -858,39 +1055,38 @@ class Validator {
       const Sensor& s = h.sensors[i];
       const std::string p = elem("sensors", i);
       reference(p + ".finger", s.finger, h.finger_index(s.finger), "finger", finger_names);
-      positive(p + ".full_scale_n", s.full_scale_n, kN);
+      bounded(p + ".full_scale_n", s.full_scale_n, kN);
       const SensorFrontEnd& fe = s.front_end;
-      finite(p + ".front_end.v_ref_v", fe.v_ref_v);
-      if (fe.v_ref_v == 0) fail(p + ".front_end.v_ref_v", "must be nonzero (it drives the sensor)");
-      positive(p + ".front_end.feedback_resistance_ohm", fe.feedback_resistance_ohm, kOhm);
+      bounded(p + ".front_end.v_ref_v", fe.v_ref_v, kV);
+      bounded(p + ".front_end.feedback_resistance_ohm", fe.feedback_resistance_ohm, kOhm);
       if (fe.adc_bits < 8 || fe.adc_bits > 16)
         fail(p + ".front_end.adc_bits", "must lie in [8, 16], got " + std::to_string(fe.adc_bits));
-      positive(p + ".front_end.adc_reference_v", fe.adc_reference_v, kV);
+      bounded(p + ".front_end.adc_reference_v", fe.adc_reference_v, kV);
     }
 
     // ---- fingers ----
     if (h.fingers.empty()) fail("fingers", "at least one finger is required");
+    if (h.fingers.size() > kMaxFingers)
+      fail(elem("fingers", kMaxFingers), "at most " + std::to_string(kMaxFingers) +
+                                             " fingers, got " + std::to_string(h.fingers.size()));
     unique_names("fingers", h.fingers, "finger");
     for (size_t i = 0; i < h.fingers.size(); ++i) {
       const Finger& f = h.fingers[i];
       const std::string p = elem("fingers", i);
       reference(p + ".frame", f.frame, h.frame_index(f.frame), "frame", frame_names);
       for (int k = 0; k < 3; ++k) {
-        finite(elem(p + ".mount.position_mm", k), f.mount.position_m[k]);
-        finite(elem(p + ".mount.rpy_deg", k), f.mount.rpy_rad[k]);
-        within(elem(p + ".mount.rpy_deg", k), f.mount.rpy_rad[k], -2 * M_PI, 2 * M_PI, kDeg);
-        finite(elem(p + ".base.axis", k), f.base.axis[k]);
+        bounded(elem(p + ".mount.position_mm", k), f.mount.position_m[k], kMm);
+        bounded(elem(p + ".mount.rpy_deg", k), f.mount.rpy_rad[k], kDeg);
+        bounded(elem(p + ".base.axis", k), f.base.axis[k], kNone);
       }
       const double n = f.base.axis.norm();
       if (!(std::fabs(n - 1.0) <= 1e-12))
         fail(p + ".base.axis", "must be a unit vector, got norm " + num(n));
-      finite(p + ".base.min_deg", f.base.min_rad);
-      finite(p + ".base.max_deg", f.base.max_rad);
-      within(p + ".base.min_deg", f.base.min_rad, -M_PI, M_PI, kDeg);
-      within(p + ".base.max_deg", f.base.max_rad, -M_PI, M_PI, kDeg);
+      bounded(p + ".base.min_deg", f.base.min_rad, kDeg);
+      bounded(p + ".base.max_deg", f.base.max_rad, kDeg);
       less("min_deg", f.base.min_rad, p + ".base.max_deg", f.base.max_rad, kDeg, true);
       torsion(p + ".base.spring", f.base.spring);
-      positive(p + ".tendon_pulley_radius_mm", f.tendon_pulley_radius_m, kMm);
+      bounded(p + ".tendon_pulley_radius_mm", f.tendon_pulley_radius_m, kMm);
       name(p + ".servo", f.servo);
       reference(p + ".servo", f.servo, h.servo_index(f.servo), "servo", servo_names);
       if (f.servo == pm.servo)
@@ -903,50 +1099,54 @@ class Validator {
                                   h.sensors[s].finger + "', not on '" + f.name + "'");
       }
       if (f.phalanges.empty()) fail(p + ".phalanges", "a finger needs at least one phalanx");
+      if (f.phalanges.size() > kMaxPhalanges)
+        fail(elem(p + ".phalanges", kMaxPhalanges), "at most " + std::to_string(kMaxPhalanges) +
+                                                        " phalanges per finger, got " +
+                                                        std::to_string(f.phalanges.size()));
       for (size_t j = 0; j < f.phalanges.size(); ++j) {
         const Phalanx& ph = f.phalanges[j];
         const std::string q = elem(p + ".phalanges", j);
-        positive(q + ".length_mm", ph.length_m, kMm);
-        positive(q + ".thickness_mm", ph.thickness_m, kMm);
-        positive(q + ".width_mm", ph.width_m, kMm);
-        within(q + ".joint_min_deg", ph.joint_min_rad, -M_PI, M_PI, kDeg);
-        within(q + ".joint_max_deg", ph.joint_max_rad, -M_PI, M_PI, kDeg);
+        bounded(q + ".length_mm", ph.length_m, kMm);
+        bounded(q + ".thickness_mm", ph.thickness_m, kMm);
+        bounded(q + ".width_mm", ph.width_m, kMm);
+        bounded(q + ".joint_min_deg", ph.joint_min_rad, kDeg);
+        bounded(q + ".joint_max_deg", ph.joint_max_rad, kDeg);
         less("joint_min_deg", ph.joint_min_rad, q + ".joint_max_deg", ph.joint_max_rad, kDeg, true);
-        within(q + ".contact_at", ph.contact_at, 0, 1, kNone);
-        positive(q + ".tendon_moment_arm_mm", ph.tendon_moment_arm_m, kMm);
+        bounded(q + ".contact_at", ph.contact_at, kNone);
+        bounded(q + ".tendon_moment_arm_mm", ph.tendon_moment_arm_m, kMm);
         const DorsalSpring& d = ph.dorsal;
         const std::string dp = q + ".dorsal_spring";
-        positive(dp + ".anchor_proximal_mm", d.anchor_proximal_m, kMm);
-        positive(dp + ".anchor_distal_mm", d.anchor_distal_m, kMm);
-        positive(dp + ".bearing_radius_mm", d.bearing_radius_m, kMm);
+        bounded(dp + ".anchor_proximal_mm", d.anchor_proximal_m, kMm);
+        bounded(dp + ".anchor_distal_mm", d.anchor_distal_m, kMm);
+        bounded(dp + ".bearing_radius_mm", d.bearing_radius_m, kMm);
         if (!(d.bearing_radius_m < std::min(d.anchor_proximal_m, d.anchor_distal_m)))
           fail(dp + ".bearing_radius_mm",
                "must be smaller than both anchor distances (the spring wraps on the bearing "
                "between its anchors), got " +
                    num(d.bearing_radius_m * 1e3) + " mm");
-        within(dp + ".alpha0_deg", d.alpha0_rad, 1e-9, M_PI, kDeg);
-        positive(dp + ".rate_n_per_mm", d.rate_n_per_m, kNPerMm);
-        positive(dp + ".free_length_mm", d.free_length_m, kMm);
+        bounded(dp + ".alpha0_deg", d.alpha0_rad, kDeg);
+        bounded(dp + ".rate_n_per_mm", d.rate_n_per_m, kNPerMm);
+        bounded(dp + ".free_length_mm", d.free_length_m, kMm);
       }
     }
 
     // ---- contact, control, envelope ----
-    positive("contact.friction_mu", h.contact.friction_mu, kNone);
+    bounded("contact.friction_mu", h.contact.friction_mu, kNone);
     const Control& c = h.control;
-    non_negative("control.thumb_force_setpoint_n", c.thumb_force_setpoint_n, kN);
-    non_negative("control.kp_deg_per_n", c.kp_deg_per_n, kDegPerN);
-    non_negative("control.kd_deg_s_per_n", c.kd_deg_s_per_n, kDegSPerN);
-    positive("control.loop_period_ms", c.loop_period_s, kMs);
-    positive("control.output_clamp_deg", c.output_clamp_deg, kPlainDeg);
-    positive("control.max_fingertip_force_n", c.max_fingertip_force_n, kN);
-    positive("control.max_tendon_tension_n", c.max_tendon_tension_n, kN);
+    bounded("control.thumb_force_setpoint_n", c.thumb_force_setpoint_n, kN);
+    bounded("control.kp_deg_per_n", c.kp_deg_per_n, kDegPerN);
+    bounded("control.kd_deg_s_per_n", c.kd_deg_s_per_n, kDegSPerN);
+    bounded("control.loop_period_ms", c.loop_period_s, kMs);
+    bounded("control.output_clamp_deg", c.output_clamp_deg, kPlainDeg);
+    bounded("control.max_fingertip_force_n", c.max_fingertip_force_n, kN);
+    bounded("control.max_tendon_tension_n", c.max_tendon_tension_n, kN);
     if (!(c.thumb_force_setpoint_n <= c.max_fingertip_force_n))
       fail("control.thumb_force_setpoint_n", "must not exceed max_fingertip_force_n (" +
                                                  num(c.max_fingertip_force_n) + " N), got " +
                                                  num(c.thumb_force_setpoint_n));
-    positive("envelope.length_mm", h.envelope.length_m, kMm);
-    positive("envelope.width_mm", h.envelope.width_m, kMm);
-    positive("envelope.thickness_mm", h.envelope.thickness_m, kMm);
+    bounded("envelope.length_mm", h.envelope.length_m, kMm);
+    bounded("envelope.width_mm", h.envelope.width_m, kMm);
+    bounded("envelope.thickness_mm", h.envelope.thickness_m, kMm);
   }
 
  private:
@@ -1000,14 +1200,26 @@ Json hand_tree(const Hand& h) {
 
   Json palm = Json::object();
   const Palm& p = h.palm;
-  palm["#1"] =
-      "l1: tendon-hole distance from the base axis; d: plate offset between adjacent "
-      "layers; b: plate thickness";
-  palm["hole_radius_l1_mm"] = num(p.hole_radius_l1_m, kMm);
-  palm["layer_offset_d_mm"] = num(p.layer_offset_d_m, kMm);
-  palm["plate_thickness_b_mm"] = num(p.plate_thickness_b_m, kMm);
-  palm["pulley_radius_mm"] = num(p.pulley_radius_m, kMm);
-  palm["servo"] = p.servo;
+  // A fixed palm without servo (only the side-0 frame) writes only the mechanism numbers it was
+  // given (0 = not given), so reading and writing stay exact inverses for it too.
+  const bool moves =
+      std::any_of(p.frames.begin(), p.frames.end(), [](const PalmFrame& f) { return f.side != 0; });
+  const bool fixed_without_servo = !moves && p.servo.empty();
+  if (fixed_without_servo) {
+    palm["#1"] = "fixed palm: only the middle frame (side 0) and no palm servo";
+  } else {
+    palm["#1"] =
+        "l1: tendon-hole distance from the base axis; d: plate offset between adjacent "
+        "layers; b: plate thickness";
+  }
+  auto dim = [&](const char* key, double v) {
+    if (!fixed_without_servo || v != 0) palm[key] = num(v, kMm);
+  };
+  dim("hole_radius_l1_mm", p.hole_radius_l1_m);
+  dim("layer_offset_d_mm", p.layer_offset_d_m);
+  dim("plate_thickness_b_mm", p.plate_thickness_b_m);
+  dim("pulley_radius_mm", p.pulley_radius_m);
+  if (!p.servo.empty()) palm["servo"] = p.servo;
   palm["#2"] =
       "side: 1 thumb side, 0 the fixed middle frame, -1 little side; hole_angle_deg is "
       "measured from +y towards the frame's own side";

@@ -42,7 +42,10 @@ struct ExtensionKeys {
   const char* hook_r2 = "hook_r2_mm";
 };
 
-void validate(const ExtensionSpringDesign& s, const ExtensionKeys& keys = {});
+// Throws InputError (naming the key) unless d > 0, OD > d, C = D/d > 1 and C ≥ `min_index`
+// (torsion.hpp, kMinSpringIndex), coils > 0, F_i ≥ 0 and a valid hook radius, all finite.
+void validate(const ExtensionSpringDesign& s, const ExtensionKeys& keys = {},
+              double min_index = 1.0);
 
 template <typename T>
 T wahl_factor(const T& c) {

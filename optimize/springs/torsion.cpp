@@ -1,5 +1,6 @@
 #include "optimize/springs/torsion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -30,15 +31,33 @@ RateModel parse_rate_model(const std::string& text, const std::string& key) {
                    "unknown rate model '" + text + "' (expected ideal or shigley)");
 }
 
-void validate(const TorsionSpringDesign& s, const TorsionKeys& k) {
+void require_spring_index(double d, double od, double min_index, const char* key) {
+  const double c = (od - d) / d;
+  const bool physical = c > 1.0;
+  if (physical && !(min_index > 1.0 && c < min_index)) return;
+  std::string msg = "spring index C = D/d = (OD − d)/d = " + fmt(c) + " (OD " + fmt(od * 1e3) +
+                    " mm, wire " + fmt(d * 1e3) + " mm) ";
+  if (!physical)
+    msg += "is not above 1: the coil would have no bore and Wahl's factor is singular or negative";
+  else
+    msg += "is below " + fmt(min_index) +
+           ", the smallest index a spring maker winds reliably (Shigley §10-2, SMI: C ≥ 4)";
+  msg += "; use a larger outer diameter or a thinner wire (OD ≥ " +
+         fmt((std::max(min_index, 1.0) + 1.0) * d * 1e3) + " mm for this wire)";
+  require(false, key, msg);
+}
+
+void validate(const TorsionSpringDesign& s, const TorsionKeys& k, double min_index) {
   const double d = s.wire_diameter_m, od = s.outer_diameter_m;
   require(std::isfinite(d) && d > 0, k.wire,
           "wire diameter must be > 0 (got " + fmt(d * 1e3) + " mm)");
   require(std::isfinite(od) && od > d, k.od,
           "outer diameter must exceed the wire diameter (got OD " + fmt(od * 1e3) + " mm, d " +
               fmt(d * 1e3) + " mm)");
+  require_spring_index(d, od, min_index, k.od);
   require(std::isfinite(s.body_coils) && s.body_coils > 0, k.coils,
           "coil count must be > 0 (got " + fmt(s.body_coils) + ")");
+  detail::require_spring_size(d, od, s.body_coils, k.wire, k.od, k.coils);
   require(std::isfinite(s.leg1_m) && s.leg1_m >= 0, k.leg1,
           "leg length must be ≥ 0 (got " + fmt(s.leg1_m * 1e3) + " mm)");
   require(std::isfinite(s.leg2_m) && s.leg2_m >= 0, k.leg2,

@@ -45,8 +45,22 @@ struct TorsionKeys {
   const char* leg2 = "leg2_mm";
 };
 
-// Throws InputError (naming the key) unless d > 0, OD > d, coils > 0, legs ≥ 0, all finite.
-void validate(const TorsionSpringDesign& s, const TorsionKeys& keys = {});
+// The smallest spring index C = D/d the CLI accepts by default (`--min-index`), also the tuner's
+// default floor: below C ≈ 4 the wire is bent past what a coiler forms reliably and the inner
+// fibre is overstressed in winding (Shigley, Mechanical Engineering Design, 9th ed., §10-2:
+// "the preferred range of C is 4 to 12"; SMI Handbook of Spring Design: indexes below 4 are
+// difficult to manufacture). Below C = 1 the coil has no bore at all and Wahl's factor
+// K_i = (4C² − C − 1)/(4C(C − 1)) is singular (C = 1) or negative, so C > 1 is always required.
+inline constexpr double kMinSpringIndex = 4.0;
+
+// Throws InputError (naming the key) unless d > 0, OD > d, C = D/d > 1 and C ≥ `min_index`,
+// coils > 0, legs ≥ 0, all finite. The default min_index (1) is the physical floor; the CLI
+// passes kMinSpringIndex (or the user's --min-index). The index is reported against `keys.od`.
+void validate(const TorsionSpringDesign& s, const TorsionKeys& keys = {}, double min_index = 1.0);
+
+// The index check alone (used by both spring kinds): d, OD in metres.
+void require_spring_index(double wire_diameter_m, double outer_diameter_m, double min_index,
+                          const char* key);
 
 // The hand model's value type for this spring (body coils as the model's total coils).
 model::TorsionSpringGeometry to_geometry(const TorsionSpringDesign& s,

@@ -19,7 +19,7 @@ struct GraspCli {
 void run(const GraspCli& o) {
   const cli::HandInput in = cli::load_hand_input(o.hand);
   model::grasp::GraspConfiguration cfg;
-  cfg.fingers = model::grasp::parse_finger_list(o.config, in.hand);
+  cfg.fingers = model::grasp::parse_finger_list(o.config, in.hand, "--config");
   cfg.palm = model::grasp::parse_palm_mode(o.palm);
   model::grasp::GraspOptions opt = o.options;
   opt.sampler = model::parse_sampler_kind(o.sampler);
@@ -51,7 +51,9 @@ void run(const GraspCli& o) {
 cli::Command reg(50, [](CLI::App& app) {
   auto o = std::make_shared<GraspCli>();
   auto* c = app.add_subcommand("grasp", "Grasping workspace, eta, MSSV and MVM of a configuration");
-  c->add_option("--config", o->config, "Fingers of the configuration, 1-based (thumb = 1)")
+  c->add_option(
+       "--config", o->config,
+       "Fingers of the configuration: names (thumb,index,middle) or 1-based numbers (1,2,3)")
       ->capture_default_str();
   c->add_option("--palm", o->palm, "Palm state: adducted (U) or folding (F)")
       ->check(CLI::IsMember({"adducted", "folding"}))

@@ -9,6 +9,7 @@
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
+#include "model/inhand/inhand_applicability.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/input_error.hpp"
@@ -44,6 +45,8 @@ void run(const InHandCliOptions& o) {
   if (o.steps < 1) throw InputError("", 0, "--steps", "at least 1 palm step");
   const cli::HandInput in = cli::load_hand_input(o.hand);
   const model::Hand& h = in.hand;
+  if (const std::string why = ih::inhand_not_applicable(h); !why.empty())
+    throw InputError(in.source, 0, "fingers", "in-hand rotation is not applicable: " + why);
   ih::InHandOptions opt;
   opt.steps = o.steps;
   opt.passive_fingers = !o.held_fingers;

@@ -1,27 +1,28 @@
 // `foldhand palm`: the palm fold table — servo angle → frame angles from the quasi-static
 // equilibrium (model/palm/palm_equilibrium.hpp), tendon excursion and tension, servo torque.
+// Pulses come from model/palm/servo_map.hpp, the mapping the firmware header uses too. A palm that
+// does not fold (no palm servo) gets its one posture and the reason, exit 0: the hand is valid,
+// and exit 2 is kept for bad input.
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
 #include "model/io/gnuplot.hpp"
+#include "model/io/input_error.hpp"
 #include "model/io/version.hpp"
+#include "model/palm/palm_equilibrium.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/palm/servo_map.hpp"
 
 namespace {
 
 using namespace foldhand;
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-// Servo pulse for a palm-servo angle measured from the wound (adducted) end of its travel.
-double pulse_us(const model::Servo& s, double angle) {
-  const double f = s.travel_rad > 0 ? angle / s.travel_rad : 0.0;
-  return s.direction >= 0 ? s.pulse_min_us + f * (s.pulse_max_us - s.pulse_min_us)
-                          : s.pulse_max_us - f * (s.pulse_max_us - s.pulse_min_us);
-}
 
 struct PalmOptions {
   std::string hand;
@@ -30,12 +31,56 @@ struct PalmOptions {
   std::string plot;
 };
 
+// The fixed palm's one posture (every frame at rest; a side-0-only palm: all zero).
+void run_fixed(const PalmOptions& o, const cli::HandInput& in, const std::string& why) {
+  const model::Hand& h = in.hand;
+  if (!o.plot.empty())
+    throw InputError(in.source, 0, "palm.servo", why + "; there is no fold table to plot (--plot)");
+  const model::PalmGeometry g = model::make_palm_geometry(h);
+  const model::PalmState closed = model::closed_palm(g);
+  const model::PalmEquilibrium eq = model::solve_palm_equilibrium(g, 0.0, &closed);
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["version"] = kVersion;
+    j["hand_file"] = in.source;
+    j["hand_sha256"] = in.sha256;
+    j["folds"] = false;
+    j["reason"] = why;
+    nlohmann::ordered_json row;
+    row["servo_angle_deg"] = 0.0;
+    row["tendon_release_mm"] = 0.0;
+    row["frame_angles_deg"] = nlohmann::ordered_json::object();
+    for (size_t k = 0; k < h.palm.frames.size(); ++k)
+      row["frame_angles_deg"][h.palm.frames[k].name] = eq.state.frame_angles[k] * kRadToDeg;
+    row["servo_torque_nm"] = 0.0;
+    j["rows"] = nlohmann::ordered_json::array({row});
+    cli::emit(j.dump(2) + "\n");
+    return;
+  }
+  std::ostringstream out;
+  char buf[256];
+  out << "Palm of " << h.name << " (" << in.source << ", sha256 " << in.sha256.substr(0, 12)
+      << "): " << why << ".\nIts one posture (abduction from the adducted pose):\n";
+  for (size_t k = 0; k < h.palm.frames.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "  %-12s %8.2f deg%s\n", h.palm.frames[k].name.c_str(),
+                  eq.state.frame_angles[k] * kRadToDeg,
+                  h.palm.frames[k].side == 0 ? " (fixed)" : "");
+    out << buf;
+  }
+  cli::emit(out.str());
+}
+
 void run(const PalmOptions& o) {
   const cli::HandInput in = cli::load_hand_input(o.hand);
   const model::Hand& h = in.hand;
+  if (const std::string why = model::palm_fold_refusal(h); !why.empty())
+    return run_fixed(o, in, why);
   const model::PalmTable table = model::palm_fold_table(h, o.rows);
   const int si = h.servo_index(h.palm.servo);
   const model::Servo* servo = si >= 0 ? &h.servos[static_cast<size_t>(si)] : nullptr;
+  // Row angles are release angles from the wound end (PalmTableRow::servo_angle_rad).
+  const std::optional<model::ServoMap> map =
+      servo ? std::optional<model::ServoMap>(model::ServoMap(*servo)) : std::nullopt;
   double max_torque = 0;
   for (const auto& r : table.rows) max_torque = std::max(max_torque, r.servo_torque_nm);
 
@@ -66,15 +111,20 @@ void run(const PalmOptions& o) {
     j["version"] = kVersion;
     j["hand_file"] = in.source;
     j["hand_sha256"] = in.sha256;
+    j["folds"] = true;
     j["full_release_mm"] = table.full_release_m * 1e3;
     j["pulley_radius_mm"] = h.palm.pulley_radius_m * 1e3;
     j["max_servo_torque_nm"] = max_torque;
-    if (servo) j["servo_stall_torque_nm"] = servo->stall_torque_nm;
+    if (servo) {
+      j["servo_stall_torque_nm"] = servo->stall_torque_nm;
+      j["servo_direction"] = servo->direction;
+      j["wound_pulse_us"] = map->wound_pulse_us();
+    }
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     for (const auto& r : table.rows) {
       nlohmann::ordered_json row;
       row["servo_angle_deg"] = r.servo_angle_rad * kRadToDeg;
-      if (servo) row["pulse_us"] = pulse_us(*servo, r.servo_angle_rad);
+      if (map) row["pulse_us"] = map->pulse_at_release_us(r.servo_angle_rad);
       row["tendon_release_mm"] = r.tendon_release_m * 1e3;
       for (size_t k = 0; k < h.palm.frames.size(); ++k)
         row["frame_angles_deg"][h.palm.frames[k].name] = r.frame_angles_rad[k] * kRadToDeg;
@@ -91,9 +141,18 @@ void run(const PalmOptions& o) {
   char buf[256];
   out << "Palm fold table for " << h.name << " (" << in.source << ", sha256 "
       << in.sha256.substr(0, 12) << ")\n";
-  std::snprintf(buf, sizeof buf, "full release %.3f mm on a %.1f mm pulley\n\n",
+  std::snprintf(buf, sizeof buf, "full release %.3f mm on a %.1f mm pulley\n",
                 table.full_release_m * 1e3, h.palm.pulley_radius_m * 1e3);
-  out << buf << "servo[deg] pulse[us] release[mm]";
+  out << buf;
+  if (map) {
+    std::snprintf(buf, sizeof buf,
+                  "servo angle from the wound (adducted) end; %s direction %+d: the wound end is "
+                  "pulse %.1f us\n",
+                  servo->name.c_str(), servo->direction, map->wound_pulse_us());
+    out << buf;
+  }
+  out << "\n";
+  out << "servo[deg] pulse[us] release[mm]";
   for (const auto& f : h.palm.frames)
     if (f.side != 0)
       out << ' ' << std::string(std::max<size_t>(1, 10 - f.name.size()), ' ') << f.name;
@@ -101,7 +160,8 @@ void run(const PalmOptions& o) {
   out << " torque[Nm]\n";
   for (const auto& r : table.rows) {
     std::snprintf(buf, sizeof buf, "%10.2f %9.1f %11.3f", r.servo_angle_rad * kRadToDeg,
-                  servo ? pulse_us(*servo, r.servo_angle_rad) : NAN, r.tendon_release_m * 1e3);
+                  map ? map->pulse_at_release_us(r.servo_angle_rad) : NAN,
+                  r.tendon_release_m * 1e3);
     out << buf;
     for (size_t k = 0; k < h.palm.frames.size(); ++k) {
       if (h.palm.frames[k].side == 0) continue;

@@ -25,7 +25,7 @@ cli::Command reg(10, [](CLI::App& app) {
   paper->add_option("--samples", o->paper.workspace_samples,
                     "Workspace samples per finger (default 2^18, quick 2^12)");
   paper->add_option("--grasp-samples", o->paper.grasp_samples,
-                    "Postures per Table I cell (default 2^19, quick 2^11)");
+                    "Postures per Table I cell (default 2^19, quick 2^17)");
   paper->callback([o] {
     const cli::HandInput in = cli::load_hand_input(o->hand);
     const std::string md = studies::run_paper_study({in.hand, in.source, in.sha256}, o->paper);

@@ -9,9 +9,10 @@
 #include <sstream>
 
 #include "model/export/export_hand.hpp"
+#include "model/grasp/grasp_configuration.hpp"
 #include "model/grasp/grasp_workspace.hpp"
-#include "model/grasp/paper_table1.hpp"
 #include "model/hand/hand_yaml.hpp"
+#include "model/inhand/inhand_applicability.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/atomic_file.hpp"
@@ -21,6 +22,8 @@
 #include "model/palm/palm_table.hpp"
 #include "model/workspace/workspace_export.hpp"
 #include "studies/report_document.hpp"
+#include "studies/staged_folder.hpp"
+#include "studies/table1/table1.hpp"
 
 namespace foldhand::studies {
 namespace {
@@ -67,10 +70,17 @@ std::string cm3(double m3, double se) {
 
 }  // namespace
 
-std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) {
+std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  io::make_directories(opt.out_dir);
+  // Everything is written into DIR.partial and swapped into DIR at the end: a failed or killed
+  // run leaves no half-written DIR, and the next run resumes from DIR.partial's cache.
+  StagedFolder folder(options.out_dir);
+  PaperStudyOptions opt = options;
+  opt.out_dir = folder.path();
   const SectionCache cache(opt.out_dir + "/cache");
+  const bool folds = model::grasp::palm_folds(in.hand);
+  const std::string no_fold_reason =
+      "the palm of this hand does not fold (no palm servo or no moving frame)";
   const uint64_t samples =
       opt.workspace_samples ? opt.workspace_samples : (opt.quick ? (1u << 12) : (1u << 18));
   const std::string base_key = std::string(kVersion) + "|" + in.hand_sha256;
@@ -110,7 +120,9 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
   Json ws_json = Json::object();
   std::vector<double> hull_by_state;
   std::vector<double> se_by_state;
-  for (const char* state : {"fixed", "compliant", "folding"}) {
+  std::vector<const char*> states = {"fixed", "compliant"};
+  if (folds) states.push_back("folding");
+  for (const char* state : states) {
     const std::string key =
         base_key + format("|ws|%s|%llu|%llu|%d", state, static_cast<unsigned long long>(samples),
                           static_cast<unsigned long long>(opt.seed), opt.replicates);
@@ -140,23 +152,35 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     vol_rows.push_back({state, cm3(j["hull_volume_m3"], j["hull_volume_se_m3"]),
                         cm3(j["voxel_volume_m3"], j["voxel_volume_se_m3"])});
   }
+  if (!folds) vol_rows.push_back({"folding", "n/a: " + no_fold_reason, "n/a"});
   doc.table({"state", "hull volume [cm³]", "voxel volume [cm³]"}, vol_rows);
-  const bool grows =
-      hull_by_state[0] + 2 * se_by_state[0] < hull_by_state[1] - 2 * se_by_state[1] &&
-      hull_by_state[1] + 2 * se_by_state[1] < hull_by_state[2] - 2 * se_by_state[2];
+  // Each step decided against two standard errors of both states; a smaller step within the
+  // noise leaves the claim undetermined rather than refuted.
+  bool up = true, down = false;
+  for (size_t k = 0; k + 1 < hull_by_state.size(); ++k) {
+    const double lo = hull_by_state[k], hi = hull_by_state[k + 1];
+    const double m = 2 * (se_by_state[k] + se_by_state[k + 1]);
+    up = up && hi - lo > m;
+    down = down || lo - hi > m;
+  }
+  const char* grows_verdict = up ? "holds" : (down ? "does not hold" : "undetermined");
   doc.paragraph(std::string("Paper's claim (Fig. 3): the reachable volume grows from fixed palm → "
-                            "compliant base → folding palm with compliant base. **") +
-                (grows ? "Holds" : "Does not hold") +
-                "** here (each step larger than two standard errors of both states).");
-  for (const char* state : {"fixed", "compliant", "folding"})
+                            "compliant base") +
+                (folds ? " → folding palm with compliant base" : "") + ". **" + grows_verdict +
+                "** here (each step larger than two standard errors of both states" +
+                (folds ? "" : "; the folding state is n/a: " + no_fold_reason) + ").");
+  for (const char* state : states)
     doc.image(std::string("workspace_") + state + ".png",
               std::string("Reachable workspace, ") + state);
   results["workspace"] = ws_json;
-  results["workspace_grows_fixed_compliant_folding"] = grows;
+  results["workspace_grows_fixed_compliant_folding"] = grows_verdict;
 
   // ---- Palm fold table ----
   doc.heading(2, "Palm fold table (Sec. II.B, Eq. 9 geometry)");
-  {
+  if (!folds) {
+    doc.paragraph("Not applicable: " + no_fold_reason + ".");
+    results["palm"] = {{"applicable", false}, {"reason", no_fold_reason}};
+  } else {
     const int rows = 11;
     const std::string key = base_key + format("|palm|%d", rows);
     Json j;
@@ -205,86 +229,46 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
     results["palm"] = j;
   }
 
-  // ---- Table I: grasp metrics per configuration, U and F ----
+  // ---- Table I: grasp metrics per configuration, U and F (studies/table1/) ----
+  // Only 0.02–0.25 % of sampled postures are grasp instances (fewest in the five-finger U cell),
+  // so quick takes 2^17 postures per cell: on the default hand every cell then has its 20
+  // instances and each trend comparison is decided (measured: all five trends decided). The
+  // default 2^19 halves the standard errors.
   const uint64_t grasp_samples =
-      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 11) : (1u << 19));
+      opt.grasp_samples ? opt.grasp_samples : (opt.quick ? (1u << 17) : (1u << 19));
   doc.heading(2, "Grasp capability: Table I");
   {
+    Table1Options t1;
+    t1.grasp.samples = grasp_samples;
+    t1.grasp.seed = opt.seed;
     const std::string key =
-        base_key + format("|table1|%llu|%llu", static_cast<unsigned long long>(grasp_samples),
-                          static_cast<unsigned long long>(opt.seed));
+        base_key + format("|table1|%llu|%llu|%llu", static_cast<unsigned long long>(grasp_samples),
+                          static_cast<unsigned long long>(opt.seed),
+                          static_cast<unsigned long long>(t1.min_instances));
     Json j;
     if (cache.load("table1", key, j)) {
       progress("Table I: cached");
     } else {
-      j = Json::array();
-      for (const auto& row : model::grasp::paper_table1()) {
-        for (auto mode : {model::grasp::PalmMode::kAdducted, model::grasp::PalmMode::kFolding}) {
-          model::grasp::GraspConfiguration cfg;
-          for (int n : row.config) cfg.fingers.push_back(n - 1);
-          cfg.palm = mode;
-          model::grasp::GraspOptions go;
-          go.samples = grasp_samples;
-          go.seed = opt.seed;
-          progress("Table I " + std::string(model::grasp::palm_mode_name(mode)) + " ...");
-          const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table());
-          const bool f = mode == model::grasp::PalmMode::kFolding;
-          j.push_back({{"config", row.config},
-                       {"palm", model::grasp::palm_mode_name(mode)},
-                       {"eta", r.eta},
-                       {"eta_se", r.eta_se},
-                       {"mssv", r.quality.ssv.mean},
-                       {"mvm", r.quality.vm.mean},
-                       {"instances", r.instances},
-                       {"paper",
-                        {{"mssv", f ? row.mssv_f : row.mssv_u},
-                         {"mvm", f ? row.mvm_f : row.mvm_u},
-                         {"eta", f ? row.eta_f : row.eta_u}}}});
-        }
-      }
+      t1.progress = [](const std::string& cell) { progress("Table I " + cell + " ..."); };
+      j = table1_json(compute_table1(in.hand, t1, folds ? &table() : nullptr));
       cache.store("table1", key, j);
     }
-    doc.paragraph(
-        format("%llu postures per cell (seed %llu), nominal tendon tension 5 N, μ = %.2f; an "
-               "instance is a "
-               "posture where every finger of Ω touches and the wrench balance is achievable in "
-               "the friction "
-               "cones. G in metres. Paper values from Table I.",
-               static_cast<unsigned long long>(grasp_samples),
-               static_cast<unsigned long long>(opt.seed), in.hand.contact.friction_mu));
-    std::vector<std::vector<std::string>> rows;
-    bool eta_up = true;
-    for (size_t i = 0; i + 1 < j.size(); i += 2) eta_up = eta_up && j[i + 1]["eta"] > j[i]["eta"];
-    for (const auto& r : j) {
-      std::string cfg = "(";
-      for (size_t k = 0; k < r["config"].size(); ++k)
-        cfg += (k ? "," : "") + std::to_string(r["config"][k].get<int>());
-      cfg += ")";
-      rows.push_back(
-          {cfg, r["palm"] == "folding" ? "F" : "U", format("%.4f", r["mssv"].get<double>()),
-           format("%.4f", r["paper"]["mssv"].get<double>()), format("%.4f", r["mvm"].get<double>()),
-           format("%.4f", r["paper"]["mvm"].get<double>()),
-           format("%.3f ± %.3f", r["eta"].get<double>(), r["eta_se"].get<double>()),
-           format("%.4f", r["paper"]["eta"].get<double>()),
-           std::to_string(r["instances"].get<uint64_t>())});
-    }
-    doc.table({"Ω", "palm", "MSSV", "paper", "MVM", "paper", "η", "paper", "instances"}, rows);
-    auto metric = [&](size_t row, bool f, const char* m) {
-      return j[2 * row + (f ? 1 : 0)][m].get<double>();
-    };
-    bool more = true;
-    for (bool f : {false, true})
-      for (const char* m : {"mssv", "mvm"})
-        more = more && metric(0, f, m) > metric(1, f, m) &&
-               metric(1, f, m) > std::max(metric(2, f, m), metric(3, f, m)) &&
-               std::min(metric(2, f, m), metric(3, f, m)) > metric(4, f, m);
-    doc.paragraph(std::string("Paper's trends: folding raises η in every configuration — **") +
-                  (eta_up ? "holds" : "does not hold") +
-                  "**; more fingers give higher MSSV and MVM (5 > 4 > 3 > 2, U and F) — **" +
-                  (more ? "holds" : "does not hold") + "**.");
-    results["table1"] = j;
-    results["table1_folding_raises_eta"] = eta_up;
-    results["table1_more_fingers_higher_metrics"] = more;
+    doc.paragraph(format(
+        "%llu postures per cell (seed %llu), nominal tendon tension 5 N, μ = %.2f; an instance is "
+        "a posture where every finger of Ω touches and the wrench balance is achievable in the "
+        "friction cones. G in metres. ± is one standard error (η: over %d replicates; MSSV, MVM: "
+        "of the mean over the instances). The paper's configurations are matched by finger name "
+        "(1 thumb, 2 index, 3 middle, 4 ring, 5 little); rows this hand cannot have are n/a. A "
+        "trend comparison counts only between cells with at least %llu instances whose "
+        "difference exceeds two standard errors; otherwise the trend is undetermined. Paper "
+        "values from Table I.",
+        static_cast<unsigned long long>(grasp_samples), static_cast<unsigned long long>(opt.seed),
+        in.hand.contact.friction_mu, t1.grasp.replicates,
+        static_cast<unsigned long long>(j["min_instances"].get<uint64_t>())));
+    doc.table(table1_table_header(), table1_table_rows(j));
+    doc.paragraph(table1_trends_markdown(j));
+    results["table1"] = j["rows"];
+    results["table1_trends"] = j["trends"];
   }
 
   // ---- Grasping workspace, Fig. 3e ----
@@ -302,21 +286,22 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
       model::grasp::GraspConfiguration cfg;
       for (size_t i = 0; i < in.hand.fingers.size(); ++i)
         cfg.fingers.push_back(static_cast<int>(i));
-      cfg.palm = model::grasp::PalmMode::kFolding;
+      cfg.palm = folds ? model::grasp::PalmMode::kFolding : model::grasp::PalmMode::kAdducted;
       model::grasp::GraspOptions go;
       go.samples = grasp_samples;
       go.seed = opt.seed;
       go.keep_points = true;
-      const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, &table());
+      const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, folds ? &table() : nullptr);
       std::ostringstream d;
       for (const auto& p : r.grasp_points)
         d << p.x() * 1e3 << ' ' << p.y() * 1e3 << ' ' << p.z() * 1e3 << '\n';
       const std::string script = format(
-          "set title 'Grasping workspace P (Eq. 2), all fingers, folding palm: %llu instances, "
+          "set title 'Grasping workspace P (Eq. 2), all fingers, %s palm: %llu instances, "
           "hull %.1f cm^3, eta = %.3f'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z "
           "[mm]'\nset view 60,30\nset view equal xyz\nsplot 'p.dat' with points pt 7 ps 0.3 lc "
           "rgb '#cc3311' title 'contact points of grasp instances'\n",
-          static_cast<unsigned long long>(r.instances), r.grasp_hull_m3 * 1e6, r.eta);
+          folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
+          r.grasp_hull_m3 * 1e6, r.eta);
       io::render_png(opt.out_dir + "/" + png, script, {{"p.dat", d.str()}});
       j = {{"config", cfg.fingers.size()},
            {"instances", r.instances},
@@ -328,20 +313,24 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
       cache.store("fig3e", key, j);
     }
     doc.paragraph(format(
-        "Every finger, folding palm and compliant bases, %llu postures (seed %llu): the contact "
+        "Every finger, %s and compliant bases, %llu postures (seed %llu): the contact "
         "points of the %llu grasp instances, %.1f cm³ by Quickhull against %.1f cm³ for all "
         "contact candidates (η = %.3f ± %.3f).",
-        static_cast<unsigned long long>(grasp_samples), static_cast<unsigned long long>(opt.seed),
+        folds ? "folding palm" : "fixed palm", static_cast<unsigned long long>(grasp_samples),
+        static_cast<unsigned long long>(opt.seed),
         static_cast<unsigned long long>(j["instances"].get<uint64_t>()),
         j["grasp_hull_m3"].get<double>() * 1e6, j["reach_hull_m3"].get<double>() * 1e6,
         j["eta"].get<double>(), j["eta_se"].get<double>()));
-    doc.image(png, "Grasping workspace of the five-finger configuration (Fig. 3e style)");
+    doc.image(png, "Grasping workspace of the all-finger configuration (Fig. 3e style)");
     results["grasping_workspace"] = j;
   }
 
   // ---- In-hand rotation, Sec. III.C and Table III ----
   doc.heading(2, "In-hand rotation (Sec. III.C, Table III)");
-  {
+  if (const std::string why = model::inhand::inhand_not_applicable(in.hand); !why.empty()) {
+    doc.paragraph("Not applicable to this hand: " + why + ".");
+    results["inhand"] = {{"applicable", false}, {"reason", why}};
+  } else {
     const std::string key = base_key + "|inhand|10";
     const std::string png = "inhand.png";
     Json j;
@@ -443,7 +432,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
       progress("model files: cached");
     } else {
       auto file = [&](ex::ExportFormat f) {
-        return ex::export_hand(in.hand, f, in.hand_source, in.hand_sha256, {}, &table());
+        return ex::export_hand(in.hand, f, in.hand_source, in.hand_sha256, {},
+                               folds ? &table() : nullptr);
       };
       const ex::ExportedHand mjcf = file(ex::ExportFormat::kMjcf);
       io::write_file_atomic(opt.out_dir + "/hand.yaml", model::hand_to_yaml(in.hand));
@@ -477,10 +467,11 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& opt) 
   results["workspace_samples"] = samples;
   results["replicates"] = opt.replicates;
 
-  const std::string md = opt.out_dir + "/report.md";
-  io::write_file_atomic(md, doc.markdown());
+  io::write_file_atomic(opt.out_dir + "/report.md", doc.markdown());
   io::write_file_atomic(opt.out_dir + "/report.html", doc.html("Folding Hand: paper study"));
   io::write_file_atomic(opt.out_dir + "/results.json", results.dump(2) + "\n");
+  folder.commit();
+  const std::string md = folder.final_path() + "/report.md";
   progress(format("done in %.1f s: %s", secs, md.c_str()));
   return md;
 }

@@ -16,7 +16,8 @@ struct PaperStudyOptions {
   uint64_t seed = 1;
   uint64_t workspace_samples = 0;  // per finger; 0: 2^18 (quick: 2^12)
   int replicates = 4;
-  uint64_t grasp_samples = 0;  // per Table I cell; 0: 2^17 (quick: 2^11): the trends need ~10^5
+  uint64_t grasp_samples = 0;  // per Table I cell; 0: 2^19 (quick: 2^17, where the default
+                               // hand's trends are first decided)
 };
 
 struct StudyInput {

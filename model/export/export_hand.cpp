@@ -22,6 +22,10 @@ ExportedHand export_hand(const Hand& hand, ExportFormat format, const std::strin
     return out;
   }
   std::optional<PalmCoupling> palm;
+  if (!d.palm_fold_refusal.empty()) {  // a fixed palm: no fold table, no palm actuator
+    out.text = write_mjcf(d, provenance, nullptr);
+    return out;
+  }
   try {
     palm = table ? fit_palm_coupling(hand, *table) : fit_palm_coupling(hand);
   } catch (const std::runtime_error& e) {  // palm_fold_table: no equilibrium at some row

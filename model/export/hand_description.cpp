@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/palm/palm_folds.hpp"
+#include "model/palm/servo_map.hpp"
 #include "model/statics/dorsal_spring.hpp"
 
 namespace foldhand::model::exporting {
@@ -56,6 +58,7 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
   d.root = "palm";
   d.density_kg_m3 = options.density_kg_m3;
   d.friction_mu = hand.contact.friction_mu;
+  d.palm_fold_refusal = palm_fold_refusal(hand);
   const Palm& palm = hand.palm;
 
   // The palm: a hub at the fan axis as high as the stacked plates.
@@ -170,6 +173,18 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
         d.sites.push_back({n + "_pad", j.child,
                            Eigen::Vector3d(0, p.contact_at * p.length_m, 0.5 * p.thickness_m)});
         d.sites.push_back({n + "_tip", j.child, Eigen::Vector3d(0, p.length_m, 0)});
+      }
+    }
+    if (si >= 0 && fi.tendon_pulley_radius_m > 0) {
+      const Servo& s = hand.servos[static_cast<size_t>(si)];
+      if (s.pulse_min_us < s.pulse_max_us && s.travel_rad > 0 &&
+          (s.direction == 1 || s.direction == -1)) {
+        const ServoMap map(s);
+        t.pulses_known = true;
+        t.pulse_at_length_min_us =
+            map.pulse_at_winding_us(pulley_angle_rad(t.length_min_m, fi.tendon_pulley_radius_m));
+        t.pulse_at_length_max_us =
+            map.pulse_at_winding_us(pulley_angle_rad(t.length_max_m, fi.tendon_pulley_radius_m));
       }
     }
     d.tendons.push_back(t);

@@ -75,6 +75,11 @@ struct Tendon {
   double length_min_m = 0, length_max_m = 0;           // over the joints' ranges
   std::string servo;
   double max_force_n = 0;  // servo stall torque / pulley radius (0: not known)
+  // The servo pulses at the two ends of [length_min_m, length_max_m] (model/palm/servo_map.hpp:
+  // tendon length 0, the extended finger, at the servo's released end; winding = length / pulley
+  // radius); known only when the servo and a pulley radius > 0 are.
+  bool pulses_known = false;
+  double pulse_at_length_min_us = 0, pulse_at_length_max_us = 0;
 };
 
 struct HandDescription {
@@ -86,6 +91,9 @@ struct HandDescription {
   std::vector<Tendon> tendons;
   double density_kg_m3 = 0;
   double friction_mu = 0;
+  // Why the palm does not fold (model/palm/palm_folds.hpp: e.g. a fixed palm without a palm
+  // servo), "" when it does. A palm that does not fold gets no palm actuator.
+  std::string palm_fold_refusal;
 };
 
 struct DescriptionOptions {

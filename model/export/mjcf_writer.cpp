@@ -93,11 +93,17 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
     << "     SI units, radians. Joint angles as in foldhand: <frame>_abduction = φ, <finger>_base\n"
     << "     = β, <finger>_jk = θ_k. Tendon <finger>_tendon: length Σ r_j θ_j, the excursion the\n"
     << "     finger servo pulls in. "
-    << (palm
-            ? "The palm: hinge palm_servo (the servo's pulley) and its actuator palm_fold;\n"
-              "     the frames follow it through quartic joint equalities fitted to the fold table."
-            : "The palm is one servo in the hand; here each frame has its own position\n"
-              "     actuator: the hand's fold table could not be solved.")
+    << (palm ? "The palm: hinge palm_servo (the servo's pulley) and its actuator palm_fold;\n"
+               "     the frames follow it through quartic joint equalities fitted to the fold "
+               "table."
+        : !d.palm_fold_refusal.empty()
+            ? "The palm has no actuator: " + xml_comment(d.palm_fold_refusal) + "."
+            : std::string("The palm is one servo in the hand; here each frame has its own "
+                          "position\n     actuator: the hand's fold table could not be solved."))
+    << "\n     Actuator pulses (foldhand palm, hand_params.h): a flexor's ctrl is the tendon\n"
+       "     wound from the extended finger (pulley radius x winding angle)"
+    << (palm ? "; palm_fold's is the\n     release angle from the wound, adducted end." : ".")
+    << "\n    "
     << " Masses: solid boxes of " << xml_number(d.density_kg_m3) << " kg/m^3 [estimate];\n"
     << "     actuator gains [estimate]: tendon kp " << xml_number(options.tendon_servo_kp_n_per_m)
     << " N/m, palm kp " << xml_number(options.palm_servo_kp_nm_per_rad)
@@ -148,16 +154,33 @@ std::string write_mjcf(const HandDescription& d, const std::string& provenance,
     // A tendon only pulls: the force is limited to [0, stall torque / pulley radius].
     if (t.max_force_n > 0)
       o << " forcelimited=\"true\" forcerange=\"0 " << xml_number(t.max_force_n) << "\"";
-    o << "/> <!-- servo " << xml_comment(t.servo) << " -->\n";
+    o << "/> <!-- servo " << xml_comment(t.servo);
+    if (t.pulses_known) {
+      char buf[192];
+      std::snprintf(buf, sizeof buf, ": ctrl %s..%s = pulse %.1f..%.1f us",
+                    xml_number(t.length_min_m).c_str(), xml_number(t.length_max_m).c_str(),
+                    t.pulse_at_length_min_us, t.pulse_at_length_max_us);
+      o << buf;
+    }
+    o << " -->\n";
   }
-  if (palm)
+  if (palm) {
     o << "    <position name=\"palm_fold\" joint=\"palm_servo\" kp=\""
       << xml_number(options.palm_servo_kp_nm_per_rad) << "\" ctrllimited=\"true\" ctrlrange=\"0 "
-      << xml_number(palm->servo_max_rad) << "\"/> <!-- servo " << xml_comment(palm->servo)
-      << " -->\n";
+      << xml_number(palm->servo_max_rad) << "\"/> <!-- servo " << xml_comment(palm->servo);
+    if (palm->pulses_known) {
+      char buf[192];
+      std::snprintf(buf, sizeof buf, ": ctrl 0..%s = pulse %.1f..%.1f us",
+                    xml_number(palm->servo_max_rad).c_str(), palm->pulse_wound_us,
+                    palm->pulse_at_max_us);
+      o << buf;
+    }
+    o << " -->\n";
+  }
+  // Frames of their own only for a palm that folds but has no coupling (no fold table).
   for (const Joint& j : d.joints)
-    if (!palm && j.type == Joint::Type::kRevolute && j.name.size() > 10 &&
-        j.name.compare(j.name.size() - 10, 10, "_abduction") == 0)
+    if (!palm && d.palm_fold_refusal.empty() && j.type == Joint::Type::kRevolute &&
+        j.name.size() > 10 && j.name.compare(j.name.size() - 10, 10, "_abduction") == 0)
       o << "    <position name=\"" << xml_attribute(j.name) << "_servo\" joint=\""
         << xml_attribute(j.name) << "\" kp=\"" << xml_number(options.palm_servo_kp_nm_per_rad)
         << "\" ctrllimited=\"true\" ctrlrange=\"" << xml_number(j.lower_rad) << " "

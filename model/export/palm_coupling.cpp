@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "model/palm/servo_map.hpp"
+
 namespace foldhand::model::exporting {
 
 PalmCoupling fit_palm_coupling(const Hand& hand, int rows) {
@@ -13,6 +15,12 @@ PalmCoupling fit_palm_coupling(const Hand& hand, const PalmTable& table) {
   PalmCoupling c;
   c.servo = hand.palm.servo;
   c.servo_max_rad = table.rows.back().servo_angle_rad;
+  if (const int si = hand.servo_index(hand.palm.servo); si >= 0) {
+    const ServoMap map(hand.servos[static_cast<size_t>(si)]);
+    c.pulses_known = true;
+    c.pulse_wound_us = map.pulse_at_release_us(0.0);
+    c.pulse_at_max_us = map.pulse_at_release_us(c.servo_max_rad);
+  }
   const int n = static_cast<int>(table.rows.size());
   // In the scaled angle u = s / s_max the quartic through both end rows exactly (so the frames
   // rest on the table's adducted and abducted angles, not a little past a stop) is

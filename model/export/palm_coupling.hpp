@@ -23,6 +23,11 @@ struct PalmCoupling {
   std::string servo;                  // the palm servo's name (the hand file's)
   double servo_max_rad = 0;           // the full travel (the table's last row)
   std::vector<FrameCoupling> frames;  // every moving frame
+  // The palm servo's pulses at hinge angle 0 (tendons wound, palm adducted) and at servo_max_rad
+  // (model/palm/servo_map.hpp: the hinge angle is the fold table's release angle); known when
+  // the palm servo is.
+  bool pulses_known = false;
+  double pulse_wound_us = 0, pulse_at_max_us = 0;
 };
 
 // Fits the quartics to a fold table of `hand` (at least its two end rows; the quartic passes

@@ -44,7 +44,10 @@ std::string write_urdf(const HandDescription& d, const std::string& provenance) 
        "torque;\n"
     << "     compliant bases 0, passive); velocity limits " << xml_number(kVelocity)
     << " rad/s are placeholders. Masses: solid boxes of " << xml_number(d.density_kg_m3)
-    << " kg/m^3 [estimate]. -->\n";
+    << " kg/m^3 [estimate]."
+    << (d.palm_fold_refusal.empty() ? std::string()
+                                    : "\n     The palm: " + xml_comment(d.palm_fold_refusal) + ".")
+    << " -->\n";
   o << "<robot name=\"" << identifier(d.name) << "\">\n";
   // A massless root, as KDL (robot_state_publisher, MoveIt) wants: it ignores a root's inertia.
   o << "  <link name=\"base_link\"/>\n";

@@ -103,43 +103,13 @@ double hull_volume(const std::vector<Eigen::Vector3d>& pts) {
 
 }  // namespace
 
-PalmMode parse_palm_mode(const std::string& s) {
-  if (s == "adducted" || s == "U") return PalmMode::kAdducted;
-  if (s == "folding" || s == "F") return PalmMode::kFolding;
-  throw std::invalid_argument("unknown palm mode '" + s + "' (expected adducted or folding)");
-}
-
-const char* palm_mode_name(PalmMode m) {
-  return m == PalmMode::kAdducted ? "adducted" : "folding";
-}
-
-std::vector<int> parse_finger_list(const std::string& text, const Hand& hand) {
-  std::vector<int> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || v < 1 || v > static_cast<long>(hand.fingers.size()))
-      throw InputError("", 0, "--config",
-                       "expected finger numbers 1.." + std::to_string(hand.fingers.size()) +
-                           " separated by commas, got '" + text + "'");
-    const int idx = static_cast<int>(v - 1);
-    if (std::find(out.begin(), out.end(), idx) != out.end())
-      throw InputError("", 0, "--config", "finger " + item + " listed twice in '" + text + "'");
-    out.push_back(idx);
-  }
-  if (std::find(out.begin(), out.end(), 0) == out.end())
-    throw InputError("", 0, "--config",
-                     "a grasp configuration must contain the thumb (finger 1), got '" + text + "'");
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
                            const PalmTable* palm_table) {
   if (opt.replicates < 1 || opt.samples < static_cast<uint64_t>(opt.replicates))
     throw std::invalid_argument("grasp: need at least one sample per replicate");
+  if (const std::string why = configuration_not_applicable(cfg, hand); !why.empty())
+    throw InputError("", 0, "palm", why);
+  if (cfg.fingers.empty()) throw InputError("", 0, "config", "expected at least one finger");
   const int threads = resolve_threads(opt.threads);
   const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
   std::vector<FingerChain> chains;

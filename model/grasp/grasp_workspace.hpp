@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "model/grasp/grasp_configuration.hpp"
 #include "model/grasp/grasp_feasibility.hpp"
 #include "model/grasp/quality_aggregate.hpp"
 #include "model/hand/hand.hpp"
@@ -19,18 +20,6 @@
 #include "model/sampling/unit_cube_sampler.hpp"
 
 namespace foldhand::model::grasp {
-
-enum class PalmMode { kAdducted, kFolding };     // the paper's U and F
-PalmMode parse_palm_mode(const std::string& s);  // "adducted" | "folding"
-const char* palm_mode_name(PalmMode m);
-
-struct GraspConfiguration {
-  std::vector<int> fingers;  // 0-based indices into Hand::fingers; must contain the thumb (0)
-  PalmMode palm = PalmMode::kAdducted;
-};
-
-// Parses "1,2,3" (the paper's 1-based finger numbers) and checks it against the hand.
-std::vector<int> parse_finger_list(const std::string& text, const Hand& hand);
 
 struct GraspOptions {
   uint64_t samples = 1u << 14;  // postures, split over the replicates

@@ -38,6 +38,11 @@ Summary summarize(std::span<const double> values) {
   s.p10 = percentile_sorted(v, 0.10);
   s.p50 = percentile_sorted(v, 0.50);
   s.p90 = percentile_sorted(v, 0.90);
+  if (v.size() > 1) {
+    double ss = 0;
+    for (double x : v) ss += (x - s.mean) * (x - s.mean);
+    s.mean_se = std::sqrt(ss / (n - 1) / n);
+  }
   return s;
 }
 

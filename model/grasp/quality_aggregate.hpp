@@ -21,6 +21,10 @@ struct Summary {
   std::size_t count = 0;
   std::size_t zeros = 0;  // values exactly 0 (degenerate instances)
   double mean = 0;
+  // Standard error of the mean, sample sd / √count (0 for fewer than two values). The instances
+  // of a Sobol' point set are not independent draws, so this is the plain-Monte-Carlo error, an
+  // upper estimate for a scrambled net; trend verdicts use it (studies/table1/).
+  double mean_se = 0;
   double geometric_mean = 0;
   double min = 0;
   double p10 = 0;

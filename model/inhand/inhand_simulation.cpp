@@ -18,6 +18,7 @@
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_geometry.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/palm/servo_map.hpp"
 #include "model/statics/dorsal_spring.hpp"
 
 namespace foldhand::model::inhand {
@@ -475,7 +476,8 @@ class Simulator {
   bool move_thumb_to(double target);  // continuation in the thumb command, solving on the way
   bool settle_thumb_force();          // the force loop's steady state (stage G)
   void apply_thumb_command() {
-    s_.excursion[0] = fingers_[0].finger->tendon_pulley_radius_m * u_;
+    // u_ is the thumb servo's winding angle (0 at the released end, model/palm/servo_map.hpp).
+    s_.excursion[0] = pulley_tendon_m(u_, fingers_[0].finger->tendon_pulley_radius_m);
     if (!s_.pinned[0]) return;
     // Free-path posture with this excursion: Σ r_j θ_j(T) rises with T; bisection on T.
     const FingerModel& th = fingers_[0];
@@ -601,9 +603,9 @@ std::vector<GraspCandidate> Simulator::grasp_candidates(std::string& summary) {
   const int si = hand_.servo_index(fingers_[0].finger->servo);
   double max_excursion = kNoExcursionLimit;
   if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
-    max_excursion =
-        fingers_[0].finger->tendon_pulley_radius_m *
-        (hand_.servos[static_cast<size_t>(si)].travel_rad - opt_.thumb_command_margin_deg * kDeg);
+    max_excursion = pulley_tendon_m(
+        hand_.servos[static_cast<size_t>(si)].travel_rad - opt_.thumb_command_margin_deg * kDeg,
+        fingers_[0].finger->tendon_pulley_radius_m);
   const double cos_pad = std::cos(opt_.pad_half_angle_deg * kDeg);
   const double f_set = std::max(1e-3, hand_.control.thumb_force_setpoint_n);
 
@@ -815,9 +817,9 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   s_.excursion[0] = e0;
   s_.pinned[0] = opt_.thumb_on_free_path;
   s_.pinned_tension[0] = c.tension;
-  u_ = e0 / rp;
-  u_min_ = emin / rp;
-  u_max_ = emax / rp;
+  u_ = pulley_angle_rad(e0, rp);
+  u_min_ = pulley_angle_rad(emin, rp);
+  u_max_ = pulley_angle_rad(emax, rp);
   const int si = hand_.servo_index(th.finger->servo);
   if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
     u_max_ = std::min(u_max_, hand_.servos[static_cast<size_t>(si)].travel_rad);

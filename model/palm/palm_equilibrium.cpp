@@ -111,6 +111,17 @@ PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
   }
   PalmProblem problem{g, closed_tendon_lengths(g)};
   for (double& b : problem.budget) b += release_m;
+  if (g.moving.empty()) {
+    // A fixed palm (only side-0 frames): one posture, nothing to solve; Ipopt has no variables.
+    PalmEquilibrium eq;
+    eq.state = closed_palm(g);
+    eq.energy_j = palm_spring_energy(g, eq.state.frame_angles.data());
+    for (size_t t = 0; t < g.tendons.size(); ++t) {
+      eq.tendon_tension_n.push_back(0.0);
+      eq.tendon_slack_m.push_back(std::max(0.0, release_m));
+    }
+    return eq;
+  }
 
   JetNlpBounds bounds;
   std::vector<double> x0;

@@ -22,7 +22,8 @@ struct PalmTable {
 
 // Solves the equilibrium at `n_rows` servo angles evenly spaced from 0 to the servo angle that
 // releases the palm fully (clamped to the palm servo's travel). Throws std::runtime_error if the
-// solver fails at any row.
+// solver fails at any row, and foldhand::InputError (a std::runtime_error) for a palm that does
+// not fold (model/palm/palm_folds.hpp: a fixed palm has no fold table).
 PalmTable palm_fold_table(const Hand& hand, int n_rows);
 
 }  // namespace foldhand::model

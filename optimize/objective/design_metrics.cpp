@@ -7,6 +7,8 @@
 #include <memory>
 #include <optional>
 
+#include "model/grasp/grasp_configuration.hpp"
+#include "model/inhand/inhand_applicability.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/number_text.hpp"
 #include "model/palm/palm_table.hpp"
@@ -108,9 +110,8 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
     };
     m.object.diameter_m = positive("diameter_mm") * 1e-3;
     m.object.mass_kg = positive("mass_g") * 1e-3;
-    if (hand.fingers.size() < model::inhand::kInHandFingers)
-      throw InputError(file, line, key + ".metric",
-                       "in-hand metrics need thumb, index and middle (three fingers)");
+    if (const std::string why = model::inhand::inhand_not_applicable(hand); !why.empty())
+      throw InputError(file, line, key + ".metric", "in-hand metrics do not apply: " + why);
     m.config.fingers = {0, 1, 2};
     m.config.palm = PalmMode::kFolding;
     return m;
@@ -118,7 +119,8 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
   const YAML::Node cfg = node["config"];
   if (!cfg || !cfg.IsSequence() || cfg.size() == 0)
     throw InputError(file, cfg ? cfg.Mark().line + 1 : line, key + ".config",
-                     "expected a list of finger numbers, e.g. [1, 2, 3]");
+                     "expected a list of finger names or numbers, e.g. [thumb, index, middle] "
+                     "or [1, 2, 3]");
   std::string text;
   for (size_t i = 0; i < cfg.size(); ++i) text += (i ? "," : "") + cfg[i].as<std::string>();
   try {
@@ -126,7 +128,8 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
   } catch (const std::exception& e) {
     throw InputError(file, cfg.Mark().line + 1, key + ".config", e.what());
   }
-  m.config.palm = PalmMode::kFolding;
+  // Folding by default where the palm folds; a fixed palm has only the adducted state.
+  m.config.palm = model::grasp::palm_folds(hand) ? PalmMode::kFolding : PalmMode::kAdducted;
   if (node["palm"]) {
     try {
       m.config.palm = model::grasp::parse_palm_mode(node["palm"].as<std::string>());
@@ -134,6 +137,9 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
       throw InputError(file, node["palm"].Mark().line + 1, key + ".palm",
                        "expected adducted or folding");
     }
+    if (const std::string why = model::grasp::configuration_not_applicable(m.config, hand);
+        !why.empty())
+      throw InputError(file, node["palm"].Mark().line + 1, key + ".palm", why);
   }
   return m;
 }

@@ -13,6 +13,7 @@
 
 #include <sstream>
 #include "tests/support/cli_run.hpp"
+#include "tests/support/variant_hands.hpp"
 
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
@@ -58,7 +59,10 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
     EXPECT_LE(row["eta"].get<double>(), 1.0);
     EXPECT_GT(row["paper"]["mssv"].get<double>(), 0.0);
   }
-  EXPECT_TRUE(j.contains("table1_folding_raises_eta"));
+  ASSERT_EQ(j["table1_trends"].size(), 5u);
+  for (const auto& t : j["table1_trends"])
+    EXPECT_NE(t["verdict"].get<std::string>(), "n/a") << t.dump();  // every cell exists here
+  EXPECT_FALSE(fs::exists(d.string() + ".partial"));                // put in place whole
   EXPECT_GT(j["grasping_workspace"]["points"].get<int>(), 0);
   ASSERT_EQ(j["inhand"].size(), 3u);  // Table III's three objects
   EXPECT_EQ(j["inhand"][0]["paper_rotation_deg"].get<double>(), 25.1);
@@ -94,6 +98,67 @@ TEST(PaperStudy, InHandSectionPlotsTheSimulatedSpheres) {
   EXPECT_EQ(b.out.find("in-hand rotation: cached"), std::string::npos) << b.out;
   EXPECT_TRUE(fs::exists(d / "inhand.png"));
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "results.json"))["inhand"], j["inhand"]);
+  fs::remove_all(d);
+}
+
+// Any hand: the study finishes on a three-finger hand; the paper's rows it cannot have are n/a
+// with the reason, and the in-hand section applies (thumb, index, middle on a folding palm).
+TEST(PaperStudy, RunsOnAThreeFingerHandWithTheRowsItLacksNotApplicable) {
+  const fs::path d =
+      fs::temp_directory_path() / ("foldhand_study_three_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  const std::string hand =
+      foldhand::testing::write_variant(foldhand::testing::variant_three_fingers(), "study_three");
+  const CliRun a = run_cli("study paper --quick --samples 2048 --grasp-samples 2048 --hand " +
+                           hand + " --out " + d.string());
+  ASSERT_EQ(a.status, 0) << a.out;
+  const auto j = nlohmann::json::parse(slurp(d / "results.json"));
+  int applicable = 0;
+  for (const auto& c : j["table1"]) {
+    if (c["applicable"].get<bool>()) {
+      ++applicable;
+      EXPECT_EQ(c["fingers"], nlohmann::json::array({"thumb", "index", "middle"}));
+    } else {
+      EXPECT_NE(c["reason"].get<std::string>().find("no finger named"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(applicable, 2);  // (1,2,3) U and F: the only paper row of thumb, index, middle
+  // One configuration: "more fingers" has nothing to compare.
+  for (const auto& t : j["table1_trends"])
+    if (t["claim"].get<std::string>().find("more fingers") != std::string::npos)
+      EXPECT_EQ(t["verdict"], "n/a");
+  EXPECT_NE(slurp(d / "report.md").find("n/a: the hand has no finger named"), std::string::npos);
+  fs::remove_all(d);
+}
+
+// Nothing half-written: a study that fails part-way (gnuplot not on PATH, so the first plot
+// fails) leaves no report folder, only DIR.partial with the finished sections' cache; the next
+// run resumes from it and puts the folder in place.
+TEST(PaperStudy, AFailedRunLeavesNoReportFolderAndTheNextResumes) {
+  const fs::path d =
+      fs::temp_directory_path() / ("foldhand_study_fail_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::remove_all(d.string() + ".partial");
+  const std::string args =
+      "study paper --quick --samples 1024 --grasp-samples 1024 --out " + d.string();
+  const std::string cmd =
+      std::string("env PATH=/nonexistent '") + FOLDHAND_CLI + "' " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  std::string out;
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_NE(WEXITSTATUS(st), 0) << out;
+  EXPECT_NE(out.find("foldhand: error:"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(d)) << "a failed run left " << d;
+  ASSERT_TRUE(fs::exists(d.string() + ".partial/cache"));
+  const CliRun c = run_cli(args);
+  ASSERT_EQ(c.status, 0) << c.out;
+  EXPECT_TRUE(fs::exists(d / "report.md"));
+  EXPECT_FALSE(fs::exists(d.string() + ".partial"));
   fs::remove_all(d);
 }
 

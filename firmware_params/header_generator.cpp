@@ -15,6 +15,8 @@
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
 #include "model/io/version.hpp"
+#include "model/palm/palm_folds.hpp"
+#include "model/palm/servo_map.hpp"
 
 namespace foldhand::firmware {
 
@@ -282,7 +284,8 @@ GeneratedHeader generate_hand_params_header(const FirmwareInputs& in, const Head
       throw InputError(hsrc, 0, k + "tendon_pulley_radius_mm", "expected a positive radius");
     const auto& s = hand.servos[o.servo];
     const ServoOut& so = servos[o.servo];
-    const double stroke_um = s.travel_rad * f.tendon_pulley_radius_m * 1e6;
+    // The whole travel wound on the finger's pulley (model/palm/servo_map.hpp).
+    const double stroke_um = model::pulley_tendon_m(s.travel_rad, f.tendon_pulley_radius_m) * 1e6;
     o.pulley_um = to_int32(f.tendon_pulley_radius_m * 1e6, hsrc, k + "tendon_pulley_radius_mm",
                            "pulley radius");
     o.stroke_um = to_int32(stroke_um, hsrc, k + "tendon_pulley_radius_mm", "tendon stroke");
@@ -338,24 +341,30 @@ GeneratedHeader generate_hand_params_header(const FirmwareInputs& in, const Head
     std::vector<int32_t> angle_mdeg;  // row-major rows × frames
   };
   std::optional<PalmOut> palm;
-  if (in.palm) {
+  // A palm that does not fold (no palm servo: a fixed palm) has no table, whatever was passed.
+  const std::string palm_refusal = model::palm_fold_refusal(hand);
+  if (in.palm && palm_refusal.empty()) {
     PalmOut p;
     p.servo = hand.servo_index(hand.palm.servo);
     if (p.servo < 0)
       throw InputError(hsrc, 0, "palm.servo",
                        "no servo named '" + comment_safe(hand.palm.servo) + "'");
     p.frame_ids = identifiers(frame_names, "palm.frames", hsrc);
-    const auto& s = hand.servos[p.servo];
     const ServoOut& so = servos[p.servo];
+    // The one pulse mapping (model/palm/servo_map.hpp) on the whole-µs ends the header states
+    // (HAND_SERVO_*_PULSE_MIN/MAX_US), so the table and hand_servo_wind_mdeg_to_pulse_us agree.
+    model::Servo ends = hand.servos[p.servo];
+    ends.pulse_min_us = so.pmin;
+    ends.pulse_max_us = so.pmax;
+    const model::ServoMap map(ends);
     const auto& rows = in.palm->rows;
     if (rows.size() < 2) throw InputError(hsrc, 0, "palm", "the palm table has fewer than 2 rows");
     for (size_t r = 0; r < rows.size(); ++r) {
       const auto& row = rows[r];
       if (row.frame_angles_rad.size() != hand.palm.frames.size())
         throw std::logic_error("palm table row has the wrong number of frame angles");
-      // Release angle 0 = tendons fully wound: the pulse end that winds (direction +1: max).
-      const double du = row.servo_angle_rad / s.travel_rad * (so.pmax - so.pmin);
-      const double pulse = so.direction > 0 ? so.pmax - du : so.pmin + du;
+      // servo_angle_rad is a release angle: 0 = tendons fully wound, the servo's winding end.
+      const double pulse = map.pulse_at_release_us(row.servo_angle_rad);
       if (!(pulse >= so.pmin - 0.5 && pulse <= so.pmax + 0.5))
         throw InputError(hsrc, 0, "palm.servo",
                          "the palm needs more servo travel than the palm servo has");
@@ -745,6 +754,7 @@ static inline int hand_force_over_limit(int32_t force_mn) {
          "wound\n"
          " * (palm adducted); the last row: the full release. Between rows: linear in the pulse. "
          "*/\n";
+    t.define("HAND_PALM_FOLDS", 1, "0: a fixed palm (no palm servo)");
     t.define("HAND_PALM_AVAILABLE", 1);
     t.define_raw("HAND_PALM_SERVO", "HAND_SERVO_" + servos[p.servo].id);
     t.define("HAND_PALM_FRAME_COUNT", static_cast<long long>(nf));
@@ -818,8 +828,11 @@ static inline int32_t hand_palm_pulse_for_frame_angle_us(uint8_t frame, int32_t 
 }
 )";
   } else {
-    t << " * NOT INCLUDED: "
-      << comment_safe(in.palm_note.empty() ? "no palm table was given" : in.palm_note) << "\n */\n";
+    const std::string why = !palm_refusal.empty()  ? palm_refusal
+                            : in.palm_note.empty() ? "no palm table was given"
+                                                   : in.palm_note;
+    t << " * NOT INCLUDED: " << comment_safe(why) << "\n */\n";
+    t.define("HAND_PALM_FOLDS", palm_refusal.empty() ? 1 : 0, "0: a fixed palm (no palm servo)");
     t.define("HAND_PALM_AVAILABLE", 0);
   }
   t << "\n#endif /* HAND_PARAMS_H */\n";

@@ -44,7 +44,8 @@ void run(const WorkspaceCli& o) {
   std::fprintf(stderr, "foldhand workspace: %s, %llu samples per finger, %.2f s\n", o.state.c_str(),
                static_cast<unsigned long long>(o.samples), secs);
   if (!o.ply.empty()) cli::emit(model::workspace_to_ply(r), o.ply);
-  if (!o.plot.empty()) model::plot_workspace(r, o.plot, "Reachable workspace, " + o.state);
+  if (!o.plot.empty())
+    model::plot_workspace(&in.hand, r, o.plot, "Reachable workspace, " + o.state);
   if (o.json) {
     cli::emit(model::workspace_to_json(r, {in.source, in.sha256}).dump(2) + "\n");
     return;

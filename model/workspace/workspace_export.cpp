@@ -5,8 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "model/io/gnuplot.hpp"
 #include "model/io/version.hpp"
+#include "model/plot/hand_figure.hpp"
 
 namespace foldhand::model {
 namespace {
@@ -91,32 +91,22 @@ std::string workspace_to_ply(const WorkspaceResult& r, size_t max_points) {
 
 void plot_workspace(const WorkspaceResult& r, const std::string& png_path, const std::string& title,
                     size_t max_points) {
-  std::vector<io::GnuplotData> data;
-  std::string plot = "splot ";
+  plot_workspace(nullptr, r, png_path, title, max_points);
+}
+
+void plot_workspace(const Hand* hand, const WorkspaceResult& r, const std::string& png_path,
+                    const std::string& title, size_t max_points) {
+  // The four views of model/plot/hand_figure.hpp (palmar, front, side, perspective) with the hand
+  // in its reference posture drawn in, one colour per finger as in `hand plot`.
+  std::vector<plot::PointSet> sets;
   for (size_t i = 0; i < r.fingers.size(); ++i) {
-    const auto& pts = r.fingers[i].points;
-    if (pts.empty()) throw std::logic_error("plot_workspace needs keep_points");
-    std::ostringstream d;
-    const size_t s = stride_for(pts.size(), max_points);
-    for (size_t k = 0; k < pts.size(); k += s)
-      d << pts[k].x() * 1e3 << ' ' << pts[k].y() * 1e3 << ' ' << pts[k].z() * 1e3 << '\n';
-    const std::string name = "finger" + std::to_string(i) + ".dat";
-    data.push_back({name, d.str()});
-    const auto& c = kColours[i % kColours.size()];
-    char rgb[16];
-    std::snprintf(rgb, sizeof rgb, "#%02x%02x%02x", c[0], c[1], c[2]);
-    if (i) plot += ", ";
-    plot += "'" + name + "' with points pt 7 ps 0.2 lc rgb '" + rgb + "' title '" +
-            r.fingers[i].name + "'";
+    if (r.fingers[i].points.empty()) throw std::logic_error("plot_workspace needs keep_points");
+    sets.push_back({r.fingers[i].name, r.fingers[i].points, static_cast<int>(i)});
   }
   char vol[160];
-  std::snprintf(vol, sizeof vol, "hull %.1f cm^3, voxel %.1f cm^3", r.hand.hull_m3 * 1e6,
+  std::snprintf(vol, sizeof vol, " (hull %.1f cm^3, voxel %.1f cm^3)", r.hand.hull_m3 * 1e6,
                 r.hand.voxel_m3 * 1e6);
-  const std::string script = "set title '" + title + " (" + vol +
-                             ")'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z [mm]'\n"
-                             "set view 60,30\nset view equal xyz\nset key outside right\n" +
-                             plot;
-  io::render_png(png_path, script, data);
+  plot::plot_points_with_hand(hand, sets, png_path, title + vol, max_points);
 }
 
 }  // namespace foldhand::model

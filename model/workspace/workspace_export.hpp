@@ -19,5 +19,9 @@ nlohmann::ordered_json workspace_to_json(const WorkspaceResult& r, const Provena
 std::string workspace_to_ply(const WorkspaceResult& r, size_t max_points_per_finger = 200000);
 void plot_workspace(const WorkspaceResult& r, const std::string& png_path, const std::string& title,
                     size_t max_points_per_finger = 6000);
+// The same with `hand` (may be null) drawn in its reference posture, in the four views of
+// model/plot/hand_figure.hpp.
+void plot_workspace(const Hand* hand, const WorkspaceResult& r, const std::string& png_path,
+                    const std::string& title, size_t max_points_per_finger = 6000);
 
 }  // namespace foldhand::model

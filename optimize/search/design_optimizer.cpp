@@ -20,10 +20,8 @@
 namespace foldhand::optimize {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 struct StopSearch {
@@ -76,7 +74,7 @@ class Run {
  public:
   Run(const model::Hand& start, const OptimizationSpec& spec, const MetricFunction& metrics,
       const OptimizeOptions& opt)
-      : start_(start), spec_(spec), metrics_(metrics), opt_(opt), t0_(Clock::now()) {
+      : start_(start), spec_(spec), metrics_(metrics), opt_(opt), t0_(now()) {
     fingers_ = objective_fingers(spec);
     if (!variables_move_palm(spec)) palm_values_ = palm_constraints(start, spec.constraints);
     if (!opt.journal_path.empty()) {
@@ -108,10 +106,13 @@ class Run {
 
   model::Hand hand_at(const std::vector<double>& x) const { return design_hand(start_, spec_, x); }
 
+  // The run's clock in seconds (OptimizeOptions::clock, or steady_clock).
+  double now() const { return opt_.clock ? opt_.clock() : steady_seconds(); }
+
   // Computes one evaluation (no journal). `always_metrics`: evaluate metrics even when infeasible.
   Evaluation compute(const std::vector<double>& x, const std::string& phase, uint64_t seed,
                      bool native, bool always_metrics) const {
-    const auto t = Clock::now();
+    const double t = now();
     Evaluation e;
     e.phase = phase;
     e.seed = seed;
@@ -130,7 +131,7 @@ class Run {
       e.feasible = false;
     }
     e.objective = score(e, native);
-    e.seconds = seconds_since(t);
+    e.seconds = now() - t;
     return e;
   }
 
@@ -164,7 +165,7 @@ class Run {
       ++replayed_;
     } else {
       if (opt_.stop_flag && opt_.stop_flag->load()) throw StopSearch{"stopped"};
-      if (spec_.algorithm.max_wall_s > 0 && seconds_since(t0_) > spec_.algorithm.max_wall_s &&
+      if (spec_.algorithm.max_wall_s > 0 && now() - t0_ > spec_.algorithm.max_wall_s &&
           (phase == "global" || phase == "local"))
         throw StopSearch{"wall-time budget"};
       if (k == 0 && start_probe_ && phase == "start" && x == start_probe_->x) {
@@ -189,7 +190,7 @@ class Run {
   }
 
   void progress(const Evaluation& e) const {
-    const double elapsed = seconds_since(t0_);
+    const double elapsed = now() - t0_;
     const int left = std::max(0, planned_ - static_cast<int>(history_.size()));
     const double per = fresh_ > 0 ? fresh_seconds_ / fresh_ : 0;
     double eta = left * per;
@@ -360,7 +361,7 @@ class Run {
     r.history = history_;
     r.evaluations = static_cast<int>(history_.size());
     r.replayed = replayed_;
-    r.wall_s = seconds_since(t0_);
+    r.wall_s = now() - t0_;
     return r;
   }
 
@@ -415,7 +416,7 @@ class Run {
   const OptimizationSpec& spec_;
   const MetricFunction& metrics_;
   const OptimizeOptions& opt_;
-  Clock::time_point t0_;
+  double t0_;  // now() when the run started
   std::vector<int> fingers_;
   std::optional<std::vector<ConstraintValue>> palm_values_;  // fixed when no variable moves them
   std::optional<Journal> journal_;

@@ -39,6 +39,10 @@ struct OptimizeOptions {
   bool progress = true;                          // one line per evaluation on stderr
   const std::atomic<bool>* stop_flag = nullptr;  // set (e.g. by SIGINT) to stop cleanly
   std::string hand_sha256;                       // for the journal header
+  // Seconds on a monotonic clock, read for max_wall_s, the progress estimate and the recorded
+  // timings; empty: std::chrono::steady_clock. Tests inject one so a budget never depends on how
+  // fast an evaluation happens to be.
+  std::function<double()> clock;
 };
 
 struct Sensitivity {

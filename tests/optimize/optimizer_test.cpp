@@ -200,16 +200,40 @@ TEST(Optimizer, GraspObjectiveNeverWorseThanTheStartOnTheSamePointSet) {
   EXPECT_EQ(again, r.best.metrics);
 }
 
+// The wall-time budget on an injected clock (never the machine's speed): every metric evaluation
+// advances it by 1/8 s (exact in binary), the budget is 1 s and it is checked before each global or
+// local evaluation, so the search stops after exactly nine evaluations (the start and eight
+// global ones: 8/8 s is not over budget, 9/8 s is). GN_ISRES handles the constraints natively, so
+// every evaluation calls the metric. Replicates and sensitivities still run after the budget.
 TEST(Optimizer, WallTimeBudgetStopsTheSearchWithAFeasibleResult) {
   std::string text = spec_text("GN_ISRES", "LN_COBYLA", 100000, 100000);
-  text.replace(text.find("algorithm:\n"), 11, "algorithm:\n  max_wall_s: 0.5\n");
-  const auto r = run(text, analytic());
+  text.replace(text.find("algorithm:\n"), 11, "algorithm:\n  max_wall_s: 1.0\n");
+  std::atomic<int> calls{0};
+  fo::OptimizeOptions o;
+  o.clock = [&calls] { return 0.125 * calls.load(); };
+  const auto r = run(text, analytic(&calls), o);
   EXPECT_EQ(r.stop_reason, "wall-time budget");
   EXPECT_FALSE(r.stopped);  // a budget is a normal end: replicates and sensitivities still run
-  EXPECT_LT(r.evaluations, 100000);
+  int search = 0;
+  for (const auto& e : r.history)
+    search += e.phase == "start" || e.phase == "global" || e.phase == "local";
+  EXPECT_EQ(search, 9);
   EXPECT_TRUE(fo::feasible(r.best.constraints));
   EXPECT_GE(r.best.objective, r.start.objective);
   EXPECT_EQ(r.sensitivities.size(), 2u);
+  // The run's times are the injected clock's: one metric call per evaluation, 1/8 s each.
+  EXPECT_EQ(r.wall_s, 0.125 * calls.load());
+  EXPECT_EQ(calls.load(), r.evaluations);
+  for (const auto& e : r.history) EXPECT_EQ(e.seconds, 0.125) << e.phase << " " << e.index;
+
+  // The same search on a clock that never advances is not stopped by the budget.
+  std::string small = spec_text("GN_ISRES", "LN_COBYLA", 40, 30);
+  small.replace(small.find("algorithm:\n"), 11, "algorithm:\n  max_wall_s: 1.0\n");
+  fo::OptimizeOptions frozen;
+  frozen.clock = [] { return 42.0; };
+  const auto f = run(small, analytic(), frozen);
+  EXPECT_EQ(f.stop_reason, "completed");
+  EXPECT_EQ(f.wall_s, 0.0);
 }
 
 // An optimised base-spring rate is handed to the spring tuner, which names a standard spring

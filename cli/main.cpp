@@ -56,7 +56,15 @@ int main(int argc, char** argv) {
       a = subs.empty() ? nullptr : subs.front();
       if (a) cmd += " " + a->get_name();
     }
-    std::cerr << "foldhand: error: " << e.what() << " (see '" << cmd << " --help')\n";
+    std::string what = e.what();
+    // CLI11 reports a mistyped command as "A subcommand is required"; name the word instead.
+    if (cmd == "foldhand" && argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      for (const CLI::App* s : app.get_subcommands({}))
+        names += (names.empty() ? "" : ", ") + s->get_name();
+      what = "unknown command '" + std::string(argv[1]) + "' (commands: " + names + ")";
+    }
+    std::cerr << "foldhand: error: " << what << " (see '" << cmd << " --help')\n";
     return 2;
   } catch (const InputError& e) {
     std::cerr << "foldhand: error: " << e.what() << "\n";

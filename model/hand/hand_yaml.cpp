@@ -1250,9 +1250,10 @@ Json hand_tree(const Hand& h) {
     for (const auto& r : s.route) j["route"].push_back(r);
     palm["tendons"].push_back(j);
   }
-  t["#palm"] =
-      "Fan-shaped folding palm: metacarpal frames, springs that open them, tendons "
-      "that close them";
+  t["#palm"] = fixed_without_servo
+                   ? "Fixed palm: one rigid metacarpal frame, nothing folds"
+                   : "Fan-shaped folding palm: metacarpal frames, springs that open them, tendons "
+                     "that close them";
   t["palm"] = palm;
 
   t["#fingers"] = "Fingers, thumb first; phalanges proximal first, one flexion joint each";

@@ -491,7 +491,7 @@ TEST(HandYamlBroken, NegativeLength) {
   const Refusal r = refuse(t);
   EXPECT_EQ(r.key, "fingers[1].phalanges[0].length_mm");
   EXPECT_EQ(r.line, line);
-  EXPECT_NE(r.message.find("must be > 0 mm"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("expected 1…500 mm, got -48"), std::string::npos) << r.message;
 }
 
 TEST(HandYamlBroken, BaseRangeMinAboveMax) {

@@ -168,3 +168,42 @@ TEST(SpringsCli, BadOptionsAreRefusedNamingTheOption) {
     EXPECT_TRUE(r.out.empty()) << c.args;
   }
 }
+
+// Springs that cannot be wound are refused before any number is printed (torsion.hpp,
+// kMinSpringIndex): the 3 mm wire in a 5 mm OD has C = 2/3, whose Wahl factor
+// (4C² − C − 1)/(4C(C − 1)) = −0.125 used to be printed with negative stress and deflection.
+TEST(SpringsCli, UnwindableSpringsAreRefused) {
+  struct Case {
+    const char* args;
+    const char* key;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"springs torsion --wire-mm 3 --od-mm 5 --coils 3", "--od-mm", "is not above 1"},
+      {"springs torsion --wire-mm 3 --od-mm 5 --coils 3 --json", "--od-mm", "is not above 1"},
+      {"springs torsion --wire-mm 0.8 --od-mm 3.5 --coils 3", "--od-mm", "is below 4"},
+      {"springs extension --wire-mm 1 --od-mm 3 --coils 3", "--od-mm", "is below 4"},
+      {"springs torsion --wire-mm 0.8 --od-mm 3.5 --target-nmm-per-rad 100", "--od-mm",
+       "is below 4"},
+      {"springs torsion --wire-mm 0.4 --od-mm 5 --coils -3", "--coils", "> 0"},
+      {"springs torsion --wire-mm 0.4 --od-mm 0.4 --coils 3", "--od-mm", "exceed the wire"},
+      {"springs torsion --wire-mm 60 --od-mm 900 --coils 3", "--wire-mm", "≤ 50 mm"},
+      {"springs torsion --wire-mm 0.4 --od-mm 5 --coils 3 --min-index 1", "--min-index", "above 1"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("foldhand: error: ", 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(std::string("'") + c.key + "'"), std::string::npos) << c.args << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
+  }
+  // The floor is the user's: with --min-index 3 the C = 3.375 spring is analysed, and its Wahl
+  // factor is the closed form (4C² − C − 1)/(4C(C − 1)) at C = 2.7/0.8.
+  const auto j =
+      json_of(run("springs torsion --wire-mm 0.8 --od-mm 3.5 --coils 3 --min-index 3 "
+                  "--json"));
+  const double c = 2.7 / 0.8;
+  EXPECT_NEAR(j.at("wahl_ki").get<double>(), (4 * c * c - c - 1) / (4 * c * (c - 1)), 1e-9);
+  EXPECT_GT(j.at("max_deflection_deg").get<double>(), 0);
+}

@@ -189,3 +189,29 @@ TEST(TorsionValidate, BadGeometryNamesTheKey) {
   EXPECT_EQ(key_of({NAN, 5e-3, 3}), "wire_mm");
   EXPECT_EQ(key_of(base_spring()), "");
 }
+
+// Spring index floor (torsion.hpp, kMinSpringIndex = 4 after Shigley §10-2 / SMI): validate
+// always refuses C ≤ 1 (no bore; Wahl's K_i singular or negative) and, when asked, C below the
+// floor; the paper's springs (C = 11.5 and 4.71) pass it.
+TEST(TorsionValidate, SpringIndexBelowTheFloorIsRefused) {
+  auto refused = [](const sp::TorsionSpringDesign& s, double min_index) {
+    try {
+      sp::validate(s, {}, min_index);
+    } catch (const foldhand::InputError& e) {
+      EXPECT_EQ(e.key(), "od_mm");
+      return true;
+    }
+    return false;
+  };
+  const sp::TorsionSpringDesign c_two_thirds{3e-3, 5e-3, 3};  // D = 2 mm, C = 0.667
+  EXPECT_TRUE(refused(c_two_thirds, 1.0));
+  // Why: there K_i = (4·4/9 − 2/3 − 1)/(4·(2/3)·(−1/3)) = −0.125, a negative stress factor.
+  EXPECT_NEAR(sp::wahl_inner_factor(c_two_thirds.spring_index()), -0.125, 1e-12);
+  EXPECT_TRUE(refused({1e-3, 2e-3, 3}, 1.0));       // C = 1 exactly
+  EXPECT_FALSE(refused({0.8e-3, 3.5e-3, 3}, 1.0));  // C = 3.375
+  EXPECT_TRUE(refused({0.8e-3, 3.5e-3, 3}, sp::kMinSpringIndex));
+  EXPECT_FALSE(refused({0.8e-3, 4.0e-3, 3}, sp::kMinSpringIndex));  // C = 4 exactly
+  EXPECT_FALSE(refused(base_spring(), sp::kMinSpringIndex));
+  EXPECT_FALSE(refused(palm_spring(), sp::kMinSpringIndex));
+  EXPECT_THROW(sp::analyse_torsion(c_two_thirds, 0.1), foldhand::InputError);
+}

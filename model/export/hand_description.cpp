@@ -60,6 +60,9 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
   d.friction_mu = hand.contact.friction_mu;
   d.palm_fold_refusal = palm_fold_refusal(hand);
   const Palm& palm = hand.palm;
+  // [E] A fixed palm may leave the fan's numbers out (hand-file.md, "Fixed palm"): its plates get
+  // 3 mm so that every box has a positive size (MuJoCo refuses a zero one).
+  const double plate_m = palm.plate_thickness_b_m > 0 ? palm.plate_thickness_b_m : 0.003;
 
   // The palm: a hub at the fan axis as high as the stacked plates.
   {
@@ -71,8 +74,7 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
     Link l;
     l.name = d.root;
     const double r = std::max(palm.hole_radius_l1_m, 0.005);
-    l.box.size_m =
-        Eigen::Vector3d(2 * r, 2 * r, (hi - lo) * palm.layer_offset_d_m + palm.plate_thickness_b_m);
+    l.box.size_m = Eigen::Vector3d(2 * r, 2 * r, (hi - lo) * palm.layer_offset_d_m + plate_m);
     l.box.center_m.z() = 0.5 * (hi + lo) * palm.layer_offset_d_m;
     set_mass(l, d.density_kg_m3);
     d.links.push_back(l);
@@ -102,7 +104,7 @@ HandDescription describe_hand(const Hand& hand, const DescriptionOptions& option
     for (const auto& fi : hand.fingers)
       if (fi.frame == f.name) to = fi.mount.position_m.head<2>();
     const double len = std::max(to.norm(), 1e-3);
-    l.box.size_m = Eigen::Vector3d(0.012, len, palm.plate_thickness_b_m);
+    l.box.size_m = Eigen::Vector3d(0.012, len, plate_m);
     l.box.center_m = Eigen::Vector3d(0.5 * to.x(), 0.5 * to.y(), f.layer * palm.layer_offset_d_m);
     l.box.yaw_rad = std::atan2(-to.x(), to.y());  // the box's y along the plate
     set_mass(l, d.density_kg_m3);

@@ -19,6 +19,17 @@ std::string c_identifier(const std::string& name) {
   return out;
 }
 
+std::string c_identifier_without_kind(const std::string& name, const std::string& kind) {
+  std::string id = c_identifier(name);
+  if (kind.empty() || id == kind) return id;
+  const std::string tail = "_" + kind, head = kind + "_";
+  if (id.size() > tail.size() && id.compare(id.size() - tail.size(), tail.size(), tail) == 0)
+    id.resize(id.size() - tail.size());
+  else if (id.size() > head.size() && id.compare(0, head.size(), head) == 0)
+    id.erase(0, head.size());
+  return id;
+}
+
 std::string comment_safe(const std::string& text) {
   std::string out;
   for (unsigned char c : text) {

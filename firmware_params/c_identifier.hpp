@@ -12,6 +12,11 @@ namespace foldhand::firmware {
 // The fragment is always used after a "HAND_<KIND>_" prefix, so a leading digit is harmless.
 std::string c_identifier(const std::string& name);
 
+// c_identifier without a leading or trailing `kind` word (upper case, e.g. "SERVO"), which the
+// HAND_<KIND>_ prefix already says: "thumb_servo" → "THUMB", "servo_palm" → "PALM"; a name that is
+// only the word keeps it ("servo" → "SERVO").
+std::string c_identifier_without_kind(const std::string& name, const std::string& kind);
+
 // Text safe inside a C block comment and a C string literal: printable ASCII other than
 // `*`, `\`, `"`, `'` and `?` is kept (so no `*/`, `/*`, line splice or trigraph can form); every
 // other byte becomes '_'. Newlines and tabs become spaces.

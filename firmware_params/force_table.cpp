@@ -68,19 +68,39 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
     throw InputError(source, 0, key + ".full_scale_n", "expected a positive full scale");
 
   // Curve at every code of the valid range; it must be finite and non-decreasing there.
-  const int n_codes = t.adc_max - t.adc_min + 1;
+  const int cal_min = t.adc_min;
+  int n_codes = t.adc_max - t.adc_min + 1;
   std::vector<double> f(n_codes);
   for (int k = 0; k < n_codes; ++k) {
     f[k] = cal.force_n(t.adc_min + k);
     if (!std::isfinite(f[k]))
       throw InputError(source, 0, key + ".parameters",
                        "the curve is not finite at ADC code " + std::to_string(t.adc_min + k));
+    if (k == 0) t.curve_at_adc_min_n = f[0];
     if (k > 0 && f[k] < f[k - 1] - 1e-12 * cal.full_scale_n)
       throw InputError(source, 0, key + ".parameters",
                        "the curve is not monotone: force falls from " + std::to_string(f[k - 1]) +
                            " N at code " + std::to_string(t.adc_min + k - 1) + " to " +
                            std::to_string(f[k]) + " N at code " + std::to_string(t.adc_min + k) +
                            " (expected non-decreasing over the valid range)");
+  }
+
+  // No negative force reaches the firmware. Where the fitted curve starts below 0 N (its
+  // intercept), ADC_MIN is raised to the first code with a non-negative force: lower codes are
+  // clamped to it, so they read at most one count's force step above 0, and the table holds no
+  // kink at the zero crossing (clamping the curve inside the first cell would cost ~0.5 % FS).
+  const std::vector<double> full_curve = f;
+  if (f[0] < 0) {
+    int k0 = 0;
+    while (k0 < n_codes && f[k0] < 0) ++k0;
+    if (k0 >= n_codes - 1)
+      throw InputError(source, 0, key + ".parameters",
+                       "the curve is below 0 N over (almost) the whole valid range");
+    t.clamped_below_zero = true;
+    t.adc_min = cal_min + k0;
+    t.zero_until_code = t.adc_min;
+    f.erase(f.begin(), f.begin() + k0);
+    n_codes = static_cast<int>(f.size());
   }
 
   // Smallest spacing 2^shift whose points−1 cells cover the valid range.
@@ -144,17 +164,21 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
 
   auto to_table = [&](const std::vector<double>& v) {
     std::vector<int32_t> out(points);
-    for (int i = 0; i < points; ++i) out[i] = to_mn(v[i], source, key);
+    // A least-squares node may undershoot the 0 N clamp; clamping a monotone table stays monotone.
+    for (int i = 0; i < points; ++i) out[i] = std::max<int32_t>(0, to_mn(v[i], source, key));
     return out;
   };
+  // Over the calibration's whole valid range, against the curve clamped at 0 N.
   auto measure = [&](ForceTable& tt) {
     tt.max_error_n = 0;
-    tt.worst_code = t.adc_min;
-    for (int k = 0; k < n_codes; ++k) {
-      const double e = std::abs(interpolate_force_table(tt, t.adc_min + k) / 1000.0 - f[k]);
+    tt.worst_code = cal_min;
+    for (size_t k = 0; k < full_curve.size(); ++k) {
+      const int code = cal_min + static_cast<int>(k);
+      const double e =
+          std::abs(interpolate_force_table(tt, code) / 1000.0 - std::max(0.0, full_curve[k]));
       if (e > tt.max_error_n) {
         tt.max_error_n = e;
-        tt.worst_code = t.adc_min + k;
+        tt.worst_code = code;
       }
     }
     tt.max_error_percent_fs = 100.0 * tt.max_error_n / cal.full_scale_n;

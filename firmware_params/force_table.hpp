@@ -21,6 +21,13 @@ struct ForceTable {
   bool least_squares = false;      // node values from the least-squares fit (else: sampled curve)
   // Conversion error of the integer table against the double-precision curve over every code of
   // the valid range (clamped codes compare against the clamped curve).
+  // Forces are never negative: where the fitted curve is below 0 N at the calibration's lowest
+  // code (its intercept: amplifier offset, preload — typically −44…−148 mN), adc_min is raised to
+  // the first code with a non-negative force and lower codes are clamped to it. The error below
+  // is measured over the calibration's whole valid range against max(0, curve).
+  bool clamped_below_zero = false;
+  double curve_at_adc_min_n = 0;  // the fitted curve at the calibration's adc_min
+  int zero_until_code = 0;        // the raised adc_min (when clamped_below_zero)
   double max_error_n = 0;
   double max_error_percent_fs = 0;
   int worst_code = 0;

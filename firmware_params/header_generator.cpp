@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "calibrate/coverage.hpp"
 #include "firmware_params/c_identifier.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/input_error.hpp"
@@ -32,6 +33,13 @@ std::string lower(std::string s) {
   return s;
 }
 
+// Fixed-point decimal text for comments (the same on every host).
+std::string decimal(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 std::string pad2(int i) {
   return (i < 10 ? "0" : "") + std::to_string(i);
 }
@@ -47,14 +55,24 @@ int32_t to_int32(double v, const std::string& source, const std::string& key,
   return static_cast<int32_t>(r);
 }
 
-// Assigns identifiers to names of one kind, refusing empty and colliding ones.
+// The word a name of this kind would repeat after its HAND_<KIND>_ prefix.
+std::string kind_word(const std::string& kind) {
+  if (kind == "sensors") return "SENSOR";
+  if (kind == "servos") return "SERVO";
+  if (kind == "fingers") return "FINGER";
+  if (kind == "palm.frames") return "FRAME";
+  return "";
+}
+
+// Assigns identifiers to names of one kind, without the repeated kind word (`thumb_servo` →
+// HAND_SERVO_THUMB), refusing empty and colliding ones (`thumb` and `thumb_servo` collide).
 std::vector<std::string> identifiers(const std::vector<std::string>& names, const std::string& kind,
                                      const std::string& source) {
   std::vector<std::string> ids;
   std::map<std::string, size_t> seen;
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string key = kind + "[" + std::to_string(i) + "].name";
-    std::string id = c_identifier(names[i]);
+    std::string id = c_identifier_without_kind(names[i], kind_word(kind));
     if (id.empty())
       throw InputError(source, 0, key,
                        "name '" + comment_safe(names[i]) +
@@ -187,30 +205,12 @@ GeneratedHeader generate_hand_params_header(const FirmwareInputs& in, const Head
   const auto servo_ids = identifiers(servo_names, "servos", hsrc);
   const auto finger_ids = identifiers(finger_names, "fingers", hsrc);
 
+  // Covered, on the hand's front end: the one check `calibrate check` runs too.
+  calibrate::require_coverage(calibrate::check_coverage(hand, hsrc, in.calibration, {}), csrc);
   for (size_t i = 0; i < hand.sensors.size(); ++i) {
     const auto& s = hand.sensors[i];
     const calibrate::SensorCalibration* cal = in.calibration.find(s.name);
-    if (!cal)
-      throw InputError(csrc, 0, "sensors",
-                       "no calibration for sensor '" + comment_safe(s.name) +
-                           "' of the hand (sensors[" + std::to_string(i) + "] in " +
-                           comment_safe(hsrc) + "); every sensor needs one");
     const std::string key = "sensors[" + s.name + "]";
-    const auto& fe = s.front_end;
-    auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::abs(b); };
-    if (cal->adc_bits != fe.adc_bits)
-      throw InputError(csrc, 0, key + ".adc.bits",
-                       "calibrated for a " + std::to_string(cal->adc_bits) +
-                           "-bit ADC but the hand's sensor is read with " +
-                           std::to_string(fe.adc_bits) + " bits");
-    if (differs(cal->v_ref_v, fe.v_ref_v) ||
-        differs(cal->feedback_resistance_ohm, fe.feedback_resistance_ohm) ||
-        differs(cal->adc_reference_v, fe.adc_reference_v))
-      throw InputError(csrc, 0, key + ".front_end",
-                       "calibrated for a different front end than the hand's sensors[" +
-                           std::to_string(i) +
-                           "].front_end (v_ref_v, feedback_resistance_ohm, "
-                           "adc_reference_v must match)");
     ForceTable t = build_force_table(*cal, opt.table_points, csrc);
     if (t.max_error_percent_fs > opt.max_table_error_percent_fs)
       throw InputError(csrc, 0, key + ".parameters",
@@ -400,8 +400,10 @@ GeneratedHeader generate_hand_params_header(const FirmwareInputs& in, const Head
     << " force-table points per sensor, " << static_cast<long long>(opt.palm_rows) << " palm rows\n"
     << " * No timestamp: the same inputs give the same bytes. HAND_PARAMS_SOURCE_HASH is the\n"
     << " * SHA-256 of the canonical inputs (hand YAML, calibration JSON, options).\n"
-    << " * Units are part of every name: _MN millinewton, _US microsecond, _UM micrometre,\n"
-    << " * _MDEG millidegree, _COUNTS ADC counts; _Q16 marks signed Q16.16 (value x 65536).\n"
+    << " * Units are part of every name: _MN millinewton, _UN micronewton, _US microsecond,\n"
+    << " * _UM micrometre, _MDEG millidegree, _COUNTS ADC counts; compound units read as written\n"
+    << " * (_MDEG_PER_MN, _MDEG_S_PER_MN, _US_PER_DEG: per whole degree); _Q16 marks signed\n"
+    << " * Q16.16 (value x 65536). No force is negative: ADC_MIN starts at a force >= 0.\n"
     << " * C99 and C++; layout and formats: firmware_params/README.md in foldhand.\n"
     << " */\n"
     << "#ifndef HAND_PARAMS_H\n#define HAND_PARAMS_H\n\n#include <stdint.h>\n\n";
@@ -458,14 +460,33 @@ static inline int64_t hand_q16_mul(int32_t a_q16, int64_t x) {
     t << "\n/* sensor " << static_cast<long long>(i) << ": \"" << comment_safe(s.name)
       << "\" on finger \"" << comment_safe(s.finger) << "\", " << comment_safe(s.model)
       << "; calibration model " << comment_safe(cal->model)
-      << (ft.least_squares ? ", least-squares nodes" : ", sampled nodes") << " */\n";
+      << (ft.least_squares ? ", least-squares nodes" : ", sampled nodes") << "\n"
+      << " *   fitted " << comment_safe(cal->date.empty() ? "undated" : "on logs of " + cal->date)
+      << " by foldhand " << comment_safe(cal->fit_tool_version) << ", RMSE "
+      << decimal(cal->metrics.rmse_n * 1e3, 1) << " mN ("
+      << decimal(cal->metrics.rmse_percent_fs, 3) << " % of the calibrated range), "
+      << static_cast<long long>(cal->metrics.samples_used) << " samples\n";
+    for (size_t k = 0; k < cal->input_files.size(); ++k)
+      t << " *   log " << comment_safe(cal->input_files[k]) << " sha256 "
+        << comment_safe(k < cal->input_sha256.size() ? cal->input_sha256[k] : "") << "\n";
+    if (ft.clamped_below_zero)
+      t << " *   the fitted curve is " << decimal(ft.curve_at_adc_min_n * 1e3, 1) << " mN at code "
+        << static_cast<long long>(cal->adc_min)
+        << ": ADC_MIN is raised to the first code with a force >= 0 (lower codes read as it)\n";
+    t << " */\n";
     t.define(P, static_cast<long long>(i));
     t.define(P + "_ADC_MIN_COUNTS", ft.adc_min);
     t.define(P + "_ADC_MAX_COUNTS", ft.adc_max);
     t.define(P + "_ADC_SATURATION_COUNTS", ft.adc_saturation);
     t.define(P + "_TABLE_SHIFT", ft.shift);
-    t.define(P + "_FULL_SCALE_MN",
-             to_int32(cal->full_scale_n * 1e3, csrc, "sensors[" + s.name + "].full_scale_n", "FS"));
+    t.define(P + "_RATED_FULL_SCALE_MN",
+             to_int32(s.full_scale_n * 1e3, hsrc, "sensors[" + s.name + "].full_scale_n",
+                      "rated full scale"),
+             "the sensor's rating (hand file)");
+    t.define(P + "_CALIBRATED_MAX_MN",
+             to_int32(cal->full_scale_n * 1e3, csrc, "sensors[" + s.name + "].full_scale_n",
+                      "calibrated range"),
+             "largest force of the calibration data");
     t.define(P + "_TABLE_MAX_ERROR_UN", static_cast<long long>(std::ceil(ft.max_error_n * 1e6)));
     const long long cell_limit =
         ft.shift == 0 ? 2147483647LL
@@ -485,6 +506,7 @@ static inline int64_t hand_q16_mul(int32_t a_q16, int64_t x) {
     t.assert_(P + "_ADC_MIN_COUNTS + (HAND_FORCE_TABLE_POINTS - 1) * (1L << " + P +
                   "_TABLE_SHIFT) >= " + P + "_ADC_MAX_COUNTS",
               "sensor " + sensor_ids[i] + ": the table covers the valid range");
+    t.assert_(node_macros[0] + " >= 0", "sensor " + sensor_ids[i] + ": no negative force");
     for (int k = 0; k + 1 < np; ++k)
       t.assert_(node_macros[k] + " <= " + node_macros[k + 1] + " && (long long)" +
                     node_macros[k + 1] + " - " + node_macros[k] + " <= " + P + "_CELL_LIMIT_MN",
@@ -853,7 +875,7 @@ std::string GeneratedHeader::summary_json(const std::string& out_path) const {
     const ForceTable& t = force_tables[i];
     nlohmann::ordered_json s;
     s["sensor"] = sensor_names[i];
-    s["identifier"] = "HAND_SENSOR_" + c_identifier(sensor_names[i]);
+    s["identifier"] = "HAND_SENSOR_" + c_identifier_without_kind(sensor_names[i], "SENSOR");
     s["points"] = t.points;
     s["shift"] = t.shift;
     s["adc_min"] = t.adc_min;

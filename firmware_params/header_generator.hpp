@@ -15,7 +15,9 @@ namespace foldhand::firmware {
 
 // Bumped whenever a name, a unit or a format of the header changes; the firmware can refuse a
 // header it was not written for.
-inline constexpr int kHeaderSchemaVersion = 1;
+// 2: identifiers without the repeated kind (HAND_SERVO_THUMB_…), _RATED_FULL_SCALE_MN and
+// _CALIBRATED_MAX_MN instead of _FULL_SCALE_MN, force tables clamped at 0 mN.
+inline constexpr int kHeaderSchemaVersion = 2;
 
 struct HeaderOptions {
   int table_points = 33;                    // ADC→force nodes per sensor: 17 or 33

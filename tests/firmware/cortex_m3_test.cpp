@@ -91,7 +91,8 @@ TEST_F(CortexM3, QemuOutputEqualsHostBitForBit) {
   EXPECT_TRUE(r_->arm == r_->host) << "Cortex-M3 and host outputs differ";
   EXPECT_TRUE(r_->host_cxx == r_->host) << "C++ and C host outputs differ";
   // The hash the firmware reports is the generator's.
-  EXPECT_EQ(r_->arm.substr(0, 13), "H 1 " + r_->header.source_hash.substr(0, 8) + "\n");
+  EXPECT_EQ(r_->arm.substr(0, 13), "H " + std::to_string(kHeaderSchemaVersion) + " " +
+                                       r_->header.source_hash.substr(0, 8) + "\n");
 }
 
 TEST_F(CortexM3, ImageFitsTheStm32f103c8) {
@@ -118,7 +119,8 @@ TEST_F(CortexM3, ForceConversionWithinHalfPercentOfFullScale) {
       EXPECT_EQ(row[2], 2147483647LL) << "sensor " << s << " code " << adc;
       continue;
     }
-    const double ref = cal.force_n(std::clamp(adc, cal.adc_min, cal.adc_max));
+    // The header never returns a negative force: the curve clamped at 0 N is the reference.
+    const double ref = std::max(0.0, cal.force_n(std::clamp(adc, cal.adc_min, cal.adc_max)));
     const double err = std::abs(row[2] / 1000.0 - ref) / cal.full_scale_n * 100.0;
     worst[s] = std::max(worst[s], err);
   }

@@ -88,7 +88,7 @@ TEST_F(HeaderCompile, CompileTimeChecksRejectEditedHeader) {
   }
   // 2. A servo's neutral pulse below its minimum.
   {
-    const std::regex neutral("#define (HAND_SERVO_THUMB_SERVO_PULSE_NEUTRAL_US) [0-9]+");
+    const std::regex neutral("#define (HAND_SERVO_THUMB_PULSE_NEUTRAL_US) [0-9]+");
     ASSERT_TRUE(std::regex_search(*header_, neutral));
     const std::string edited = std::regex_replace(*header_, neutral, "#define $1 100");
     EXPECT_NE(compile_against(edited, kArmCc, main_c, &log), 0) << "min > neutral compiled";

@@ -128,7 +128,7 @@ TEST(HeaderContent, FixedPointConstantsMatchTheHand) {
   EXPECT_EQ(macro(t, "HAND_MAX_FINGERTIP_FORCE_MN"), std::llround(c.max_fingertip_force_n * 1e3));
   EXPECT_EQ(macro(t, "HAND_MAX_TENDON_TENSION_MN"), std::llround(c.max_tendon_tension_n * 1e3));
   for (const auto& s : hand.servos) {
-    const std::string P = "HAND_SERVO_" + c_identifier(s.name);
+    const std::string P = "HAND_SERVO_" + c_identifier_without_kind(s.name, "SERVO");
     EXPECT_EQ(macro(t, P + "_CHANNEL"), s.channel);
     EXPECT_EQ(macro(t, P + "_PULSE_MIN_US"), std::llround(s.pulse_min_us));
     EXPECT_EQ(macro(t, P + "_PULSE_NEUTRAL_US"), std::llround(s.pulse_neutral_us));

@@ -254,11 +254,11 @@ void render_scene(const Scene& scene, const std::string& png_path, int width, in
          num(vhi) + "]\n";
     if (p.h >= 0) {
       // Equal scale: the panel's pixels per mm decide the tic spacing, so labels never touch
-      // (≥ 60 px apart horizontally, ≥ 32 px vertically at the 9-point tic font).
+      // (≥ 45 px apart horizontally, ≥ 26 px vertically: a 9-point label is ≤ 30 × 13 px).
       const double wpx = pw * width - margin_px_h, hpx = ph * height - margin_px_v - 30;
       const double scale = std::min(wpx / (hhi - hlo), hpx / (vhi - vlo));
-      g += "set border\nset xtics " + num(nice_step(60 / scale)) + "\nset ytics " +
-           num(nice_step(32 / scale)) + "\nset xlabel '" + p.xlabel + "'\nset ylabel '" + p.ylabel +
+      g += "set border\nset xtics " + num(nice_step(45 / scale)) + "\nset ytics " +
+           num(nice_step(26 / scale)) + "\nset xlabel '" + p.xlabel + "'\nset ylabel '" + p.ylabel +
            "'\nset grid\n";
     } else {
       g += "unset border\nunset xtics\nunset ytics\nunset xlabel\nunset ylabel\nunset grid\n";
@@ -310,28 +310,33 @@ std::string rgb(const char* c) {
   return std::string("rgb '") + c + "'";
 }
 
-// The hand in its reference posture as thin grey context for point clouds.
+// The hand in its reference posture as context for point clouds: dark grey lines on a white halo,
+// so that they stay visible on top of dense clouds of any colour.
 void add_context_hand(Scene& s, const Hand& hand) {
   const HandDrawing d = draw_hand(hand, reference_posture(hand));
-  Layer frames;
-  frames.style = "lines lw 1 lc rgb '#9a9a9a'";
-  for (const auto& f : d.frames) frames.lines.push_back(f.points_m);
-  for (const auto& f : d.posts) frames.lines.push_back(f.points_m);
-  Layer fingers;
-  fingers.style = "linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#6e6e6e'";
-  for (const auto& f : d.fingers) fingers.lines.push_back(f.points_m);
-  Layer axis;
-  axis.style = "lines lw 1.5 dt '-.' lc rgb '#333333'";
-  axis.lines.push_back(fan_axis(hand).points_m);
+  std::vector<std::vector<Vector3d>> palm, fingers;
+  for (const auto& f : d.frames) palm.push_back(f.points_m);
+  for (const auto& f : d.posts) palm.push_back(f.points_m);
+  for (const auto& f : d.fingers) fingers.push_back(f.points_m);
+  auto add = [&](const std::vector<std::vector<Vector3d>>& lines, const std::string& style) {
+    Layer l;
+    l.lines = lines;
+    l.style = style;
+    s.layers.push_back(l);
+  };
+  add(palm, "lines lw 3.5 lc rgb '#ffffff'");
+  add(fingers, "lines lw 4.5 lc rgb '#ffffff'");
+  add(palm, "lines lw 1.2 lc rgb '#505050'");
+  add(fingers, "linespoints lw 2 pt 7 ps 0.5 lc rgb '#303030'");
+  add({fan_axis(hand).points_m}, "lines lw 1.5 dt '-.' lc rgb '#000000'");
   Layer axis_mark;
   axis_mark.kind = Layer::kPoints;
   axis_mark.views = kTop;
-  axis_mark.style = "points pt 6 ps 1.8 lw 1.5 lc rgb '#333333'";
+  axis_mark.style = "points pt 6 ps 1.8 lw 1.5 lc rgb '#000000'";
   axis_mark.lines.push_back({Vector3d::Zero()});
-  for (auto* l : {&frames, &fingers, &axis, &axis_mark}) s.layers.push_back(*l);
-  s.keys.push_back({"linespoints lw 1.5 pt 7 ps 0.6 lc rgb '#6e6e6e'",
-                    "hand, reference posture (palm adducted)"});
-  s.keys.push_back({"lines lw 1.5 dt '-.' lc rgb '#333333'", "fan (base) axis"});
+  s.layers.push_back(axis_mark);
+  s.keys.push_back({"linespoints lw 2 pt 7 ps 0.7 lc rgb '#303030'", "hand (reference posture)"});
+  s.keys.push_back({"lines lw 1.5 dt '-.' lc rgb '#000000'", "fan (base) axis"});
 }
 
 std::vector<Vector3d> strided(const std::vector<Vector3d>& pts, size_t max) {
@@ -340,6 +345,36 @@ std::vector<Vector3d> strided(const std::vector<Vector3d>& pts, size_t max) {
   std::vector<Vector3d> out;
   for (size_t k = 0; k < pts.size(); k += stride) out.push_back(pts[k]);
   return out;
+}
+
+// The plate's outline: the convex hull (x–y, at height z) of the fan axis point and the corners,
+// counter-clockwise from the axis point and closed, so a frame carrying several fingers is one
+// clean plate. Andrew's monotone chain.
+std::vector<Vector3d> plate_outline(std::vector<Vector3d> pts, double z) {
+  pts.push_back(Vector3d(0, 0, z));
+  std::sort(pts.begin(), pts.end(), [](const Vector3d& a, const Vector3d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Vector3d& o, const Vector3d& a, const Vector3d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Vector3d> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k > 1 ? k - 1 : k);  // the last point repeats the first
+  // Start at the axis point when it is on the outline (it is unless mounts surround the axis).
+  const auto axis =
+      std::find_if(h.begin(), h.end(), [](const Vector3d& p) { return p.x() == 0 && p.y() == 0; });
+  if (axis != h.end()) std::rotate(h.begin(), axis, h.end());
+  h.push_back(h.front());
+  return h;
 }
 
 }  // namespace
@@ -461,14 +496,9 @@ HandDrawing draw_hand(const Hand& hand, const HandPosture& posture, double arrow
       const double l1 = palm.hole_radius_l1_m > 0 ? palm.hole_radius_l1_m : 0.02;
       corners.push_back(Vector3d(l1 * std::sin(a), l1 * std::cos(a), z));
     }
-    std::sort(corners.begin(), corners.end(), [](const Vector3d& a, const Vector3d& b) {
-      return std::atan2(a.x(), a.y()) < std::atan2(b.x(), b.y());
-    });
     Polyline plate;
     plate.frame = static_cast<int>(j);
-    plate.points_m.push_back(Vector3d(0, 0, z));
-    for (const auto& c : corners) plate.points_m.push_back(r * c);
-    plate.points_m.push_back(Vector3d(0, 0, z));
+    for (const auto& c : plate_outline(corners, z)) plate.points_m.push_back(r * c);
     d.frames.push_back(std::move(plate));
   }
   return d;
@@ -505,7 +535,7 @@ HandFigure hand_figure_data(const Hand& hand, const HandFigureOptions& o) {
     std::snprintf(b, sizeof b, "palm %.2f of its fold travel", o.palm_frac);
     f.posture_label += b;
   } else {
-    f.posture_label += "palm fixed (does not fold)";
+    f.posture_label += "palm fixed: it does not fold";
   }
   return f;
 }
@@ -592,8 +622,14 @@ void plot_points_with_hand(const Hand* hand, const std::vector<PointSet>& sets,
     const std::string c = rgb(finger_colour(sets[i].finger >= 0 ? sets[i].finger : int(i)));
     Layer pts;
     pts.kind = Layer::kPoints;
-    pts.style = "points pt 7 ps 0.25 lc " + c;
     pts.lines.push_back(strided(sets[i].points_m, max_points_per_set));
+    // Sparse sets (a grasp's few hundred contacts) drawn larger than dense clouds.
+    const size_t n = pts.lines.back().size();
+    pts.style = std::string("points pt 7 ps ") +
+                (n < 2000   ? "0.6"
+                 : n < 8000 ? "0.35"
+                            : "0.25") +
+                " lc " + c;
     // Behind the hand: insert before the context layers so the hand stays visible on top.
     s.layers.insert(s.layers.begin() + static_cast<long>(i), pts);
     s.keys.insert(s.keys.begin() + static_cast<long>(i),

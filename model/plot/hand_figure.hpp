@@ -55,9 +55,9 @@ struct Arrow {
 // The hand in one posture.
 struct HandDrawing {
   // One closed polygon per palm frame (first point repeated at the end): the plate at
-  // z = layer·d from the fan axis out to the mounts of the fingers it carries (each widened to the
-  // proximal phalanx's width), rotated by Rz(−side·φ); a frame without fingers is drawn from the
-  // axis to its tendon hole.
+  // z = layer·d, the convex outline of the fan axis point and the mounts of the fingers it carries
+  // (each widened to the proximal phalanx's width), starting at the axis, rotated by Rz(−side·φ);
+  // a frame without fingers is drawn from the axis to its tendon hole.
   std::vector<Polyline> frames;
   // One per finger: the flexion joint origins (the first is the mount) and the fingertip last,
   // exactly finger_pose()'s joint[0..n−1] and tip.

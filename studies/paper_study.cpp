@@ -279,7 +279,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
                           static_cast<unsigned long long>(opt.seed));
     const std::string png = "grasping_workspace.png";
     Json j;
-    if (cache.load("fig3e", key, j) && fs::exists(opt.out_dir + "/" + png)) {
+    if (cache.load("fig3e", key, j) &&
+        (j["points"].get<uint64_t>() == 0 || fs::exists(opt.out_dir + "/" + png))) {
       progress("Fig. 3e: cached");
     } else {
       progress("Fig. 3e grasping workspace ...");
@@ -302,7 +303,11 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
           "rgb '#cc3311' title 'contact points of grasp instances'\n",
           folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
           r.grasp_hull_m3 * 1e6, r.eta);
-      io::render_png(opt.out_dir + "/" + png, script, {{"p.dat", d.str()}});
+      // No instance, no figure (gnuplot refuses an empty set): the paragraph says so.
+      if (r.grasp_points.empty())
+        fs::remove(opt.out_dir + "/" + png);
+      else
+        io::render_png(opt.out_dir + "/" + png, script, {{"p.dat", d.str()}});
       j = {{"config", cfg.fingers.size()},
            {"instances", r.instances},
            {"points", r.grasp_points.size()},
@@ -321,7 +326,12 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
         static_cast<unsigned long long>(j["instances"].get<uint64_t>()),
         j["grasp_hull_m3"].get<double>() * 1e6, j["reach_hull_m3"].get<double>() * 1e6,
         j["eta"].get<double>(), j["eta_se"].get<double>()));
-    doc.image(png, "Grasping workspace of the all-finger configuration (Fig. 3e style)");
+    if (j["points"].get<uint64_t>() > 0)
+      doc.image(png, "Grasping workspace of the all-finger configuration (Fig. 3e style)");
+    else
+      doc.paragraph(
+          "No posture of the sample is a grasp instance, so there is nothing to plot; "
+          "more postures (--grasp-samples) may find some.");
     results["grasping_workspace"] = j;
   }
 

@@ -6,6 +6,7 @@
 
 #include "model/hand/hand_extent.hpp"
 #include "model/hand/hand_parameter.hpp"
+#include "model/grasp/grasp_configuration.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_geometry.hpp"
 #include "optimize/springs/torsion.hpp"
@@ -24,6 +25,8 @@ ConstraintValue stress(const std::string& name, const model::TorsionSpringGeomet
 
 std::vector<ConstraintValue> palm_constraints(const model::Hand& hand, const ConstraintSpec& spec) {
   std::vector<ConstraintValue> out;
+  // A fixed palm has no servo, tendon or release to constrain.
+  if (!model::grasp::palm_folds(hand)) return out;
   if (spec.palm_excursion || spec.palm_servo_torque) {
     const model::PalmGeometry g = model::make_palm_geometry(hand);
     const model::Servo& s = hand.servos[static_cast<size_t>(hand.servo_index(hand.palm.servo))];

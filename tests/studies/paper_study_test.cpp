@@ -162,4 +162,26 @@ TEST(PaperStudy, AFailedRunLeavesNoReportFolderAndTheNextResumes) {
   fs::remove_all(d);
 }
 
+// A fixed palm (no palm servo): the study finishes, the folding parts say why they do not apply.
+TEST(PaperStudy, RunsOnAFixedPalmAndSaysWhatDoesNotApply) {
+  const fs::path d =
+      fs::temp_directory_path() / ("foldhand_study_fixed_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  const std::string hand =
+      foldhand::testing::write_variant(foldhand::testing::variant_fixed_palm(), "study_fixed");
+  const CliRun a = run_cli("study paper --quick --samples 2048 --grasp-samples 2048 --hand " +
+                           hand + " --out " + d.string());
+  ASSERT_EQ(a.status, 0) << a.out;
+  const auto j = nlohmann::json::parse(slurp(d / "results.json"));
+  EXPECT_FALSE(j["workspace"].contains("folding"));
+  EXPECT_FALSE(j["palm"]["applicable"].get<bool>());
+  EXPECT_FALSE(j["inhand"]["applicable"].get<bool>());
+  for (const auto& c : j["table1"])
+    if (c["palm"] == "folding") EXPECT_FALSE(c["applicable"].get<bool>());
+  const std::string md = slurp(d / "report.md");
+  EXPECT_NE(md.find("does not fold"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "hand.mjcf.xml"));
+  fs::remove_all(d);
+}
+
 }  // namespace

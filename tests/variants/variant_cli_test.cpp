@@ -14,6 +14,7 @@
 #include <set>
 
 #include "calibrate/calibration.hpp"
+#include "model/grasp/grasp_configuration.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "tests/firmware/firmware_fixture.hpp"
 #include "tests/support/cli_run.hpp"
@@ -44,12 +45,15 @@ class VariantCli : public ::testing::TestWithParam<std::string> {
   void SetUp() override {
     for (auto& v : foldhand::testing::folding_variants())
       if (v.id == GetParam()) hand_ = v.hand;
+    if (GetParam() == "fixed_palm") hand_ = foldhand::testing::variant_fixed_palm();
+    folds_ = foldhand::model::grasp::palm_folds(hand_);
     ASSERT_FALSE(hand_.fingers.empty());
     file_ = foldhand::testing::write_variant(hand_, GetParam());
     dir_ = scratch(GetParam());
   }
   void TearDown() override { fs::remove_all(dir_); }
   Hand hand_;
+  bool folds_ = true;
   std::string file_;
   fs::path dir_;
 };
@@ -84,9 +88,13 @@ TEST_P(VariantCli, Table1NamesTheHandsOwnFingers) {
     for (int s = 0; s < 2; ++s) {
       const Json& c = j["rows"][2 * k + static_cast<size_t>(s)];
       EXPECT_EQ(c["fingers"].get<std::vector<std::string>>().size(), paper[k].size());
-      EXPECT_EQ(c["applicable"].get<bool>(), all) << c.dump();
+      EXPECT_EQ(c["applicable"].get<bool>(), all && (s == 0 || folds_)) << c.dump();
       if (!all) {
         EXPECT_NE(c["reason"].get<std::string>().find("no finger named"), std::string::npos);
+        continue;
+      }
+      if (s == 1 && !folds_) {
+        EXPECT_NE(c["reason"].get<std::string>().find("does not fold"), std::string::npos);
         continue;
       }
       for (size_t i = 0; i < c["config"].size(); ++i)
@@ -126,6 +134,12 @@ TEST_P(VariantCli, GraspTakesFingerNamesAndNumbersAlike) {
 
 TEST_P(VariantCli, WorkspaceOfEveryFinger) {
   for (const char* state : {"fixed", "compliant", "folding"}) {
+    if (std::string(state) == "folding" && !folds_) {
+      const auto r = run_cli("workspace --samples 2048 --state folding --hand " + file_);
+      EXPECT_EQ(r.status, 2) << r.out;
+      EXPECT_NE(r.out.find("does not fold"), std::string::npos) << r.out;
+      continue;
+    }
     const auto r = run_cli(
         std::string("workspace --samples 2048 --json --state ") + state + " --hand " + file_,
         false);
@@ -151,13 +165,15 @@ TEST_P(VariantCli, OptimizeASmallSpec) {
         "variables:\n"
         "  - {path: \"fingers[index].phalanges[0].length_mm\", min: 20, max: 60}\n"
         "objective:\n"
-        "  - {metric: eta, config: [thumb, index, middle], palm: folding, weight: 1}\n"
-        // The default palm springs are over their allowable stress when the palm is closed
-        // (README, model section), as in examples/optimize/: only the finger springs count.
-        "constraints: {spring_stress: fingers}\n"
-        "algorithm: {global: GN_ISRES, local: LN_COBYLA, global_evaluations: 3, "
-        "local_evaluations: 2, seed: 1}\n"
-        "sampling: {samples: 8192, seed: 1, replicates: 2}\n");
+        "  - {metric: eta, config: [thumb, index, middle], palm: " +
+            std::string(folds_ ? "folding" : "adducted") +
+            ", weight: 1}\n"
+            // The default palm springs are over their allowable stress when the palm is closed
+            // (README, model section), as in examples/optimize/: only the finger springs count.
+            "constraints: {spring_stress: fingers}\n"
+            "algorithm: {global: GN_ISRES, local: LN_COBYLA, global_evaluations: 3, "
+            "local_evaluations: 2, seed: 1}\n"
+            "sampling: {samples: 8192, seed: 1, replicates: 2}\n");
   const auto r = run_cli("optimize " + (dir_ / "spec.yaml").string() + " --hand " + file_ +
                          " --out " + (dir_ / "opt").string());
   ASSERT_EQ(r.status, 0) << r.out;
@@ -230,7 +246,7 @@ TEST_P(VariantCli, ExportsHaveEveryJoint) {
 
 INSTANTIATE_TEST_SUITE_P(Hands, VariantCli,
                          ::testing::Values("no_little_longer", "three_fingers", "three_phalanges",
-                                           "six_fingers"),
+                                           "six_fingers", "fixed_palm"),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

@@ -319,7 +319,7 @@ class Run {
       if (!feasible(probe.constraints)) {
         std::string v;
         for (const auto& c : probe.constraints)
-          if (c.g > 1e-9)
+          if (!(c.g <= 1e-9))  // NaN counts as violated, as in feasible()
             v += "\n  " + c.name + ": " + std::to_string(c.value) + " > " +
                  std::to_string(c.limit) + " " + c.unit;
         throw InputError(spec_.source, 0, "constraints",

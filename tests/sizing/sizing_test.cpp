@@ -434,6 +434,10 @@ TEST(SizingOptionsCheck, MalformedOptionsThrow) {
 
 // ---- No-ejection option: every phalanx keeps pushing at the reference grasp ----
 
+// With no ejection required the index cannot reach the 2 N target within the bounds
+// (optimize/sizing/README.md): the result says so, names its blockers, and the largest force it
+// reports is the threshold — sized for just below it every contact pushes (recomputed with the
+// statics), just above it the finger is still infeasible.
 TEST(SizingSolution, NoEjectionKeepsEveryContact) {
   const model::Hand h = model::default_hand();
   SizingOptions opt;
@@ -441,14 +445,25 @@ TEST(SizingSolution, NoEjectionKeepsEveryContact) {
   opt.fingers = {"index"};
   const SizingResult res = size_springs_and_tendons(h, opt);
   const FingerSizing& f = res.fingers.at(0);
-  if (res.converged) {
-    for (double c : f.contact_force_n) EXPECT_GE(c, -1e-9);
-  } else {
-    EXPECT_FALSE(f.blocking.empty()) << f.status;
-  }
-  std::printf("no-ejection index: %s T=%.4g R=%.4g mm k=%.4g,%.4g f=%.4g,%.4g\n", f.status.c_str(),
-              f.tendon_tension_n, f.pulley_radius_m * 1e3, f.dorsal_rate_n_per_m[0],
-              f.dorsal_rate_n_per_m[1], f.contact_force_n[0], f.contact_force_n[1]);
+  EXPECT_FALSE(res.converged);
+  EXPECT_FALSE(f.blocking.empty()) << f.status;
+  const double fmax = f.fingertip_force_max_n;
+  ASSERT_GT(fmax, 0);
+  ASSERT_LT(fmax, opt.fingertip_force_target_n);
+  opt.fingertip_force_target_n = fmax * 0.999;
+  const SizingResult below = size_springs_and_tendons(h, opt);
+  ASSERT_TRUE(below.converged) << below.status;
+  const FingerSizing& g = below.fingers.at(0);
+  std::vector<double> theta;
+  for (const auto& p : h.fingers[1].phalanges)
+    theta.push_back(p.joint_min_rad +
+                    opt.grasp_flexion_fraction * (p.joint_max_rad - p.joint_min_rad));
+  const model::FingerStatics st = statics_at(below.sized_hand, 1, theta, g.tendon_tension_n);
+  for (size_t k = 0; k < theta.size(); ++k)
+    EXPECT_GE(st.contact_force[k], -1e-9) << "phalanx " << k;
+  EXPECT_GE(st.contact_force[theta.size() - 1], opt.fingertip_force_target_n * (1 - 1e-8));
+  opt.fingertip_force_target_n = fmax * 1.01;
+  EXPECT_FALSE(size_springs_and_tendons(h, opt).converged);
 }
 
 // ---- Determinism and the sized hand as input to every command ----
@@ -485,22 +500,120 @@ TEST(SizingSolution, SizedHandIsValidInput) {
   }
 }
 
-TEST(SizingSolution, PrintsTheDefaultHandSizing) {
-  const SizingResult r = size_springs_and_tendons(model::default_hand(), {});
-  for (const auto& f : r.fingers) {
-    std::printf("%-6s %s it=%d R %.3f->%.3f mm, T %.3f->%.3f N, servo %.4f->%.4f N·m, tip %.3f N\n",
-                f.finger.c_str(), f.status.c_str(), f.iterations, f.pulley_radius_before_m * 1e3,
-                f.pulley_radius_m * 1e3, f.tendon_tension_before_n, f.tendon_tension_n,
-                f.servo_torque_before_nm, f.servo_torque_nm, f.fingertip_force_n);
-    for (size_t j = 0; j < f.dorsal_rate_n_per_m.size(); ++j)
-      std::printf("    k%zu %.2f -> %.2f N/m, T*=%.4f N, f=%.3f N\n", j + 1,
-                  f.dorsal_rate_before_n_per_m[j], f.dorsal_rate_n_per_m[j],
-                  f.threshold_tension_n[j], f.contact_force_n[j]);
-    std::string a, v;
-    for (const auto& s : f.active) a += s + " ";
-    for (const auto& s : f.before_violated) v += s + " ";
-    std::printf("    active: %s\n    before violated: %s\n", a.c_str(), v.c_str());
+// The default hand's sizing rebuilt here from the model's own functions (finger statics and
+// Eq. 3), not from the program's tables: R on the larger of the excursion bound and its box bound,
+// T the least tension that meets the fingertip force and full closing at the sized rates, the
+// proximal rate on its lower bound and each distal one the least the 10 % ordering allows, the
+// "before" tension the same least tension at the hand's own rates, and the hand as given breaking
+// exactly the requirements computed here (optimize/sizing/README.md states each of these;
+// bench_sizing prints the figures of its table).
+TEST(SizingSolution, DefaultHandSizingIsRebuiltFromTheModel) {
+  const model::Hand h = model::default_hand();
+  const SizingOptions opt;
+  const SizingResult res = size_springs_and_tendons(h, opt);
+  ASSERT_TRUE(res.converged) << res.status;
+  ASSERT_EQ(res.fingers.size(), h.fingers.size());
+  const double rel = 1e-6;
+  for (size_t fi = 0; fi < h.fingers.size(); ++fi) {
+    const model::Finger& given = h.fingers[fi];
+    const model::Finger& sized = res.sized_hand.fingers[fi];
+    const FingerSizing& f = res.fingers[fi];
+    const model::Servo& servo = h.servos[static_cast<size_t>(h.servo_index(given.servo))];
+    const size_t n = given.phalanges.size();
+    std::vector<double> theta;
+    double E = 0;
+    for (const auto& p : given.phalanges) {
+      theta.push_back(p.joint_min_rad +
+                      opt.grasp_flexion_fraction * (p.joint_max_rad - p.joint_min_rad));
+      E += p.tendon_moment_arm_m * (p.joint_max_rad - p.joint_min_rad);
+    }
+    // Least tension for a finger's rates: the distal force is affine in T (two statics solves
+    // give the line), and full closing needs T·r_j ≥ −τ_dorsal,j(θ_max).
+    auto least_tension = [&](const model::Hand& hh) {
+      const double f1 = statics_at(hh, static_cast<int>(fi), theta, 1.0).contact_force[n - 1];
+      const double f2 = statics_at(hh, static_cast<int>(fi), theta, 2.0).contact_force[n - 1];
+      double T = 1.0 + (opt.fingertip_force_target_n - f1) / (f2 - f1);
+      for (const auto& p : hh.fingers[fi].phalanges)
+        T = std::max(
+            T, -model::dorsal_spring_torque(p.dorsal, p.joint_max_rad) / p.tendon_moment_arm_m);
+      return T;
+    };
+    // Radius: the least servo torque wants R small, the excursion bound and the box hold it up.
+    const double R =
+        std::max(E / servo.travel_rad, given.tendon_pulley_radius_m / opt.radius_factor);
+    EXPECT_NEAR(f.pulley_radius_m, R, rel * R) << f.finger;
+    EXPECT_EQ(sized.tendon_pulley_radius_m, f.pulley_radius_m);
+    const double T = least_tension(res.sized_hand);
+    EXPECT_NEAR(f.tendon_tension_n, T, rel * T) << f.finger;
+    EXPECT_NEAR(f.servo_torque_nm, R * T, rel * R * T) << f.finger;
+    // Rates: proximal on its lower bound; each distal one the least keeping T_{j+1}(s) ≥
+    // (1 + m)·T_j(s) at the samples, T_j(s) = −k_j·u_j(θ_j(s))/r_j (u per unit rate).
+    ASSERT_EQ(f.dorsal_rate_n_per_m.size(), n);
+    EXPECT_NEAR(f.dorsal_rate_n_per_m[0], given.phalanges[0].dorsal.rate_n_per_m / opt.rate_factor,
+                rel * f.dorsal_rate_n_per_m[0])
+        << f.finger;
+    auto per_rate = [&](const model::Phalanx& p, double s) {
+      model::DorsalSpring d = p.dorsal;
+      d.rate_n_per_m = 1;
+      return -model::dorsal_spring_torque(
+                 d, p.joint_min_rad + s * (p.joint_max_rad - p.joint_min_rad)) /
+             p.tendon_moment_arm_m;
+    };
+    for (size_t j = 0; j + 1 < n; ++j) {
+      double k_next = given.phalanges[j + 1].dorsal.rate_n_per_m / opt.rate_factor;
+      for (int b = 0; b < opt.closing_samples; ++b) {
+        const double s = double(b) / (opt.closing_samples - 1);
+        const double c = per_rate(given.phalanges[j], s),
+                     c_next = per_rate(given.phalanges[j + 1], s);
+        if (c_next > 0)
+          k_next =
+              std::max(k_next, (1 + opt.closing_margin) * c / c_next * f.dorsal_rate_n_per_m[j]);
+      }
+      EXPECT_NEAR(f.dorsal_rate_n_per_m[j + 1], k_next, rel * k_next)
+          << f.finger << " joint " << j + 2;
+    }
+    // The reference grasp's contact forces are the statics' at T; the phalanx before the distal
+    // one is pulled off the object (ejection, FingerStatics.StraightFingerEjectsItsProximalPhalanx;
+    // the thumb's proximal phalanx presses, its middle one does not).
+    const model::FingerStatics st = statics_at(res.sized_hand, static_cast<int>(fi), theta, T);
+    for (size_t k = 0; k < n; ++k)
+      EXPECT_NEAR(f.contact_force_n[k], st.contact_force[k], 1e-6) << f.finger << " phalanx " << k;
+    EXPECT_LT(f.contact_force_n[n - 2], 0.0) << f.finger;
+
+    // Before: the hand's own rates and radius at its least tension, and what that breaks.
+    const double T0 = least_tension(h);
+    EXPECT_NEAR(f.tendon_tension_before_n, T0, rel * T0) << f.finger;
+    EXPECT_NEAR(f.servo_torque_before_nm, given.tendon_pulley_radius_m * T0, rel * T0) << f.finger;
+    bool order_broken = false;
+    for (size_t j = 0; j + 1 < n; ++j)
+      for (int b = 0; b < opt.closing_samples; ++b) {
+        const double s = double(b) / (opt.closing_samples - 1);
+        const auto& p = given.phalanges[j];
+        const auto& q = given.phalanges[j + 1];
+        const double t = per_rate(p, s) * p.dorsal.rate_n_per_m;
+        const double t_next = per_rate(q, s) * q.dorsal.rate_n_per_m;
+        if (t > 0 && t_next < (1 + opt.closing_margin) * t * (1 - 1e-6)) order_broken = true;
+      }
+    const bool excursion_short = given.tendon_pulley_radius_m * servo.travel_rad < E * (1 - 1e-6);
+    bool said_order = false, said_excursion = false, said_other = false;
+    for (const auto& v : f.before_violated) {
+      if (v.rfind("proximal_first", 0) == 0)
+        said_order = true;
+      else if (v == "excursion")
+        said_excursion = true;
+      else
+        said_other = true;
+    }
+    EXPECT_EQ(said_order, order_broken) << f.finger;
+    EXPECT_EQ(said_excursion, excursion_short) << f.finger;
+    EXPECT_FALSE(said_other) << f.finger;  // force and closing hold at the least tension
   }
+  // The README's two diagnoses of the hand as given: equal springs break the ordering, and the
+  // thumb's 8 mm pulley cannot take up its tendon in the servo's travel.
+  EXPECT_FALSE(res.fingers[1].before_violated.empty());
+  bool thumb_excursion = false;
+  for (const auto& v : res.fingers[0].before_violated) thumb_excursion |= v == "excursion";
+  EXPECT_TRUE(thumb_excursion);
 }
 
 }  // namespace

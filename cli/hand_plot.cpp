@@ -79,15 +79,17 @@ cli::Command reg(22, [](CLI::App& app) {
   c->add_option("FILE", opts->file, "Hand file (YAML)");
   // Checked in run() (not ->required()) so that a missing --out is refused like every input error.
   c->add_option("--out", opts->out, "PNG to write (atomically; required)");
-  c->add_option(
-      "--flexion-frac", opts->flexion_frac,
-      "Posed flexion joints at this fraction of their range (0 extended, 1 at the limit)");
+  c->add_option("--flexion-frac", opts->flexion_frac,
+                "Posed flexion joints at this fraction of their range (0 extended, 1 at the limit)")
+      ->capture_default_str();
   c->add_option("--palm-frac", opts->palm_frac,
-                "Posed palm at this fraction of its fold travel (0 adducted; a fixed palm stays)");
+                "Posed palm at this fraction of its fold travel (0 adducted; a fixed palm stays)")
+      ->capture_default_str();
   c->add_option("--base-frac", opts->base_frac,
-                "Posed compliant bases at this fraction of their range (0.5: the middle)");
-  c->add_option("--width", opts->width, "Image width in pixels");
-  c->add_option("--height", opts->height, "Image height in pixels");
+                "Posed compliant bases at this fraction of their range (0.5: the middle)")
+      ->capture_default_str();
+  c->add_option("--width", opts->width, "Image width in pixels")->capture_default_str();
+  c->add_option("--height", opts->height, "Image height in pixels")->capture_default_str();
   c->callback([opts] { run(*opts); });
 });
 

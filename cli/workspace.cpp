@@ -89,7 +89,9 @@ cli::Command reg(40, [](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   c->add_option("--threads", o->threads, "Threads (0: all cores)")->check(CLI::Range(0, 256));
   c->add_option("--ply", o->ply, "Write the samples as a PLY point cloud");
-  c->add_option("--plot", o->plot, "Write a PNG plot (Fig. 3 style)");
+  c->add_option("--plot", o->plot,
+                "Write a PNG plot (Fig. 3 style: palmar, front, side and perspective views, the "
+                "hand drawn in)");
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] { run(*o); });
 });

@@ -22,6 +22,7 @@
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
+#include "tests/support/variant_hands.hpp"
 
 namespace fm = foldhand::model;
 namespace fs = std::filesystem;
@@ -486,6 +487,19 @@ TEST(FixedPalm, MovingFramesStillNeedTheirServoAndMechanism) {
   ASSERT_TRUE(r.refused);
   EXPECT_EQ(r.key, "palm.pulley_radius_mm");
   EXPECT_NE(r.what.find("missing required key"), std::string::npos) << r.what;
+}
+
+// The variants the suite builds (tests/support/variant_hands.hpp) are all within the bounds and
+// round-trip byte for byte, the fixed palm (which keeps the default's l1, d, b and pulley
+// without a servo) included.
+TEST(FixedPalm, SuiteVariantsValidateAndRoundTrip) {
+  auto variants = foldhand::testing::folding_variants();
+  variants.push_back({"fixed_palm", foldhand::testing::variant_fixed_palm()});
+  for (const auto& v : variants) {
+    SCOPED_TRACE(v.id);
+    ASSERT_NO_THROW(fm::validate_hand(v.hand, v.id));
+    expect_byte_stable(v.hand);
+  }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "model/io/gnuplot.hpp"
 #include "model/io/sha256.hpp"
 #include "model/io/version.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
 #include "model/workspace/workspace_export.hpp"
 #include "studies/report_document.hpp"
@@ -78,9 +79,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
   PaperStudyOptions opt = options;
   opt.out_dir = folder.path();
   const SectionCache cache(opt.out_dir + "/cache");
-  const bool folds = model::grasp::palm_folds(in.hand);
-  const std::string no_fold_reason =
-      "the palm of this hand does not fold (no palm servo or no moving frame)";
+  const bool folds = model::palm_folds(in.hand);
+  const std::string no_fold_reason = model::palm_fold_refusal(in.hand);
   const uint64_t samples =
       opt.workspace_samples ? opt.workspace_samples : (opt.quick ? (1u << 12) : (1u << 18));
   const std::string base_key = std::string(kVersion) + "|" + in.hand_sha256;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/io/input_error.hpp"
+#include "model/palm/palm_folds.hpp"
 
 namespace foldhand::model::grasp {
 
@@ -20,13 +21,6 @@ const char* palm_mode_name(PalmMode m) {
 
 int thumb_index(const Hand& hand) {
   return hand.finger_index("thumb");
-}
-
-bool palm_folds(const Hand& hand) {
-  if (hand.palm.servo.empty()) return false;
-  for (const auto& f : hand.palm.frames)
-    if (f.side != 0 && f.abduction_max_rad > f.abduction_min_rad) return true;
-  return false;
 }
 
 std::vector<int> parse_finger_list(const std::string& text, const Hand& hand,
@@ -75,8 +69,8 @@ std::string finger_names(const std::vector<int>& fingers, const Hand& hand) {
 }
 
 std::string configuration_not_applicable(const GraspConfiguration& config, const Hand& hand) {
-  if (config.palm == PalmMode::kFolding && !palm_folds(hand))
-    return "the palm of this hand does not fold (no palm servo or no moving frame)";
+  // A fixed palm has no F state (model/palm/palm_folds.hpp says why).
+  if (config.palm == PalmMode::kFolding) return palm_fold_refusal(hand);
   return "";
 }
 

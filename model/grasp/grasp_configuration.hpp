@@ -23,10 +23,6 @@ struct GraspConfiguration {
 // The finger named "thumb", or −1: the paper's Ω must contain it (Sec. III.A).
 int thumb_index(const Hand& hand);
 
-// True when the palm can fold: it has a palm servo and at least one frame that moves. A fixed
-// palm (only the middle frame, no servo) has no F state.
-bool palm_folds(const Hand& hand);
-
 // Parses a comma-separated list of finger names or 1-based numbers (mixed is fine), checks it
 // against the hand and returns ascending 0-based indices. Errors are InputError under `key`.
 std::vector<int> parse_finger_list(const std::string& text, const Hand& hand,

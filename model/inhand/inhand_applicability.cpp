@@ -3,6 +3,7 @@
 #include "model/grasp/grasp_configuration.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/kinematics/finger_chain.hpp"
+#include "model/palm/palm_folds.hpp"
 
 namespace foldhand::model::inhand {
 
@@ -18,7 +19,7 @@ std::string inhand_not_applicable(const Hand& hand) {
                    "thumb is finger " +
                        std::to_string(t + 1);
   }
-  if (!grasp::palm_folds(hand))
+  if (!model::palm_folds(hand))
     return "the rotation is driven by folding the palm, and the palm of this hand does not fold";
   for (int i = 0; i < kInHandFingers; ++i) {
     const Finger& f = hand.fingers[static_cast<size_t>(i)];

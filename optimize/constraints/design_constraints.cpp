@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/grasp/grasp_configuration.hpp"
 #include "model/hand/hand_extent.hpp"
 #include "model/hand/hand_parameter.hpp"
-#include "model/grasp/grasp_configuration.hpp"
 #include "model/palm/palm_equilibrium.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_geometry.hpp"
 #include "optimize/springs/torsion.hpp"
 
@@ -26,7 +27,7 @@ ConstraintValue stress(const std::string& name, const model::TorsionSpringGeomet
 std::vector<ConstraintValue> palm_constraints(const model::Hand& hand, const ConstraintSpec& spec) {
   std::vector<ConstraintValue> out;
   // A fixed palm has no servo, tendon or release to constrain.
-  if (!model::grasp::palm_folds(hand)) return out;
+  if (!model::palm_folds(hand)) return out;
   if (spec.palm_excursion || spec.palm_servo_torque) {
     const model::PalmGeometry g = model::make_palm_geometry(hand);
     const model::Servo& s = hand.servos[static_cast<size_t>(hand.servo_index(hand.palm.servo))];

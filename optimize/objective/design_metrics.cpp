@@ -11,6 +11,7 @@
 #include "model/inhand/inhand_applicability.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/number_text.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
 
 namespace foldhand::optimize {
@@ -129,7 +130,7 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
     throw InputError(file, cfg.Mark().line + 1, key + ".config", e.what());
   }
   // Folding by default where the palm folds; a fixed palm has only the adducted state.
-  m.config.palm = model::grasp::palm_folds(hand) ? PalmMode::kFolding : PalmMode::kAdducted;
+  m.config.palm = model::palm_folds(hand) ? PalmMode::kFolding : PalmMode::kAdducted;
   if (node["palm"]) {
     try {
       m.config.palm = model::grasp::parse_palm_mode(node["palm"].as<std::string>());

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "model/grasp/grasp_configuration.hpp"
+#include "model/palm/palm_folds.hpp"
 
 namespace foldhand::studies {
 namespace {
@@ -125,14 +126,14 @@ const char* verdict_text(Verdict v) {
 std::vector<Table1Row> table1_rows(const model::Hand& hand,
                                    const std::vector<std::vector<int>>& extra_configs) {
   std::vector<Table1Row> rows;
-  const bool folds = model::grasp::palm_folds(hand);
+  const bool folds = model::palm_folds(hand);
   const auto finish = [&](Table1Row& r) {
     r.u.palm = PalmMode::kAdducted;
     r.f.palm = PalmMode::kFolding;
     if (!r.not_applicable.empty()) {
       r.u.not_applicable = r.f.not_applicable = r.not_applicable;
     } else if (!folds) {
-      r.f.not_applicable = "the palm of this hand does not fold (no palm servo or no moving frame)";
+      r.f.not_applicable = model::palm_fold_refusal(hand);
     }
   };
   for (const auto& p : model::grasp::paper_table1()) {

@@ -16,6 +16,7 @@
 #include "calibrate/calibration.hpp"
 #include "model/grasp/grasp_configuration.hpp"
 #include "model/hand/hand_yaml.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "tests/firmware/firmware_fixture.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/variant_hands.hpp"
@@ -46,7 +47,7 @@ class VariantCli : public ::testing::TestWithParam<std::string> {
     for (auto& v : foldhand::testing::folding_variants())
       if (v.id == GetParam()) hand_ = v.hand;
     if (GetParam() == "fixed_palm") hand_ = foldhand::testing::variant_fixed_palm();
-    folds_ = foldhand::model::grasp::palm_folds(hand_);
+    folds_ = foldhand::model::palm_folds(hand_);
     ASSERT_FALSE(hand_.fingers.empty());
     file_ = foldhand::testing::write_variant(hand_, GetParam());
     dir_ = scratch(GetParam());

@@ -301,6 +301,10 @@ TEST(HandPlotCli, WritesAPngForTheDefaultHandAndVariants) {
        fht::write_variant(fht::variant_three_phalanges(), "plot_three_phalanges"),
        "--flexion-frac 0.2 --palm-frac 0 --base-frac 1 --width 900 --height 700", 900, 700},
       {"eight_fingers", fht::write_variant(eight_fingers(), "plot_eight"), "", 1600, 1200},
+      {"four_phalanges", fht::write_variant(four_phalanges(), "plot_four_phalanges"), "", 1600,
+       1200},
+      {"fixed_palm", fht::write_variant(fht::variant_fixed_palm(), "plot_fixed_palm"),
+       "--palm-frac 1", 1600, 1200},
       {"thumb_little_side", fht::write_variant(thumb_little_side(), "plot_thumb_little"), "", 1600,
        1200},
   };

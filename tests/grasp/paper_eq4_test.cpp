@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <random>
 #include <vector>
 
@@ -170,54 +169,59 @@ TEST(PaperEq4, SeesNoTendonForceInAStraightFinger) {
 }
 
 TEST(PaperEq4, DisagreementOverTheJointRangesIsQuantified) {
-  // The figures quoted in model/statics/README.md: uniform postures of every finger of the
-  // default hand at T = 5 N. Eq. 4 on the routing against (a) virtual work with the model's
-  // constant moment arms (what the grasp analysis uses) and (b) virtual work with the routing's
-  // r_eff (the same torques as Eq. 4's forces, so only the joint reactions differ).
+  // Uniform postures of every finger of the default hand at T = 5 N, Eq. 4 on the routing against
+  // virtual work with (a) the model's constant moment arms and (b) the routing's r_eff. What the
+  // statics README says of them, each checked against its reason (bench_grasp's PaperEq4 benchmark
+  // prints the README's percentages and quantiles):
+  //  - the distal phalanx presses in both models at every posture: virtual work gives f_n =
+  //    τ_n / a_n, and τ_n = T r_n + τ_dorsal(γ) ≥ T r_n + τ_dorsal(γ_max) > 0 (the spring
+  //    stretches with flexion; r_eff ≥ r); Eq. 4's F_n is positive too (the README's claim,
+  //    asserted), so the contact states differ only on proximal phalanges;
+  //  - they do differ there: Eq. 4 leaves out the joint reactions, so some proximal state is
+  //    not virtual work's, and |f − F| is of the order of the loads, not rounding;
+  //  - r_eff / r = cos(γ/2) + 2 sin(γ/2) rises over the ranges (γ/2 < atan 2), so its largest
+  //    excess is the closed form at γ_max.
   const Hand h = default_hand();
   std::mt19937 rng(15);
-  struct Tally {
-    long rows = 0, same = 0, distal = 0, distal_same = 0;
-    std::vector<double> diff;
-  } tally[2];
-  double arm_dev = 0;
-  for (int f = 0; f < 5; ++f)
+  for (int f = 0; f < 5; ++f) {
+    const Phalanx& d = h.fingers[f].phalanges.back();
+    ASSERT_GT(kT * d.tendon_moment_arm_m + dorsal_spring_torque(d.dorsal, d.joint_max_rad), 0.0)
+        << "finger " << f;
+  }
+  long rows[2] = {0, 0}, proximal_disagree[2] = {0, 0}, large[2] = {0, 0};
+  double arm_dev = 0, arm_dev_bound = 0;
+  for (int f = 0; f < 5; ++f) {
+    for (const Phalanx& p : h.fingers[f].phalanges)
+      arm_dev_bound = std::max(
+          arm_dev_bound, std::cos(p.joint_max_rad / 2) + 2.0 * std::sin(p.joint_max_rad / 2) - 1.0);
     for (int trial = 0; trial < 2000; ++trial) {
       const auto q = random_posture(h.fingers[f], rng);
       const PaperEq4 e = paper_eq4(h.fingers[f], q.data() + 2, kT);
       for (int v = 0; v < 2; ++v) {
         const FingerStatics s =
             statics_of(h, f, v == 0 ? h.fingers[f] : with_routing_arms(h.fingers[f], e), q.data());
-        Tally& t = tally[v];
         for (int k = 0; k < e.n; ++k) {
           const bool a = s.contact_force[k] > 1e-6, b = e.force[k] > 1e-6;
-          ++t.rows;
-          t.same += a == b;
+          ++rows[v];
           if (k == e.n - 1) {
-            ++t.distal;
-            t.distal_same += a == b;
+            ASSERT_TRUE(a) << "virtual work, finger " << f << " trial " << trial;
+            ASSERT_TRUE(b) << "Eq. 4, finger " << f << " trial " << trial;
+          } else {
+            proximal_disagree[v] += a != b;
           }
-          t.diff.push_back(std::abs(s.contact_force[k] - e.force[k]));
+          large[v] += std::abs(s.contact_force[k] - e.force[k]) > 0.1 * kT;
         }
       }
       for (int k = 0; k < e.n; ++k)
         arm_dev =
             std::max(arm_dev, e.moment_arm[k] / h.fingers[f].phalanges[k].tendon_moment_arm_m - 1);
     }
-  for (int v = 0; v < 2; ++v) {
-    Tally& t = tally[v];
-    std::sort(t.diff.begin(), t.diff.end());
-    const double agree = double(t.same) / double(t.rows);
-    const double agree_distal = double(t.distal_same) / double(t.distal);
-    const double median = t.diff[t.diff.size() / 2], p90 = t.diff[t.diff.size() * 9 / 10];
-    std::cout << "Eq. 4 vs virtual work (" << (v == 0 ? "constant r" : "routing r_eff")
-              << "): contact state agrees on " << 100 * agree << " % of phalanges ("
-              << 100 * agree_distal << " % of distal ones); |f − F| median " << median
-              << " N, 90th percentile " << p90 << " N at T = " << kT << " N\n";
-    RecordProperty(v == 0 ? "state_agreement_constant_r" : "state_agreement_r_eff",
-                   std::to_string(agree));
-    EXPECT_GT(median, 0.0);
   }
-  std::cout << "max r_eff / r − 1: " << arm_dev << "\n";
-  EXPECT_LT(arm_dev, 1.25);  // ratio 2: r_eff ∈ [1, 2.23] r over 0 … 116°
+  for (int v = 0; v < 2; ++v) {
+    EXPECT_GT(proximal_disagree[v], 0) << (v == 0 ? "constant r" : "routing r_eff");
+    // More than a tenth of the rows differ by over 0.1 T: a difference of model, not of rounding.
+    EXPECT_GT(large[v], rows[v] / 10) << (v == 0 ? "constant r" : "routing r_eff");
+  }
+  EXPECT_LE(arm_dev, arm_dev_bound + 1e-12);
+  EXPECT_GT(arm_dev, arm_dev_bound - 0.01);  // 2000 uniform postures per finger reach near γ_max
 }

@@ -9,6 +9,7 @@
 #include "cli/command.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/utf8.hpp"
 #include "model/io/version.hpp"
 
 namespace foldhand::cli {
@@ -64,13 +65,15 @@ int main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + s->get_name();
       what = "unknown command '" + std::string(argv[1]) + "' (commands: " + names + ")";
     }
-    std::cerr << "foldhand: error: " << what << " (see '" << cmd << " --help')\n";
+    std::cerr << "foldhand: error: " << io::utf8_escape_invalid(what) << " (see '" << cmd
+              << " --help')\n";
     return 2;
   } catch (const InputError& e) {
-    std::cerr << "foldhand: error: " << e.what() << "\n";
+    // Parsers may echo outside text; what reaches the terminal is always well-formed UTF-8.
+    std::cerr << "foldhand: error: " << io::utf8_escape_invalid(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "foldhand: error: " << e.what() << "\n";
+    std::cerr << "foldhand: error: " << io::utf8_escape_invalid(e.what()) << "\n";
     return 1;
   } catch (...) {
     std::cerr << "foldhand: error: unknown internal error\n";

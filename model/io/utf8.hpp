@@ -56,6 +56,26 @@ inline bool is_valid_utf8(std::string_view s) {
   return utf8_invalid_at(s) == std::string_view::npos;
 }
 
+// `s` with only its ill-formed bytes replaced by \xNN (control characters such as newlines kept):
+// what the CLI prints of any error message, whatever parser produced it.
+inline std::string utf8_escape_invalid(std::string_view s) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const std::size_t bad = utf8_invalid_at(s.substr(i));
+    if (bad == std::string_view::npos) {
+      out.append(s.substr(i));
+      break;
+    }
+    out.append(s.substr(i, bad));
+    char b[8];
+    std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned char>(s[i + bad]));
+    out += b;
+    i += bad + 1;
+  }
+  return out;
+}
+
 // `s` made safe to print in a message: bytes that are not well-formed UTF-8, and C0 control
 // characters and DEL, become \xNN; everything else is kept.
 inline std::string utf8_printable(std::string_view s) {

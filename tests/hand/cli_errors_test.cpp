@@ -89,6 +89,17 @@ TEST_F(CliErrors, CommandLineErrorsHaveThePrefixAndExitTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "h.h"));
 }
 
+// A parser that is not the hand reader (here the sweep spec) may echo the bad bytes in its
+// message; the CLI still prints well-formed UTF-8 and exits 2.
+TEST_F(CliErrors, MessagesFromOtherParsersReachTheTerminalAsUtf8) {
+  const std::string spec =
+      write("s.yaml", std::string("design: grid\nparameters:\n  - {path: \"fingers[ind\xff"
+                                  "ex].phalanges[0].length_mm\", min: 35, max: 50, steps: 2}\n"
+                                  "metrics:\n  - {metric: eta, config: [1, 2, 3], palm: "
+                                  "adducted}\nsamples: 64\nseed: 1\n"));
+  expect_refused("study sweep " + spec + " --out '" + (dir_ / "sw").string() + "'", "\\xff");
+}
+
 TEST_F(CliErrors, HelpAndVersionStillExitZero) {
   for (const char* args :
        {"--help", "--version", "hand --help", "springs torsion --help", "firmware --help"}) {

@@ -306,6 +306,7 @@ TEST(Utf8, WellFormednessFollowsRfc3629) {
   EXPECT_EQ(utf8_invalid_at("\xf0\x9d\x84"), 0u);      // truncated
   EXPECT_EQ(utf8_invalid_at("ok \xc3\xbc \xc3"), 6u);  // truncated after a good 'ü'
   EXPECT_EQ(foldhand::io::utf8_printable("a\xff\x01ü"), "a\\xff\\x01ü");
+  EXPECT_EQ(foldhand::io::utf8_escape_invalid("a\xff\nü\xc3"), "a\\xff\nü\\xc3");
 }
 
 TEST(HandStrings, EveryStringIsCheckedForUtf8OnItsKey) {

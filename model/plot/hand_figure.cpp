@@ -72,7 +72,8 @@ struct Label {
 };
 
 struct Scene {
-  std::string title, subtitle;
+  std::string title;
+  std::vector<std::string> subtitle;  // lines under the title
   std::vector<Layer> layers;
   std::vector<KeyEntry> keys;
   std::vector<Label> labels;
@@ -225,15 +226,19 @@ void render_scene(const Scene& scene, const std::string& png_path, int width, in
 
   // Layout: 2 × 2 panels on the left 81 % of the canvas, the legend in its own column at the
   // right (keys drawn large there, never over the data), the title across the top.
-  const double key_w = 0.19, top = 0.075;
+  // Title and subtitle lines placed in pixels so that they fit any canvas height.
+  const double title_px = 22, line_px = 17;
+  const double top = (title_px + 14 + line_px * double(s.subtitle.size()) + 12) / height;
+  const double key_w = std::max(0.19, 215.0 / width);  // room for an 11-point key line
   const double pw = (1 - key_w) / 2, ph = (1 - top) / 2;
   std::string g;
   g += "set encoding utf8\nset tics font ',9'\nset format '%g'\nset grid lc rgb '#e6e6e6'\n";
-  g += "set label 1 " + io::gnuplot_quote(s.title) +
-       " at screen 0.5,0.975 center font ',14' noenhanced\n";
-  if (!s.subtitle.empty())
-    g += "set label 2 " + io::gnuplot_quote(s.subtitle) +
-         " at screen 0.5,0.948 center font ',10' noenhanced\n";
+  g += "set label 1 " + io::gnuplot_quote(s.title) + " at screen 0.5," +
+       num(1 - title_px / height) + " center font ',14' noenhanced\n";
+  for (size_t k = 0; k < s.subtitle.size(); ++k)
+    g += "set label " + std::to_string(2 + k) + " " + io::gnuplot_quote(s.subtitle[k]) +
+         " at screen 0.5," + num(1 - (title_px + 18 + line_px * double(k)) / height) +
+         " center font ',10' noenhanced\n";
   g += "set multiplot\nunset key\n";
   const double margin_px_h = 75, margin_px_v = 60;  // room for tic labels and axis labels
   for (size_t pi = 0; pi < kPanels.size(); ++pi) {
@@ -286,7 +291,9 @@ void render_scene(const Scene& scene, const std::string& png_path, int width, in
     }
     g += plot.empty() ? "plot NaN notitle\n" : "plot " + plot + "\n";
     for (int k = 10; k < nlabel; ++k) g += "unset label " + std::to_string(k) + "\n";
-    if (pi == 0) g += "unset label 1\nunset label 2\n";
+    if (pi == 0)
+      for (size_t k = 0; k <= s.subtitle.size(); ++k)
+        g += "unset label " + std::to_string(1 + k) + "\n";
   }
   // The legend column: NaN curves carrying only their key sample.
   g += "set origin " + num(1 - key_w) + ",0\nset size " + num(key_w) + "," + num(1 - top) + "\n";
@@ -335,8 +342,8 @@ void add_context_hand(Scene& s, const Hand& hand) {
   axis_mark.style = "points pt 6 ps 1.8 lw 1.5 lc rgb '#000000'";
   axis_mark.lines.push_back({Vector3d::Zero()});
   s.layers.push_back(axis_mark);
-  s.keys.push_back({"linespoints lw 2 pt 7 ps 0.7 lc rgb '#303030'", "hand (reference posture)"});
-  s.keys.push_back({"lines lw 1.5 dt '-.' lc rgb '#000000'", "fan (base) axis"});
+  s.keys.push_back({"linespoints lw 2 pt 7 ps 0.7 lc rgb '#303030'", "hand (reference)"});
+  s.keys.push_back({"lines lw 1.5 dt '-.' lc rgb '#000000'", "fan axis"});
 }
 
 std::vector<Vector3d> strided(const std::vector<Vector3d>& pts, size_t max) {
@@ -544,8 +551,8 @@ void plot_hand(const Hand& hand, const std::string& png_path, const HandFigureOp
   const HandFigure f = hand_figure_data(hand, o);
   Scene s;
   s.title = o.title.empty() ? hand.name + ": palm, fingers, mounts and axes" : o.title;
-  s.subtitle =
-      "solid: posed (" + f.posture_label + "); dashed: reference (extended, palm adducted)";
+  s.subtitle = {"solid: posed, " + f.posture_label,
+                "dashed: reference, every joint extended, compliant bases at 0, palm adducted"};
   // Palm plates: posed filled (translucent) with an outline, reference as dashed outlines.
   for (const auto& pl : f.posed.frames) {
     Layer fill;
@@ -599,13 +606,13 @@ void plot_hand(const Hand& hand, const std::string& png_path, const HandFigureOp
   bases.style = "vectors head filled size screen 0.006,25 lw 2 lc rgb '#1b7837'";
   bases.arrows = f.posed.base_axes;
   s.layers.push_back(bases);
-  s.keys.push_back({"lines lw 1.5 dt 2 lc rgb '#555555'", "reference posture (dashed)"});
-  s.keys.push_back({"filledcurves closed fs transparent solid 0.35 noborder lc rgb '#c8a96e'",
-                    "palm frames, posed"});
-  s.keys.push_back({"lines lw 1 dt 2 lc rgb '#7f7f7f'", "palm frames, adducted"});
-  s.keys.push_back({"lines lw 2 dt '-.' lc rgb '#000000'", "fan (base) axis"});
-  s.keys.push_back({"points pt 5 ps 1.5 lc rgb '#000000'", "finger mounts"});
-  s.keys.push_back({"vectors head filled lw 2 lc rgb '#1b7837'", "compliant-base axes"});
+  s.keys.push_back({"lines lw 1.5 dt 2 lc rgb '#555555'", "reference (dashed)"});
+  s.keys.push_back(
+      {"filledcurves closed fs transparent solid 0.35 noborder lc rgb '#c8a96e'", "palm, posed"});
+  s.keys.push_back({"lines lw 1 dt 2 lc rgb '#7f7f7f'", "palm, adducted"});
+  s.keys.push_back({"lines lw 2 dt '-.' lc rgb '#000000'", "fan axis"});
+  s.keys.push_back({"points pt 5 ps 1.5 lc rgb '#000000'", "mounts"});
+  s.keys.push_back({"vectors head filled lw 2 lc rgb '#1b7837'", "base axes"});
   render_scene(s, png_path, o.width, o.height);
 }
 
@@ -615,7 +622,7 @@ void plot_points_with_hand(const Hand* hand, const std::vector<PointSet>& sets,
   Scene s;
   s.title = title;
   if (hand) {
-    s.subtitle = hand->name;
+    s.subtitle = {hand->name};
     add_context_hand(s, *hand);
   }
   for (size_t i = 0; i < sets.size(); ++i) {

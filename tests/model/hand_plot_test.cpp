@@ -317,6 +317,8 @@ TEST(HandPlotCli, WritesAPngForTheDefaultHandAndVariants) {
     EXPECT_EQ(s.width, c.w) << c.id;
     EXPECT_EQ(s.height, c.h) << c.id;
   }
+  for (const auto& c : cases)
+    if (!c.file.empty()) fs::remove(c.file);
   if (keep_plots()) return;
   if (!HasFailure()) fs::remove_all(dir);  // kept for a look when something failed
 }

@@ -10,6 +10,7 @@
 #include "model/hand/hand_yaml.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/version.hpp"
+#include "model/palm/palm_folds.hpp"
 
 namespace {
 
@@ -49,9 +50,12 @@ std::string summary(const Hand& h, const std::string& source) {
   o += std::string("foldhand: ") + foldhand::kVersion + "\n\n";
 
   const Palm& p = h.palm;
-  o += fmt("palm: l1 %.4g mm, d %.4g mm, b %.4g mm, pulley %.4g mm, servo %s\n",
-           p.hole_radius_l1_m * 1e3, p.layer_offset_d_m * 1e3, p.plate_thickness_b_m * 1e3,
-           p.pulley_radius_m * 1e3, p.servo.c_str());
+  if (const std::string why = foldhand::model::palm_fold_refusal(h); !why.empty())
+    o += "palm: fixed (" + why + ")\n";
+  else
+    o += fmt("palm: l1 %.4g mm, d %.4g mm, b %.4g mm, pulley %.4g mm, servo %s\n",
+             p.hole_radius_l1_m * 1e3, p.layer_offset_d_m * 1e3, p.plate_thickness_b_m * 1e3,
+             p.pulley_radius_m * 1e3, p.servo.c_str());
   o += fmt("  %-10s %4s %5s %16s %10s\n", "frame", "side", "layer", "abduction deg", "hole deg");
   for (const auto& f : p.frames)
     o += fmt("  %-10s %+4d %+5d %7.4g .. %-6.4g %10.4g\n", f.name.c_str(), f.side, f.layer,

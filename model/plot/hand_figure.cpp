@@ -13,6 +13,7 @@
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/kinematics/rotation.hpp"
 #include "model/palm/palm_equilibrium.hpp"
+#include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_geometry.hpp"
 #include "model/palm/palm_interpolator.hpp"
 
@@ -387,12 +388,10 @@ std::vector<Vector3d> plate_outline(std::vector<Vector3d> pts, double z) {
 }  // namespace
 
 bool palm_folds_for_plot(const Hand& hand) {
-  const Palm& p = hand.palm;
-  if (p.servo.empty() || hand.servo_index(p.servo) < 0 || p.tendons.empty()) return false;
-  if (!(p.pulley_radius_m > 0)) return false;
-  for (const PalmFrame& f : p.frames)
-    if (f.side != 0) return true;
-  return false;
+  // The project's one rule (model/palm/palm_folds.hpp), plus what the fold table needs to be
+  // solved.
+  return palm_folds(hand) && hand.servo_index(hand.palm.servo) >= 0 &&
+         hand.palm.pulley_radius_m > 0;
 }
 
 HandPosture reference_posture(const Hand& hand) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <sstream>
 
 #include "model/io/input_error.hpp"
 #include "model/palm/palm_folds.hpp"
@@ -29,9 +28,16 @@ std::vector<int> parse_finger_list(const std::string& text, const Hand& hand,
   std::string names;
   for (int i = 0; i < n; ++i) names += (i ? ", " : "") + hand.fingers[static_cast<size_t>(i)].name;
   std::vector<int> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  // Split on every comma, so that an empty item ("thumb," or "thumb,,index") is an error rather
+  // than silently dropped as std::getline would drop a trailing one.
+  std::vector<std::string> items(1);
+  for (char ch : text) {
+    if (ch == ',')
+      items.emplace_back();
+    else
+      items.back() += ch;
+  }
+  for (std::string item : items) {
     // Trim blanks so "thumb, index" reads as a user means it.
     const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
     item = b == std::string::npos ? "" : item.substr(b, e - b + 1);

@@ -251,3 +251,52 @@ INSTANTIATE_TEST_SUITE_P(Hands, VariantCli,
                          [](const auto& info) { return info.param; });
 
 }  // namespace
+
+namespace {
+
+// `table1` and `grasp` on the built-in hand: the JSON a script reads, the seed reproducing the
+// bytes (and another seed not), bad configurations refused with exit 2 and the option named.
+TEST(Table1Cli, JsonKeysSeedsAndRefusals) {
+  const std::string args = "table1 --samples 2048 --json --seed 7";
+  const auto a = run_cli(args, false), b = run_cli(args, false);
+  ASSERT_EQ(a.status, 0) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  const Json j = Json::parse(a.out);
+  for (const char* k : {"version", "hand_file", "hand_sha256", "samples", "seed", "units", "rows",
+                        "trends", "min_instances"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["seed"], 7);
+  ASSERT_EQ(j["rows"].size(), 10u);  // five paper configurations × (U, F) on the paper's hand
+  for (const char* k : {"config", "fingers", "paper_config", "palm", "applicable", "samples",
+                        "instances", "eta", "eta_se", "mssv", "mssv_se", "mvm", "mvm_se", "paper"})
+    EXPECT_TRUE(j["rows"][0].contains(k)) << k;
+  EXPECT_EQ(j["rows"][0]["config"], j["rows"][0]["paper_config"]);  // the paper's own hand
+  const auto c = run_cli("table1 --samples 2048 --json --seed 8", false);
+  ASSERT_EQ(c.status, 0);
+  EXPECT_NE(Json::parse(c.out)["rows"], j["rows"]);  // another point set, other estimates
+  for (const char* bad : {"index,middle", "thumb,thumb", "thumb,9", "thumb,"}) {
+    const auto r = run_cli(std::string("table1 --samples 1024 --config ") + bad);
+    EXPECT_EQ(r.status, 2) << bad << r.out;
+    EXPECT_NE(r.out.find("foldhand: error:"), std::string::npos) << bad;
+    EXPECT_NE(r.out.find("--config"), std::string::npos) << bad;
+  }
+}
+
+TEST(GraspCli, JsonKeysAndSeeds) {
+  const auto a =
+      run_cli("grasp --config thumb,index,middle --palm folding --samples 2048 --json", false);
+  ASSERT_EQ(a.status, 0) << a.out;
+  const Json j = Json::parse(a.out);
+  for (const char* k : {"version", "config", "palm", "samples", "seed", "instances", "eta",
+                        "eta_se", "mssv", "mvm", "ssv", "vm", "hand_sha256"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["config"], Json::array({1, 2, 3}));
+  EXPECT_EQ(j["palm"], "folding");
+  const auto b = run_cli("grasp --config 1,2,3 --palm folding --samples 2048 --json", false);
+  EXPECT_EQ(a.out, b.out);
+  const auto r = run_cli("grasp --config 2,3");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("must contain the thumb"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -171,7 +171,7 @@ TEST(PaperEq4, SeesNoTendonForceInAStraightFinger) {
 TEST(PaperEq4, DisagreementOverTheJointRangesIsQuantified) {
   // Uniform postures of every finger of the default hand at T = 5 N, Eq. 4 on the routing against
   // virtual work with (a) the model's constant moment arms and (b) the routing's r_eff. What the
-  // statics README says of them, each checked against its reason (bench_grasp's PaperEq4 benchmark
+  // statics README says of them, each checked against its reason (bench_grasp's paper_eq4 benchmark
   // prints the README's percentages and quantiles):
   //  - the distal phalanx presses in both models at every posture: virtual work gives f_n =
   //    τ_n / a_n, and τ_n = T r_n + τ_dorsal(γ) ≥ T r_n + τ_dorsal(γ_max) > 0 (the spring

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -84,31 +85,84 @@ TEST(InHand, RejectsBadInput) {
   EXPECT_THROW(ih::simulate_inhand(h, {0.065, 0.011}, o), std::invalid_argument);
 }
 
-// The grasp search either finds a grasp or says, criterion by criterion, why not (and never
-// produces a NaN on the way: the search is closed-form geometry, Ceres and wrench_balance).
+// On the built-in hand and the opposed-thumb example no tripod fingertip grasp exists
+// (model/inhand/README.md: the thumb never faces index and middle), so the search must refuse,
+// and its message must count what each criterion kept: the grid is 2 sphere placements for each
+// of grasp_grid_thumb thumb postures × grasp_grid_fingers² index/middle postures, and every
+// criterion only removes candidates, so the counts never rise along the chain and the last
+// (balanced within the friction cones) is 0. No NaN on the way: the search is closed-form
+// geometry, Ceres and wrench_balance.
 TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
+  const ih::InHandOptions opt;
+  const long grid = 2L * opt.grasp_grid_thumb * opt.grasp_grid_fingers * opt.grasp_grid_fingers;
+  const std::regex counts(
+      "([0-9]+) candidate placements, ([0-9]+) touch the sphere with all three pads, ([0-9]+) "
+      "clear the palm, ([0-9]+) touch within ([0-9]+) deg of the pad normals, ([0-9]+) leave the "
+      "thumb servo its margin, ([0-9]+) are balanced within the friction cones");
   for (const Hand& h : {foldhand::model::default_hand(), opposed_hand()}) {
+    std::string m;
     try {
-      const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
-      EXPECT_FALSE(r.steps.empty());
+      ih::simulate_inhand(h, {0.065, 0.011}, opt);
+      ADD_FAILURE() << "a tripod grasp on " << h.name;
+      continue;
     } catch (const std::invalid_argument& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("candidate placements"), std::string::npos) << m;
-      EXPECT_NE(m.find("friction cones"), std::string::npos) << m;
-      EXPECT_EQ(m.find("nan"), std::string::npos) << m;
+      m = e.what();
     }
+    EXPECT_EQ(m.rfind("no tripod fingertip grasp of a 65", 0), 0u) << m;
+    EXPECT_EQ(m.find("nan"), std::string::npos) << m;
+    std::smatch c;
+    ASSERT_TRUE(std::regex_search(m, c, counts)) << m;
+    EXPECT_EQ(std::stol(c[1]), grid) << m;
+    EXPECT_EQ(std::stol(c[5]), static_cast<long>(opt.pad_half_angle_deg)) << m;
+    const long chain[] = {std::stol(c[1]), std::stol(c[2]), std::stol(c[3]),
+                          std::stol(c[4]), std::stol(c[6]), std::stol(c[7])};
+    for (int i = 1; i < 6; ++i) EXPECT_LE(chain[i], chain[i - 1]) << "criterion " << i << ": " << m;
+    EXPECT_EQ(chain[5], 0) << m;
   }
 }
 
+// inhand_table3 against a second route to the same figures: each row is simulate_inhand of that
+// Table III object on the same hand (a grasp found: its rotation, translation and steps; none:
+// the search's own message as the note), with the paper's degrees and millimetres converted to
+// SI once. On the tripod-thumb hand (short runs) the 65 mm sphere is grasped and the 100 mm one
+// is not (model/inhand/README.md), so both branches are exercised.
 TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
-  const auto rows = ih::inhand_table3(opposed_hand());
+  const Hand h = tripod_hand();
+  ih::InHandOptions opt;
+  opt.steps = 1;  // short runs: the comparison, not the rotation, is the point here
+  opt.substeps = 1;
+  opt.palm_travel_fraction = 0.05;
+  opt.grasp_periods = 5;
+  opt.continuation_increment_deg = 0.2;
+  const auto objects = ih::table3_objects();
+  const auto rows = ih::inhand_table3(h, opt);
+  ASSERT_EQ(rows.size(), objects.size());
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_NEAR(rows[0].paper_rotation_rad, 25.1 * M_PI / 180, 1e-12);
-  EXPECT_NEAR(rows[1].paper_translation_m, 12.4e-3, 1e-12);
-  for (const auto& r : rows)
-    if (!r.simulated) {
-      EXPECT_FALSE(r.note.empty()) << r.name;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const auto& o = objects[i];
+    EXPECT_EQ(row.name, o.name);
+    EXPECT_EQ(row.object.diameter_m, o.object.diameter_m);
+    EXPECT_EQ(row.object.mass_kg, o.object.mass_kg);
+    EXPECT_NEAR(row.paper_rotation_rad, o.paper_rotation_deg * M_PI / 180, 1e-15);
+    EXPECT_NEAR(row.paper_translation_m, o.paper_translation_mm / 1000, 1e-15);
+    try {
+      const ih::InHandResult r = ih::simulate_inhand(h, o.object, opt);
+      EXPECT_TRUE(row.simulated) << row.name;
+      EXPECT_EQ(row.completed, r.completed) << row.name;
+      EXPECT_EQ(row.rotation_rad, r.rotation_rad) << row.name;
+      EXPECT_EQ(row.translation_m, r.translation_norm_m) << row.name;
+      EXPECT_EQ(row.steps.size(), r.steps.size()) << row.name;
+      EXPECT_EQ(row.max_residual_n, r.max_residual_n) << row.name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_FALSE(row.simulated) << row.name;
+      EXPECT_TRUE(row.steps.empty()) << row.name;
+      EXPECT_EQ(row.rotation_rad, 0.0) << row.name;
+      EXPECT_EQ(row.note, e.what()) << row.name;
     }
+  }
+  EXPECT_TRUE(rows[0].simulated) << rows[0].note;
+  EXPECT_FALSE(rows[2].simulated);
 }
 
 // Equilibrium, Eq. 10 and the friction cones at every recorded step.

@@ -21,6 +21,7 @@
 #include "model/io/version.hpp"
 #include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/plot/hand_figure.hpp"
 #include "model/workspace/workspace_export.hpp"
 #include "studies/report_document.hpp"
 #include "studies/staged_folder.hpp"
@@ -106,6 +107,28 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
                 in.hand_sha256 + "`), foldhand " + kVersion +
                 ". Units: lengths in mm, volumes in cm³, angles in degrees (computed in SI).");
 
+  // ---- The hand itself, first: what every number below is about (model/plot/) ----
+  {
+    const std::string key = base_key + "|hand_figure";
+    const std::string png = "hand.png";
+    Json j;
+    if (cache.load("hand_figure", key, j) && fs::exists(opt.out_dir + "/" + png)) {
+      progress("hand figure: cached");
+    } else {
+      progress("hand figure ...");
+      model::plot::HandFigureOptions ho;
+      if (folds) ho.palm_table = &table();
+      model::plot::plot_hand(in.hand, opt.out_dir + "/" + png, ho);
+      j = {{"png", png}};
+      cache.store("hand_figure", key, j);
+    }
+    doc.image(png,
+              "The hand studied: palm frames, fingers extended with the palm adducted (dashed) and "
+              "at half of every joint's range, half the base range and half the fold travel "
+              "(solid), mounts, fan axis and compliant-base axes, in three orthographic views and "
+              "one perspective");
+  }
+
   // ---- Reachable workspace, Fig. 3b–d ----
   doc.heading(2, "Reachable workspace (Fig. 3b–d)");
   doc.paragraph(format(
@@ -141,7 +164,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
       w.keep_points = true;
       const auto r = model::reachable_workspace(
           in.hand, w, w.state == model::HandState::kFolding ? &table() : nullptr);
-      model::plot_workspace(r, opt.out_dir + "/" + png,
+      model::plot_workspace(&in.hand, r, opt.out_dir + "/" + png,
                             std::string("Reachable workspace, ") + state);
       j = model::workspace_to_json(r, {in.hand_source, in.hand_sha256});
       cache.store(std::string("workspace_") + state, key, j);
@@ -293,21 +316,16 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
       go.seed = opt.seed;
       go.keep_points = true;
       const auto r = model::grasp::grasp_analysis(in.hand, cfg, go, folds ? &table() : nullptr);
-      std::ostringstream d;
-      for (const auto& p : r.grasp_points)
-        d << p.x() * 1e3 << ' ' << p.y() * 1e3 << ' ' << p.z() * 1e3 << '\n';
-      const std::string script = format(
-          "set title 'Grasping workspace P (Eq. 2), all fingers, %s palm: %llu instances, "
-          "hull %.1f cm^3, eta = %.3f'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z "
-          "[mm]'\nset view 60,30\nset view equal xyz\nsplot 'p.dat' with points pt 7 ps 0.3 lc "
-          "rgb '#cc3311' title 'contact points of grasp instances'\n",
-          folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
-          r.grasp_hull_m3 * 1e6, r.eta);
-      // No instance, no figure (gnuplot refuses an empty set): the paragraph says so.
+      // No instance, no figure (nothing to draw): the paragraph says so.
       if (r.grasp_points.empty())
         fs::remove(opt.out_dir + "/" + png);
       else
-        io::render_png(opt.out_dir + "/" + png, script, {{"p.dat", d.str()}});
+        model::plot::plot_grasp_workspace(
+            in.hand, r.grasp_points, opt.out_dir + "/" + png,
+            format("Grasping workspace P (Eq. 2), all fingers, %s palm: %llu instances, hull %.1f "
+                   "cm^3, eta = %.3f",
+                   folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
+                   r.grasp_hull_m3 * 1e6, r.eta));
       j = {{"config", cfg.fingers.size()},
            {"instances", r.instances},
            {"points", r.grasp_points.size()},

@@ -651,7 +651,7 @@ void plot_grasp_workspace(const Hand& hand, const std::vector<PointSet>& sets,
 
 void plot_grasp_workspace(const Hand& hand, const std::vector<Eigen::Vector3d>& points,
                           const std::string& png_path, const std::string& title) {
-  plot_grasp_workspace(hand, {PointSet{"contact points of grasp instances", points, 0}}, png_path,
+  plot_grasp_workspace(hand, {PointSet{"grasp contacts", points, 0}}, png_path,
                        title);
 }
 

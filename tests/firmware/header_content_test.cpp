@@ -113,16 +113,63 @@ TEST(HeaderContent, SourceHashChangesWhenAnyInputChanges) {
   EXPECT_EQ(seen.size(), variants.size() + 1) << "two different inputs gave the same hash";
 }
 
-// Constants against values computed here from the hand's SI fields (deg/N is mdeg/mN).
+// Constants against values computed here from the hand's SI fields (deg/N is mdeg/mN). The Q16
+// gains are checked for what they mean, not by repeating the generator's llround(x·65536): the
+// physical gains are read from the hand file's text (deg/N, ms: the units the file states), each
+// Q16 value divided by 2^16 must be the nearest representable number (within half an LSB), and
+// the header's own PD step, compiled and run on the host, must give the PD law's closed form
+// u = kp·e + (kd/T)·(e − e_prev) in mdeg to within 1 mdeg (|e| < 10^4 mN: the Q16 error of each
+// gain is ≤ 2^-17, so ≤ 0.08 mdeg a term, plus the rounding of each product to 0.5 mdeg).
 TEST(HeaderContent, FixedPointConstantsMatchTheHand) {
   const model::Hand hand = model::default_hand();
   const std::string t = generate_hand_params_header(make_inputs(hand), HeaderOptions{}).text;
   const auto& c = hand.control;
   EXPECT_EQ(macro(t, "HAND_THUMB_FORCE_SETPOINT_MN"), 1961);  // 200 g · 9.80665 m/s² = 1961.33 mN
-  EXPECT_EQ(macro(t, "HAND_THUMB_KP_MDEG_PER_MN_Q16"), std::llround(c.kp_deg_per_n * 65536));
-  EXPECT_EQ(macro(t, "HAND_THUMB_KD_MDEG_S_PER_MN_Q16"), std::llround(c.kd_deg_s_per_n * 65536));
-  EXPECT_EQ(macro(t, "HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16"),
-            std::llround(c.kd_deg_s_per_n / c.loop_period_s * 65536));
+  const std::string yaml = model::hand_to_yaml(hand);
+  auto file_value = [&](const std::string& key) {
+    std::smatch m;
+    if (!std::regex_search(yaml, m, std::regex("\\n  " + key + ": ([-+0-9.eE]+)\\n")))
+      throw std::runtime_error("hand file has no control." + key);
+    return std::stod(m[1]);
+  };
+  const double kp = file_value("kp_deg_per_n"), kd = file_value("kd_deg_s_per_n");
+  const double period_s = file_value("loop_period_ms") / 1000;
+  const double lsb = 1.0 / 65536;
+  const long long kp_q = macro(t, "HAND_THUMB_KP_MDEG_PER_MN_Q16");
+  const long long kd_q = macro(t, "HAND_THUMB_KD_MDEG_S_PER_MN_Q16");
+  const long long kd_step_q = macro(t, "HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16");
+  EXPECT_LE(std::abs(kp_q * lsb - kp), lsb / 2 * (1 + 1e-12)) << kp_q;
+  EXPECT_LE(std::abs(kd_q * lsb - kd), lsb / 2 * (1 + 1e-12)) << kd_q;
+  EXPECT_LE(std::abs(kd_step_q * lsb - kd / period_s), lsb / 2 * (1 + 1e-12)) << kd_step_q;
+
+  // The PD step in C: from start-up, a reading of 0 (e = setpoint, no derivative on the first
+  // step), then readings giving e = −3000 mN and e = +4000 mN.
+  const int setpoint = 1961;
+  const std::string dir = scratch_dir("pd");
+  write_text(dir + "/hand_params.h", t);
+  write_text(dir + "/pd.c",
+             "#include <stdio.h>\n#include \"hand_params.h\"\nint main(void) {\n"
+             "  hand_thumb_pd_state s;\n  hand_thumb_pd_init(&s);\n"
+             "  printf(\"%ld\\n\", (long)hand_thumb_pd_step(&s, 0));\n"
+             "  printf(\"%ld\\n\", (long)hand_thumb_pd_step(&s, " +
+                 std::to_string(setpoint + 3000) +
+                 "));\n"
+                 "  printf(\"%ld\\n\", (long)hand_thumb_pd_step(&s, " +
+                 std::to_string(setpoint - 4000) + "));\n  return 0;\n}\n");
+  std::string log;
+  ASSERT_EQ(
+      run("gcc -std=c99 " + kStrict + " -I" + dir + " " + dir + "/pd.c -o " + dir + "/pd", &log), 0)
+      << log;
+  ASSERT_EQ(run(dir + "/pd", &log), 0) << log;
+  std::istringstream out(log);
+  long u1 = 0, u2 = 0, u3 = 0;
+  out >> u1 >> u2 >> u3;
+  ASSERT_TRUE(out) << log;
+  const double kd_step = kd / period_s;
+  EXPECT_NEAR(u1, kp * setpoint, 1.0) << log;
+  EXPECT_NEAR(u2, kp * -3000 + kd_step * (-3000 - setpoint), 1.0) << log;
+  EXPECT_NEAR(u3, kp * 4000 + kd_step * (4000 + 3000), 1.0) << log;
+  std::filesystem::remove_all(dir);
   EXPECT_EQ(macro(t, "HAND_THUMB_LOOP_PERIOD_US"), std::llround(c.loop_period_s * 1e6));
   EXPECT_EQ(macro(t, "HAND_THUMB_OUTPUT_CLAMP_MDEG"), std::llround(c.output_clamp_deg * 1e3));
   EXPECT_EQ(macro(t, "HAND_MAX_FINGERTIP_FORCE_MN"), std::llround(c.max_fingertip_force_n * 1e3));

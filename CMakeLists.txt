@@ -54,9 +54,17 @@ set(FOLDHAND_VERSION ${PROJECT_VERSION})
 
 # One library per pipeline stage; each folder globs its own sources so that adding a file needs no
 # edit here.
+# Subfolders that are libraries of their own (their own dependencies, e.g. MuJoCo) are left out of
+# their parent folder's glob.
+set(FOLDHAND_OWN_LIBRARY_DIRS studies/benchmark)
 function(foldhand_library name dir)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   list(FILTER srcs EXCLUDE REGEX "/examples?/")
+  foreach(own ${FOLDHAND_OWN_LIBRARY_DIRS})
+    if(NOT own STREQUAL dir)
+      list(FILTER srcs EXCLUDE REGEX "/${own}/")
+    endif()
+  endforeach()
   if(srcs)
     add_library(${name} STATIC ${srcs})
   else()
@@ -79,19 +87,29 @@ foldhand_library(foldhand_model model
 foldhand_library(foldhand_calibrate calibrate foldhand_model)
 foldhand_library(foldhand_firmware_params firmware_params foldhand_model foldhand_calibrate)
 foldhand_library(foldhand_optimize optimize foldhand_model NLopt::nlopt)
-foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldhand_calibrate)
+# Table II in MuJoCo (studies/benchmark/): Debian's libmujoco-dev, linked privately so that its
+# include paths reach no other target.
+find_package(mujoco REQUIRED)
+foldhand_library(foldhand_benchmark studies/benchmark foldhand_model)
+target_link_libraries(foldhand_benchmark PRIVATE mujoco::mujoco)
+foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldhand_calibrate
+  foldhand_benchmark)
 
 # The command-line front end: one file per subcommand under cli/, registered at static-init time.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(foldhand ${cli_srcs})
 target_include_directories(foldhand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(foldhand PRIVATE CLI11::CLI11)
-target_link_libraries(foldhand PRIVATE foldhand_studies foldhand_firmware_params foldhand_optimize
-  foldhand_calibrate foldhand_model)
+target_link_libraries(foldhand PRIVATE foldhand_studies foldhand_benchmark foldhand_firmware_params
+  foldhand_optimize foldhand_calibrate foldhand_model)
 
 if(FOLDHAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The benchmark's tests run MuJoCo themselves (tests/benchmark/).
+  if(TARGET test_benchmark)
+    target_link_libraries(test_benchmark PRIVATE foldhand_benchmark mujoco::mujoco)
+  endif()
 endif()
 if(FOLDHAND_BUILD_BENCH)
   add_subdirectory(bench)

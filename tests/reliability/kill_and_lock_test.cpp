@@ -1,0 +1,320 @@
+// The promises under failure (issue 19 items 3–4): a long run killed with SIGKILL at any moment
+// leaves no truncated or invalid output file, the run resumed after a chain of kills ends with
+// the same bytes as an uninterrupted run, and two runs never write into one folder at once.
+//
+// Kill moments are drawn from a seeded generator (the seed is in each test), uniform over the
+// uninterrupted run's wall time, so every phase of the run is hit and a failure is repeatable.
+// Outputs that carry a measured duration (a sweep point's `seconds`, the optimiser's journal and
+// result timings) are compared with those fields removed: they differ between any two runs.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "model/io/output_lock.hpp"
+#include "tests/support/cli_run.hpp"
+#include "tests/support/variant_hands.hpp"
+
+namespace fs = std::filesystem;
+using foldhand::testing::run_cli;
+using foldhand::testing::slurp;
+using Json = nlohmann::json;
+
+namespace {
+
+fs::path scratch(const std::string& tag) {
+  const fs::path d =
+      fs::temp_directory_path() / ("foldhand_rel_" + tag + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Starts the CLI with `args` (split on spaces; no argument here contains one), output discarded.
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(FOLDHAND_CLI));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FOLDHAND_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+double run_timed(const std::vector<std::string>& args, int* status) {
+  const auto t0 = std::chrono::steady_clock::now();
+  *status = wait_exit(spawn(args));
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Every output file is whole: JSON and YAML parse, a PNG ends with its IEND chunk, CSV and
+// Markdown end with a newline. A JSON-lines journal may end in a torn line (its reader
+// recovers it, which the resumed run then shows), every line before it must parse.
+void expect_every_file_whole(const fs::path& dir, const std::string& when) {
+  if (!fs::exists(dir)) return;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string p = e.path().string(), ext = e.path().extension().string();
+    const std::string text = slurp(e.path());
+    if (e.path().filename().string().find(".tmp") != std::string::npos) continue;  // staging
+    if (ext == ".json") {
+      EXPECT_NO_THROW((void)Json::parse(text)) << when << ": " << p;
+    } else if (ext == ".yaml") {
+      EXPECT_NO_THROW((void)YAML::Load(text)) << when << ": " << p;
+    } else if (ext == ".png") {
+      ASSERT_GE(text.size(), 20u) << when << ": " << p;
+      EXPECT_EQ(text.substr(1, 3), "PNG") << when << ": " << p;
+      EXPECT_EQ(text.substr(text.size() - 8, 4), "IEND") << when << ": " << p;
+    } else if (ext == ".csv" || ext == ".md") {
+      EXPECT_TRUE(!text.empty() && text.back() == '\n') << when << ": " << p;
+    } else if (ext == ".jsonl") {
+      size_t start = 0;
+      while (true) {
+        const size_t nl = text.find('\n', start);
+        if (nl == std::string::npos) break;  // the torn tail, if any
+        EXPECT_NO_THROW((void)Json::parse(text.substr(start, nl - start))) << when << ": " << p;
+        start = nl + 1;
+      }
+    }
+  }
+}
+
+// A file's content for comparison: JSON without the measured-duration keys, else the bytes.
+std::string comparable(const fs::path& p) {
+  const std::string text = slurp(p);
+  const auto strip = [](Json& j, auto&& self) -> void {
+    if (j.is_object()) {
+      for (const char* k : {"seconds", "wall_s", "compute_seconds"}) j.erase(k);
+      for (auto& [k, v] : j.items()) self(v, self);
+    } else if (j.is_array()) {
+      for (auto& v : j) self(v, self);
+    }
+  };
+  const std::string ext = p.extension().string();
+  if (ext == ".json") {
+    Json j = Json::parse(text);
+    strip(j, strip);
+    return j.dump();
+  }
+  if (ext == ".jsonl") {
+    std::string out;
+    size_t start = 0, nl;
+    while ((nl = text.find('\n', start)) != std::string::npos) {
+      Json j = Json::parse(text.substr(start, nl - start));
+      strip(j, strip);
+      out += j.dump() + "\n";
+      start = nl + 1;
+    }
+    return out;
+  }
+  return text;
+}
+
+// Relative path → comparable content of every file of a finished run (the study cache and the
+// optimiser's progress log are bookkeeping, not results, and are left out).
+std::map<std::string, std::string> outputs(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (rel.rfind("cache/", 0) == 0) continue;
+    m[rel] = comparable(e.path());
+  }
+  return m;
+}
+
+// Runs `args` once into `ref` (the reference), then the same run into `out` killed `kills` times
+// at seeded moments, each restart with `resume_args` appended, then once to completion; every
+// file must be whole after every kill, and the final outputs equal the reference.
+void kill_chain(const std::string& tag, std::vector<std::string> args,
+                const std::vector<std::string>& resume_args, const fs::path& ref,
+                const fs::path& out, uint64_t seed, int kills = 20,
+                const std::vector<fs::path>& also_check = {}) {
+  auto with_out = [&](const fs::path& o, bool resume) {
+    std::vector<std::string> a = args;
+    a.push_back("--out");
+    a.push_back(o.string());
+    if (resume) a.insert(a.end(), resume_args.begin(), resume_args.end());
+    return a;
+  };
+  int status = -1;
+  const double t = run_timed(with_out(ref, false), &status);
+  ASSERT_EQ(status, 0) << tag << ": the uninterrupted run failed";
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> when(0.0, t);
+  int completed_early = 0;
+  for (int k = 0; k < kills; ++k) {
+    const pid_t pid = spawn(with_out(out, k > 0));
+    const double delay = when(rng);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    kill(pid, SIGKILL);
+    if (wait_exit(pid) == 0) ++completed_early;  // finished before the kill: resumes nothing
+    const std::string at =
+        tag + " after kill " + std::to_string(k + 1) + " at " + std::to_string(delay) + " s";
+    expect_every_file_whole(out, at);
+    for (const auto& p : also_check) expect_every_file_whole(p, at);
+  }
+  ASSERT_EQ(run_timed(with_out(out, true), &status) >= 0, true);
+  ASSERT_EQ(status, 0) << tag << ": the resumed run failed";
+  const auto a = outputs(ref), b = outputs(out);
+  EXPECT_EQ(a.size(), b.size()) << tag;
+  for (const auto& [rel, content] : a) {
+    ASSERT_TRUE(b.count(rel)) << tag << ": the resumed run lacks " << rel;
+    EXPECT_TRUE(b.at(rel) == content) << tag << ": " << rel << " differs after kills and resume";
+  }
+  // Most kills must land inside the run, or the test shows nothing.
+  EXPECT_LT(completed_early, kills / 2) << tag;
+}
+
+const char* kSweep =
+    "design: grid\n"
+    "parameters:\n"
+    "  - {path: \"fingers[index].phalanges[0].length_mm\", min: 38, max: 50, steps: 6}\n"
+    "metrics:\n"
+    "  - {metric: eta, config: [thumb, index, middle], palm: adducted}\n"
+    "  - {metric: mssv, config: [thumb, index, middle], palm: adducted}\n"
+    "samples: 8192\nseed: 3\n";
+
+TEST(KillAndResume, StudySweep) {
+  const fs::path d = scratch("sweep");
+  std::ofstream(d / "sweep.yaml") << kSweep;
+  kill_chain("study sweep", {"study", "sweep", (d / "sweep.yaml").string(), "--threads", "1"}, {},
+             d / "ref", d / "out", 19);
+  fs::remove_all(d);
+}
+
+TEST(KillAndResume, StudyPaper) {
+  const fs::path d = scratch("study");
+  const std::string hand =
+      foldhand::testing::write_variant(foldhand::testing::variant_three_fingers(), "rel_study");
+  // The study writes DIR.partial and swaps it in: both must be whole after every kill.
+  kill_chain(
+      "study paper",
+      {"study", "paper", "--quick", "--samples", "2048", "--grasp-samples", "4096", "--hand", hand},
+      {}, d / "ref", d / "out", 23, 20, {d / "out.partial"});
+  EXPECT_FALSE(fs::exists(d / "out.partial"));
+  fs::remove_all(d);
+}
+
+TEST(KillAndResume, Optimize) {
+  const fs::path d = scratch("opt");
+  std::ofstream(d / "spec.yaml")
+      << "variables:\n"
+         "  - {path: \"fingers[index].phalanges[0].length_mm\", min: 35, max: 55}\n"
+         "  - {path: \"fingers[index].phalanges[1].length_mm\", min: 30, max: 50}\n"
+         "objective:\n"
+         "  - {metric: eta, config: [thumb, index, middle], palm: adducted, weight: 1}\n"
+         "constraints: {spring_stress: fingers}\n"
+         "algorithm: {global: GN_ISRES, local: LN_COBYLA, global_evaluations: 12, "
+         "local_evaluations: 6, seed: 1}\n"
+         "sampling: {samples: 8192, seed: 1, replicates: 2}\n";
+  kill_chain("optimize", {"optimize", (d / "spec.yaml").string(), "--threads", "1"}, {"--resume"},
+             d / "ref", d / "out", 29);
+  fs::remove_all(d);
+}
+
+TEST(KillAndResume, CalibrateFitReport) {
+  const fs::path d = scratch("calib");
+  ASSERT_EQ(run_cli("calibrate generate --out " + (d / "logs").string()).status, 0);
+  std::vector<std::string> logs;
+  for (const auto& e : fs::directory_iterator(d / "logs"))
+    if (e.path().extension() == ".csv" || e.path().extension() == ".tsv")
+      logs.push_back(e.path().string());
+  ASSERT_FALSE(logs.empty());
+  std::sort(logs.begin(), logs.end());
+  // One single-file log per run is enough: the fit and its report are one computation, so the
+  // promise is "whole files after any kill, the same bytes when run again".
+  const std::string one = logs.front();
+  std::vector<std::string> args = {"calibrate", "fit", one, "--report", (d / "rep").string()};
+  int status = -1;
+  std::vector<std::string> ref = args;
+  ref[4] = (d / "ref_rep").string();
+  ref.push_back("--out");
+  ref.push_back((d / "ref.json").string());
+  const double t = run_timed(ref, &status);
+  if (status != 0) GTEST_FAIL() << "calibrate fit on " << one << " failed";
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> when(0.0, t);
+  args.push_back("--out");
+  args.push_back((d / "calib.json").string());
+  for (int k = 0; k < 20; ++k) {
+    const pid_t pid = spawn(args);
+    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    kill(pid, SIGKILL);
+    wait_exit(pid);
+    expect_every_file_whole(d / "rep", "calibrate fit after kill " + std::to_string(k + 1));
+    if (fs::exists(d / "calib.json")) EXPECT_NO_THROW((void)Json::parse(slurp(d / "calib.json")));
+  }
+  ASSERT_EQ(run_timed(args, &status) >= 0, true);
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(comparable(d / "calib.json"), comparable(d / "ref.json"));
+  const auto a = outputs(d / "ref_rep"), b = outputs(d / "rep");
+  EXPECT_EQ(a.size(), b.size());
+  for (const auto& [rel, content] : a) {
+    ASSERT_TRUE(b.count(rel)) << rel;
+    if (rel.find(".md") == std::string::npos)  // the report names its own folder's files
+      EXPECT_TRUE(b.at(rel) == content) << rel;
+  }
+  fs::remove_all(d);
+}
+
+// Two runs into one folder: while one holds it, every writer command is refused at once with
+// exit 2 and the lock named; released (the holder gone), the next run proceeds.
+TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefused) {
+  const fs::path d = scratch("lock");
+  std::ofstream(d / "sweep.yaml") << kSweep;
+  {
+    const foldhand::io::OutputLock held((d / "out").string());
+    for (const std::string& cmd :
+         {"study sweep " + (d / "sweep.yaml").string() + " --out " + (d / "out").string(),
+          "study paper --quick --out " + (d / "out").string(),
+          "optimize " + (d / "sweep.yaml").string() + " --out " + (d / "out").string()}) {
+      const auto r = run_cli(cmd);
+      EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
+      EXPECT_NE(r.out.find("another foldhand run is writing into this folder"), std::string::npos)
+          << r.out;
+      EXPECT_NE(r.out.find("pid " + std::to_string(getpid())), std::string::npos) << r.out;
+    }
+    EXPECT_FALSE(fs::exists(d / "out" / "points")) << "a refused run wrote";
+  }
+  // Two shards started together into one folder: one runs, the other is refused or waits its
+  // turn; either way the folder ends with one sweep's points, equal to a run alone.
+  const std::vector<std::string> a = {
+      "study",     "sweep", (d / "sweep.yaml").string(), "--out", (d / "both").string(),
+      "--threads", "1"};
+  const pid_t p1 = spawn(a), p2 = spawn(a);
+  const int s1 = wait_exit(p1), s2 = wait_exit(p2);
+  EXPECT_TRUE(s1 == 0 || s2 == 0) << s1 << " " << s2;
+  EXPECT_TRUE((s1 == 0 || s1 == 2) && (s2 == 0 || s2 == 2)) << s1 << " " << s2;
+  int status = -1;
+  run_timed({"study", "sweep", (d / "sweep.yaml").string(), "--out", (d / "alone").string(),
+             "--threads", "1"},
+            &status);
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(outputs(d / "both"), outputs(d / "alone"));
+  fs::remove_all(d);
+}
+
+}  // namespace

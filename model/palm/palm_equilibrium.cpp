@@ -1,9 +1,11 @@
 #include "model/palm/palm_equilibrium.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
+#include "model/palm/palm_solver.hpp"
 #include "model/solvers/jet_nlp.hpp"
 
 namespace foldhand::model {
@@ -35,8 +37,12 @@ struct PalmProblem {
 // the route rests on a stop (the closed palm) the split between tendon and stops is indeterminate
 // and Ipopt's multiplier is arbitrary there; we report the least tension that holds the frames on
 // their compression stops, max_j −(∂E/∂φ_j)/(∂L_t/∂φ_j): what the servo must at least provide.
+//
+// Whether a tendon whose route rests wholly on stops is taut at all comes from the solver:
+// Ipopt's multiplier (`taut[t]` = λ_t > 0), or for the dense solver (whose active-set multiplier
+// may give the whole load to the stops in that degenerate case) λ_t > 0 or no slack.
 std::vector<double> tendon_tensions(const PalmGeometry& g, const PalmState& state,
-                                    const std::vector<double>& ipopt_lambda) {
+                                    const std::vector<bool>& taut) {
   using J = ceres::Jet<double, kMaxMovingFrames>;
   std::vector<J> phi(g.frames.size());
   std::vector<int> var(g.frames.size(), -1);
@@ -66,7 +72,7 @@ std::vector<double> tendon_tensions(const PalmGeometry& g, const PalmState& stat
       }
     }
     double tension = free_count > 0 ? free_sum / free_count : hold;
-    if (free_count == 0 && ipopt_lambda[t] <= 0) tension = 0;  // slack tendon
+    if (free_count == 0 && !taut[t]) tension = 0;  // slack tendon
     out.push_back(std::max(0.0, tension));
   }
   return out;
@@ -103,62 +109,121 @@ double full_release(const PalmGeometry& g) {
   return s;
 }
 
-PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
-                                       const PalmState* start) {
-  if (g.moving.size() > static_cast<size_t>(kMaxMovingFrames)) {
-    throw std::runtime_error("palm equilibrium: at most " + std::to_string(kMaxMovingFrames) +
-                             " moving frames are supported");
-  }
-  PalmProblem problem{g, closed_tendon_lengths(g)};
-  for (double& b : problem.budget) b += release_m;
-  if (g.moving.empty()) {
-    // A fixed palm (only side-0 frames): one posture, nothing to solve; Ipopt has no variables.
-    PalmEquilibrium eq;
-    eq.state = closed_palm(g);
-    eq.energy_j = palm_spring_energy(g, eq.state.frame_angles.data());
-    for (size_t t = 0; t < g.tendons.size(); ++t) {
-      eq.tendon_tension_n.push_back(0.0);
-      eq.tendon_slack_m.push_back(std::max(0.0, release_m));
-    }
-    return eq;
-  }
+namespace {
 
-  JetNlpBounds bounds;
-  std::vector<double> x0;
-  for (int j : g.moving) {
-    const auto& f = g.frames[static_cast<size_t>(j)];
-    bounds.x_lower.push_back(f.min);
-    bounds.x_upper.push_back(f.max);
-    // Start from the warm start, or mid-travel; Ipopt pushes it inside the bounds.
-    x0.push_back(start ? start->frame_angles[static_cast<size_t>(j)] : 0.5 * (f.min + f.max));
-  }
-  bounds.g_lower.assign(g.tendons.size(), -kNoBound);
-  bounds.g_upper.assign(g.tendons.size(), 0.0);
-
-  const JetNlpResult r = solve_jet_nlp<kMaxMovingFrames>(problem, bounds, x0);
-  if (!r.success) {
-    throw std::runtime_error("palm equilibrium did not converge at release " +
-                             std::to_string(release_m * 1e3) + " mm: " + r.status);
-  }
+// Frame angles, energy, slacks and tensions of the equilibrium at the moving frames' angles `x`.
+PalmEquilibrium finish_equilibrium(const PalmGeometry& g, const std::vector<double>& budget,
+                                   const std::vector<double>& x,
+                                   const std::vector<bool>& taut_if_on_stops) {
   PalmEquilibrium eq;
-  eq.iterations = r.iterations;
   eq.state.frame_angles.assign(g.frames.size(), 0.0);
   for (size_t i = 0; i < g.moving.size(); ++i) {
     // Ipopt stays within the bounds up to its tolerance; clamp the last ulps.
     const auto& f = g.frames[static_cast<size_t>(g.moving[i])];
-    eq.state.frame_angles[static_cast<size_t>(g.moving[i])] = std::clamp(r.x[i], f.min, f.max);
+    eq.state.frame_angles[static_cast<size_t>(g.moving[i])] = std::clamp(x[i], f.min, f.max);
   }
   eq.energy_j = palm_spring_energy(g, eq.state.frame_angles.data());
-  const std::vector<double> tensions = tendon_tensions(g, eq.state, r.lambda);
+  const std::vector<double> tensions = tendon_tensions(g, eq.state, taut_if_on_stops);
   double total = 0;
   for (size_t t = 0; t < g.tendons.size(); ++t) {
     eq.tendon_tension_n.push_back(tensions[t]);
     eq.tendon_slack_m.push_back(std::max(
-        0.0,
-        problem.budget[t] - tendon_length(g, static_cast<int>(t), eq.state.frame_angles.data())));
+        0.0, budget[t] - tendon_length(g, static_cast<int>(t), eq.state.frame_angles.data())));
     total += tensions[t];
   }
   eq.servo_torque_nm = g.pulley_radius * total;
+  return eq;
+}
+
+void check_size(const PalmGeometry& g) {
+  if (g.moving.size() > static_cast<size_t>(kMaxMovingFrames)) {
+    throw std::runtime_error("palm equilibrium: at most " + std::to_string(kMaxMovingFrames) +
+                             " moving frames are supported");
+  }
+}
+
+// A fixed palm (only side-0 frames): one posture, nothing to solve.
+PalmEquilibrium fixed_palm_equilibrium(const PalmGeometry& g, double release_m) {
+  PalmEquilibrium eq;
+  eq.state = closed_palm(g);
+  eq.energy_j = palm_spring_energy(g, eq.state.frame_angles.data());
+  for (size_t t = 0; t < g.tendons.size(); ++t) {
+    eq.tendon_tension_n.push_back(0.0);
+    eq.tendon_slack_m.push_back(std::max(0.0, release_m));
+  }
+  return eq;
+}
+
+std::vector<double> budgets(const PalmGeometry& g, double release_m) {
+  std::vector<double> b = closed_tendon_lengths(g);
+  for (double& v : b) v += release_m;
+  return b;
+}
+
+// The warm start, or mid-travel.
+std::vector<double> start_point(const PalmGeometry& g, const PalmState* start) {
+  std::vector<double> x0;
+  for (int j : g.moving) {
+    const auto& f = g.frames[static_cast<size_t>(j)];
+    x0.push_back(start ? start->frame_angles[static_cast<size_t>(j)] : 0.5 * (f.min + f.max));
+  }
+  return x0;
+}
+
+}  // namespace
+
+PalmEquilibrium solve_palm_equilibrium_ipopt(const PalmGeometry& g, double release_m,
+                                             const PalmState* start, double tolerance) {
+  check_size(g);
+  PalmProblem problem{g, budgets(g, release_m)};
+  if (g.moving.empty()) return fixed_palm_equilibrium(g, release_m);
+
+  JetNlpBounds bounds;
+  for (int j : g.moving) {
+    const auto& f = g.frames[static_cast<size_t>(j)];
+    bounds.x_lower.push_back(f.min);
+    bounds.x_upper.push_back(f.max);
+  }
+  bounds.g_lower.assign(g.tendons.size(), -kNoBound);
+  bounds.g_upper.assign(g.tendons.size(), 0.0);
+
+  // Ipopt pushes the start inside the bounds.
+  JetNlpOptions options;
+  options.tolerance = tolerance;
+  const JetNlpResult r =
+      solve_jet_nlp<kMaxMovingFrames>(problem, bounds, start_point(g, start), options);
+  if (!r.success) {
+    throw std::runtime_error("palm equilibrium did not converge at release " +
+                             std::to_string(release_m * 1e3) + " mm: " + r.status);
+  }
+  std::vector<bool> taut;
+  for (double l : r.lambda) taut.push_back(l > 0);
+  PalmEquilibrium eq = finish_equilibrium(g, problem.budget, r.x, taut);
+  eq.iterations = r.iterations;
+  eq.solver = PalmSolver::kIpopt;
+  return eq;
+}
+
+PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
+                                       const PalmState* start) {
+  check_size(g);
+  if (g.moving.empty()) return fixed_palm_equilibrium(g, release_m);
+  const std::vector<double> budget = budgets(g, release_m);
+  const PalmSqpResult r = solve_palm_sqp(g, budget, start_point(g, start));
+  // The dense solver declines what it was not sized for or did not converge on (an infeasible
+  // step subproblem far from the solution); Ipopt, slower, takes those.
+  if (!r.converged) return solve_palm_equilibrium_ipopt(g, release_m, start);
+  std::vector<bool> taut;
+  std::array<double, 64> phi{};
+  for (size_t i = 0; i < g.moving.size(); ++i) phi[static_cast<size_t>(g.moving[i])] = r.x[i];
+  for (size_t t = 0; t < g.tendons.size(); ++t) {
+    // No slack beyond rounding (1e-15 m on ~3e-2 m lengths): the tendon touches its budget.
+    const double slack = budget[t] - tendon_length(g, static_cast<int>(t), phi.data());
+    taut.push_back(r.lambda[t] > 0 || slack <= 1e-15);
+  }
+  PalmEquilibrium eq = finish_equilibrium(g, budget, r.x, taut);
+  eq.iterations = r.iterations;
+  eq.solver = PalmSolver::kDenseSqp;
   return eq;
 }
 

@@ -188,12 +188,14 @@ TEST(GraspBenchmark, JsonIsByteIdenticalForAFixedSeed) {
   bm::GraspBenchmarkOptions o = quick({sphere(75, 24)}, {{0, 1, 3}});
   o.repeats = 2;
   o.seed = 7;
-  const std::string a = bm::benchmark_json(bm::run_grasp_benchmark(hand, o)).dump(2);
-  const std::string b = bm::benchmark_json(bm::run_grasp_benchmark(hand, o)).dump(2);
+  // The cells only: the seed itself is recorded at the top of the JSON.
+  auto cells = [&] {
+    return bm::benchmark_json(bm::run_grasp_benchmark(hand, o))["cells"].dump(2);
+  };
+  const std::string a = cells(), b = cells();
   EXPECT_EQ(a, b);
   o.seed = 8;
-  const std::string c = bm::benchmark_json(bm::run_grasp_benchmark(hand, o)).dump(2);
-  EXPECT_NE(a, c);
+  EXPECT_NE(a, cells());
 }
 
 // A bad objects file: exit 2, the file, line and key named, nothing written; the reader refuses

@@ -156,10 +156,20 @@ Hand default_hand() {
   // [E] lengths, thicknesses, widths and positions: anthropometric proportions scaled so the
   // adducted, extended hand fits 203 mm × 72 mm × 45 mm: its reference-posture extent
   // (model/hand/hand_extent.hpp) is 180 mm from the axis hub to the middle tip (the wrist part of
-  // the 203 mm is not modelled), 71.8 mm wide (little finger at x = −30.5 mm, whose 14 mm width
-  // reaches −37.5 mm; the thumb's pitched box reaches +34.3 mm) and 36 mm thick
-  // (tests/hand/hand_extent_test.cpp).
+  // the 203 mm is not modelled), 62.5 mm wide and 24 mm thick measured the anthropometric way,
+  // without the thumb (little finger at x = −30.5 mm, whose 14 mm width reaches −37.5 mm; the
+  // index's box reaches +25 mm), 71.8 mm wide and 36.3 mm thick with it (the thumb's pitched box
+  // reaches +34.3 mm) (tests/hand/hand_extent_test.cpp). Without the thumb the four fingers are
+  // 9.5 mm narrower than the published breadth.
   // [E] tendon moment arms 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7.
+  // [E] Thumb mount: the pitched thumb below points along +y and never opposes (its pad's distal
+  // component is −sin θ). Issue 16's evidence-based opposing mounts (MODEL-NOTES §6: MuJoCo
+  // Menagerie shadow_hand "three finger pinch", inspire/allegro/leap hands; Buchholz et al. 1992;
+  // Taylor & Schwarz 1955; CT studies of first-metacarpal rotation), [22, 40, 14] / [90, −20, −135]
+  // and [17, 38, 6] / [90, −30, −135], were checked with the in-hand grasp search and give no
+  // tripod of the 65, 75 or 100 mm sphere on this hand; the nearest mount that does grasp two of
+  // them costs Table I's "folding raises η". Both are recorded in model/inhand/README.md ("Thumb
+  // opposition check"); the choice is left to the lab, so the mount is unchanged.
   using V = Eigen::Vector3d;
   h.fingers = {
       finger("thumb", "thumb", V(22, 40, 14), V(0, -60, 0),

@@ -10,7 +10,9 @@
 
 namespace foldhand::model {
 
-HandExtent hand_extent(const Hand& hand) {
+HandExtent hand_extent(const Hand& hand, bool include_thumb) {
+  // The finger named thumb, like grasp::thumb_index (model/grasp/grasp_configuration.hpp).
+  const int thumb = include_thumb ? -1 : hand.finger_index("thumb");
   HandExtent box;
   bool first = true;
   const auto add = [&](const Eigen::Vector3d& p) {
@@ -36,6 +38,7 @@ HandExtent hand_extent(const Hand& hand) {
     for (int k = 0; k < chain.n; ++k) q[2 + k] = chain.joint_min[k];
     const FingerPose<double> pose = finger_pose(chain, q.data());
     add(pose.joint[0]);
+    if (static_cast<int>(i) == thumb) continue;  // its mount point only (see the header)
     for (int k = 0; k < chain.n; ++k) {
       const Phalanx& ph = f.phalanges[static_cast<size_t>(k)];
       const Eigen::Matrix3d& r = pose.rotation[k];  // x joint axis, y along, z palmar

@@ -50,6 +50,40 @@ TEST(HandExtent, YawedFingerSwingsIntoWidth) {
   EXPECT_NEAR(e.min.x(), -len, 1e-12);
 }
 
+// The thumb is measured the anthropometric way (hand_extent.hpp): its phalanges are left out, its
+// mount point is kept. A thumb swung to stick 100 mm out along +x and +z changes nothing but what
+// its mount point reaches; with include_thumb the box grows to the thumb's straight tip, computed
+// here by hand from the mount and the phalanx boxes.
+TEST(HandExtent, ThumbIsLeftOutButItsMountCounts) {
+  fm::Hand h = fm::default_hand();
+  const int t = h.finger_index("thumb");
+  ASSERT_GE(t, 0);
+  fm::Hand without = h;
+  without.fingers.erase(without.fingers.begin() + t);
+  const fm::HandExtent base = fm::hand_extent(without);
+  fm::Finger& th = h.fingers[static_cast<size_t>(t)];
+  // Roll 90° stands the straight thumb up: its length runs along +z. Its mount lies inside the
+  // thumb-less box, so that box is unchanged.
+  th.mount.position_m = Eigen::Vector3d(0.005, 0.04, 0.0);
+  th.mount.rpy_rad = Eigen::Vector3d(M_PI / 2, 0, 0);
+  const fm::HandExtent e = fm::hand_extent(h);
+  EXPECT_NEAR((e.min - base.min).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((e.max - base.max).norm(), 0.0, 1e-12);
+  // Whole hand: the straight thumb's length along +z, plus the mount height (0) and half the
+  // palmar-face offset of its boxes, which after the roll lie along −y, not z.
+  const fm::HandExtent all = fm::hand_extent(h, true);
+  double len = 0;
+  for (const auto& p : th.phalanges) len += p.length_m;
+  EXPECT_NEAR(all.max.z(), len, 1e-12);
+  // A mount outside the thumb-less box extends it even without the thumb's phalanges.
+  th.mount.position_m = Eigen::Vector3d(0.06, 0.04, 0.0);
+  EXPECT_NEAR(fm::hand_extent(h).max.x(), 0.06, 1e-12);
+  // A hand without a finger named thumb is boxed whole.
+  fm::Hand renamed = h;
+  renamed.fingers[static_cast<size_t>(t)].name = "first";
+  EXPECT_NEAR(fm::hand_extent(renamed).max.z(), len, 1e-12);
+}
+
 TEST(HandExtent, DefaultHandFitsThePublishedEnvelope) {
   const fm::Hand h = fm::default_hand();
   const fm::HandExtent e = fm::hand_extent(h);

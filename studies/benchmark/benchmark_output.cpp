@@ -203,8 +203,10 @@ std::string benchmark_markdown(const GraspBenchmarkResult& r) {
        "m/s², timestep "
     << fmt("%g", p.timestep_s * 1e3)
     << " ms, elliptic friction cones (impratio 10), the hand's μ on the object (condim 4, "
-       "torsional 0.005 m), MuJoCo's default soft contacts (solref 0.02 s, 1; solimp 0.9 0.95 "
-       "0.001). The object rests on a table only it touches (the fingers pass through it: the "
+       "torsional 0.005 m), the object's contacts stiffer than MuJoCo's default (solref "
+    << fmt("%g", p.contact_timeconst_s * 1e3)
+    << " ms, 1; solimp 0.95 0.99 0.001; the default 20 ms lets held objects sink and creep) [E]. "
+       "The object rests on a table only it touches (the fingers pass through it: the "
        "object placed between the open fingers); a cylinder lies with its axis across the "
        "fingers.\n"
     << "- Placement: in the palm plane at the centroid of the configuration's pads with their "

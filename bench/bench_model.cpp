@@ -1,4 +1,5 @@
-// Model benchmarks: chain evaluations per second (double and Jet) and the Monte Carlo workspace.
+// Model benchmarks: chain evaluations per second (double and Jet), the Monte Carlo workspace and
+// the palm equilibrium (dense SQP beside Ipopt).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -6,6 +7,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_equilibrium.hpp"
+#include "model/palm/palm_table.hpp"
 #include "model/workspace/reachable_workspace.hpp"
 
 using namespace foldhand::model;
@@ -65,10 +67,41 @@ void workspace(benchmark::State& state) {
                           static_cast<int64_t>(h.fingers.size()));
 }
 
+// One cold equilibrium (mid-travel start) at half the release: the dense SQP (the default) and
+// Ipopt at its pre-issue-18 tolerance, the same problem in one run.
 void palm_equilibrium(benchmark::State& state) {
   const PalmGeometry g = make_palm_geometry(default_hand());
   const double s = 0.5 * full_release(g);
   for (auto _ : state) benchmark::DoNotOptimize(solve_palm_equilibrium(g, s).energy_j);
+}
+
+void palm_equilibrium_ipopt(benchmark::State& state) {
+  const PalmGeometry g = make_palm_geometry(default_hand());
+  const double s = 0.5 * full_release(g);
+  for (auto _ : state) benchmark::DoNotOptimize(solve_palm_equilibrium_ipopt(g, s).energy_j);
+}
+
+// The 65-row fold table (what `study paper` and the folding workspace build): palm_fold_table
+// (dense SQP, warm-started along the rows) and the same rows solved by Ipopt, warm-started alike.
+void palm_table_65(benchmark::State& state) {
+  const Hand h = default_hand();
+  for (auto _ : state) benchmark::DoNotOptimize(palm_fold_table(h, 65).rows.back().servo_torque_nm);
+}
+
+void palm_table_65_ipopt(benchmark::State& state) {
+  const Hand h = default_hand();
+  const PalmTable grid = palm_fold_table(h, 65);
+  const PalmGeometry g = make_palm_geometry(h);
+  for (auto _ : state) {
+    PalmState warm = closed_palm(g);
+    double torque = 0;
+    for (const auto& row : grid.rows) {
+      const PalmEquilibrium eq = solve_palm_equilibrium_ipopt(g, row.tendon_release_m, &warm);
+      warm = eq.state;
+      torque += eq.servo_torque_nm;
+    }
+    benchmark::DoNotOptimize(torque);
+  }
 }
 
 }  // namespace
@@ -85,5 +118,8 @@ BENCHMARK(workspace)
     ->Args({1 << 18, 2})
     ->Args({1 << 20, 2})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(palm_equilibrium)->Unit(benchmark::kMillisecond);
+BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);
+BENCHMARK(palm_equilibrium_ipopt)->Unit(benchmark::kMicrosecond);
+BENCHMARK(palm_table_65)->Unit(benchmark::kMillisecond);
+BENCHMARK(palm_table_65_ipopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

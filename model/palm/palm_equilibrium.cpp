@@ -1,7 +1,6 @@
 #include "model/palm/palm_equilibrium.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,9 +37,8 @@ struct PalmProblem {
 // and Ipopt's multiplier is arbitrary there; we report the least tension that holds the frames on
 // their compression stops, max_j −(∂E/∂φ_j)/(∂L_t/∂φ_j): what the servo must at least provide.
 //
-// Whether a tendon whose route rests wholly on stops is taut at all comes from the solver:
-// Ipopt's multiplier (`taut[t]` = λ_t > 0), or for the dense solver (whose active-set multiplier
-// may give the whole load to the stops in that degenerate case) λ_t > 0 or no slack.
+// Whether a tendon whose route rests wholly on stops is taut at all comes from the solver's
+// multiplier (`taut[t]` = λ_t > 0).
 std::vector<double> tendon_tensions(const PalmGeometry& g, const PalmState& state,
                                     const std::vector<bool>& taut) {
   using J = ceres::Jet<double, kMaxMovingFrames>;
@@ -213,14 +211,11 @@ PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
   // The dense solver declines what it was not sized for or did not converge on (an infeasible
   // step subproblem far from the solution); Ipopt, slower, takes those.
   if (!r.converged) return solve_palm_equilibrium_ipopt(g, release_m, start);
+  // At a KKT point a tendon holding a frame on its compression stop against its spring has
+  // λ_t > 0 whatever the split with the stops (the stop can only push the frame open), so the
+  // multiplier tells taut from slack here as well.
   std::vector<bool> taut;
-  std::array<double, 64> phi{};
-  for (size_t i = 0; i < g.moving.size(); ++i) phi[static_cast<size_t>(g.moving[i])] = r.x[i];
-  for (size_t t = 0; t < g.tendons.size(); ++t) {
-    // No slack beyond rounding (1e-15 m on ~3e-2 m lengths): the tendon touches its budget.
-    const double slack = budget[t] - tendon_length(g, static_cast<int>(t), phi.data());
-    taut.push_back(r.lambda[t] > 0 || slack <= 1e-15);
-  }
+  for (double l : r.lambda) taut.push_back(l > 0);
   PalmEquilibrium eq = finish_equilibrium(g, budget, r.x, taut);
   eq.iterations = r.iterations;
   eq.solver = PalmSolver::kDenseSqp;

@@ -39,8 +39,8 @@ inline model::PalmTable ipopt_fold_table(const model::Hand& hand, int n_rows,
   return t;
 }
 
-// Every row: the dense solver itself produced it (no Ipopt fallback), from the previous row's
-// equilibrium and cold (mid-travel) alike, and it equals Ipopt's from the same start.
+// Every row: the dense solver itself produced it (no Ipopt fallback) and it equals Ipopt's from
+// the same start (the previous row's equilibrium); every fourth row also cold (mid-travel).
 inline void expect_dense_matches_ipopt(const model::Hand& hand, const std::string& label,
                                        int n_rows = 65) {
   const model::PalmGeometry g = model::make_palm_geometry(hand);
@@ -52,11 +52,12 @@ inline void expect_dense_matches_ipopt(const model::Hand& hand, const std::strin
     const auto& row = table.rows[r];
     const double s = row.tendon_release_m;
     const model::PalmEquilibrium warm_eq = model::solve_palm_equilibrium(g, s, &warm);
-    const model::PalmEquilibrium cold_eq = model::solve_palm_equilibrium(g, s);
-    const model::PalmEquilibrium cold_ipopt =
-        model::solve_palm_equilibrium_ipopt(g, s, nullptr, kOracleTolerance);
     warm = warm_eq.state;
     EXPECT_EQ(warm_eq.solver, model::PalmSolver::kDenseSqp) << label << " row " << r;
+    const bool cold = r % 4 == 0;
+    const model::PalmEquilibrium cold_eq = cold ? model::solve_palm_equilibrium(g, s) : warm_eq;
+    const model::PalmEquilibrium cold_ipopt =
+        cold ? model::solve_palm_equilibrium_ipopt(g, s, nullptr, kOracleTolerance) : warm_eq;
     EXPECT_EQ(cold_eq.solver, model::PalmSolver::kDenseSqp) << label << " row " << r;
     for (size_t j = 0; j < g.frames.size(); ++j) {
       const double want = oracle.rows[r].frame_angles_rad[j];

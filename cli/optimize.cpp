@@ -8,6 +8,7 @@
 #include "cli/hand_input.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/output_lock.hpp"
 #include "optimize/search/design_optimizer.hpp"
 #include "optimize/spec/optimization_spec.hpp"
 #include "studies/optimization/optimization_report.hpp"
@@ -43,6 +44,7 @@ void run(const OptimizeCli& o) {
   const cli::HandInput in = cli::load_hand_input(hand_path);
   const optimize::OptimizationSpec spec = optimize::parse_optimization_spec(text, o.spec, in.hand);
 
+  const io::OutputLock lock(o.out);  // two runs appending to one journal would interleave
   io::make_directories(o.out);
   optimize::OptimizeOptions opt;
   opt.journal_path = o.out + "/journal.jsonl";

@@ -1,6 +1,7 @@
 // `foldhand study paper`: the paper study on a hand (studies/paper_study.hpp).
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
+#include "model/io/output_lock.hpp"
 #include "studies/paper_study.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ cli::Command reg(10, [](CLI::App& app) {
                     "Postures per Table I cell (default 2^19, quick 2^17)");
   paper->callback([o] {
     const cli::HandInput in = cli::load_hand_input(o->hand);
+    const io::OutputLock lock(o->paper.out_dir);  // one writer per report folder
     const std::string md = studies::run_paper_study({in.hand, in.source, in.sha256}, o->paper);
     cli::emit("report: " + md + "\n");
   });

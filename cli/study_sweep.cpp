@@ -2,6 +2,7 @@
 // (studies/sweep/sweep_run.hpp). Registered after `study` (order 10) so it can attach to it.
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
+#include "model/io/output_lock.hpp"
 #include "studies/sweep/sweep_run.hpp"
 
 namespace {
@@ -55,6 +56,7 @@ cli::Command reg(11, [](CLI::App& app) {
                 studies::sweep::design_csv(in.spec, shard));
       return;
     }
+    const io::OutputLock lock(o->out);  // shards into one folder would interleave points
     studies::sweep::SweepRunOptions opt;
     opt.out_dir = o->out;
     opt.shard = shard;

@@ -480,6 +480,8 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
   }
 
   // ---- Provenance ----
+  // No clock reading goes into the report: the same inputs give the same bytes whether the study
+  // ran at once or was stopped and resumed (the wall time is on stderr).
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   doc.heading(2, "Provenance");
   doc.table({"item", "value"}, {{"foldhand version", kVersion},
@@ -489,8 +491,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
                                 {"workspace samples per finger", std::to_string(samples)},
                                 {"replicates", std::to_string(opt.replicates)},
                                 {"grasp postures per Table I cell", std::to_string(grasp_samples)},
-                                {"mode", opt.quick ? "quick" : "default"},
-                                {"wall time of this run", format("%.1f s", secs)}});
+                                {"mode", opt.quick ? "quick" : "default"}});
   results["seed"] = opt.seed;
   results["workspace_samples"] = samples;
   results["replicates"] = opt.replicates;

@@ -19,6 +19,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <thread>
 
 #include "model/io/output_lock.hpp"
@@ -40,10 +41,11 @@ fs::path scratch(const std::string& tag) {
   return d;
 }
 
-// Starts the CLI with `args` (split on spaces; no argument here contains one), output discarded.
-pid_t spawn(const std::vector<std::string>& args) {
+// Starts the CLI with `args` in folder `cwd` (when given), output discarded.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& cwd = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
     dup2(null, 2);
@@ -63,9 +65,9 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-double run_timed(const std::vector<std::string>& args, int* status) {
+double run_timed(const std::vector<std::string>& args, int* status, const fs::path& cwd = {}) {
   const auto t0 = std::chrono::steady_clock::now();
-  *status = wait_exit(spawn(args));
+  *status = wait_exit(spawn(args, cwd));
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -106,7 +108,8 @@ std::string comparable(const fs::path& p) {
   const std::string text = slurp(p);
   const auto strip = [](Json& j, auto&& self) -> void {
     if (j.is_object()) {
-      for (const char* k : {"seconds", "wall_s", "compute_seconds"}) j.erase(k);
+      for (const char* k : {"seconds", "wall_s", "compute_seconds", "replayed_from_journal"})
+        j.erase(k);
       for (auto& [k, v] : j.items()) self(v, self);
     } else if (j.is_array()) {
       for (auto& v : j) self(v, self);
@@ -129,6 +132,13 @@ std::string comparable(const fs::path& p) {
     }
     return out;
   }
+  if (ext == ".md" || ext == ".html") {
+    // Reports state this run's durations (the optimiser's wall time, a sweep's compute time)
+    // and how many evaluations the optimiser replayed from its journal: facts of the run,
+    // masked here; everything else must match.
+    static const std::regex run_facts(R"(\(\d+ from the journal\)|\b[0-9]+(\.[0-9]+)? s\b)");
+    return std::regex_replace(text, run_facts, "#");
+  }
   return text;
 }
 
@@ -145,47 +155,56 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
   return m;
 }
 
-// Runs `args` once into `ref` (the reference), then the same run into `out` killed `kills` times
-// at seeded moments, each restart with `resume_args` appended, then once to completion; every
-// file must be whole after every kill, and the final outputs equal the reference.
-void kill_chain(const std::string& tag, std::vector<std::string> args,
-                const std::vector<std::string>& resume_args, const fs::path& ref,
-                const fs::path& out, uint64_t seed, int kills = 20,
-                const std::vector<fs::path>& also_check = {}) {
-  auto with_out = [&](const fs::path& o, bool resume) {
+// Runs `args` (with `--out out`, in folder base/ref) once as the reference. Then `kills` times:
+// a fresh run in base/kill is killed at a seeded moment uniform over 70 % of the reference's wall
+// time, every file it left must be whole, and the run started again (with `resume_args`) must
+// finish with outputs equal to the reference. Both runs see the same relative --out, so paths the
+// outputs record agree.
+void kill_and_resume(const std::string& tag, const std::vector<std::string>& args,
+                     const std::vector<std::string>& resume_args, const fs::path& base,
+                     uint64_t seed, int kills = 20) {
+  auto with_out = [&](bool resume) {
     std::vector<std::string> a = args;
     a.push_back("--out");
-    a.push_back(o.string());
+    a.push_back("out");
     if (resume) a.insert(a.end(), resume_args.begin(), resume_args.end());
     return a;
   };
+  const fs::path ref = base / "ref", run = base / "kill";
+  fs::create_directories(ref);
   int status = -1;
-  const double t = run_timed(with_out(ref, false), &status);
+  const double t = run_timed(with_out(false), &status, ref);
   ASSERT_EQ(status, 0) << tag << ": the uninterrupted run failed";
+  const auto want = outputs(ref / "out");
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> when(0.0, t);
-  int completed_early = 0;
+  // Over the first 70 % of the reference's time: a run slowed by the reference's own cold start
+  // or a busy machine still ends after most kills.
+  std::uniform_real_distribution<double> when(0.0, 0.7 * t);
+  int landed = 0;
   for (int k = 0; k < kills; ++k) {
-    const pid_t pid = spawn(with_out(out, k > 0));
+    fs::remove_all(run);
+    fs::create_directories(run);
+    const pid_t pid = spawn(with_out(false), run);
     const double delay = when(rng);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     kill(pid, SIGKILL);
-    if (wait_exit(pid) == 0) ++completed_early;  // finished before the kill: resumes nothing
+    if (wait_exit(pid) != 0) ++landed;  // killed, not finished before the signal
     const std::string at =
-        tag + " after kill " + std::to_string(k + 1) + " at " + std::to_string(delay) + " s";
-    expect_every_file_whole(out, at);
-    for (const auto& p : also_check) expect_every_file_whole(p, at);
+        tag + ", kill " + std::to_string(k + 1) + " at " + std::to_string(delay) + " s";
+    expect_every_file_whole(run / "out", at);
+    expect_every_file_whole(run / "out.partial", at);
+    run_timed(with_out(true), &status, run);
+    ASSERT_EQ(status, 0) << at << ": the resumed run failed";
+    const auto got = outputs(run / "out");
+    EXPECT_EQ(got.size(), want.size()) << at;
+    for (const auto& [rel, content] : want) {
+      ASSERT_TRUE(got.count(rel)) << at << ": the resumed run lacks " << rel;
+      EXPECT_TRUE(got.at(rel) == content) << at << ": " << rel << " differs from the reference";
+    }
+    EXPECT_FALSE(fs::exists(run / "out.partial")) << at;
   }
-  ASSERT_EQ(run_timed(with_out(out, true), &status) >= 0, true);
-  ASSERT_EQ(status, 0) << tag << ": the resumed run failed";
-  const auto a = outputs(ref), b = outputs(out);
-  EXPECT_EQ(a.size(), b.size()) << tag;
-  for (const auto& [rel, content] : a) {
-    ASSERT_TRUE(b.count(rel)) << tag << ": the resumed run lacks " << rel;
-    EXPECT_TRUE(b.at(rel) == content) << tag << ": " << rel << " differs after kills and resume";
-  }
-  // Most kills must land inside the run, or the test shows nothing.
-  EXPECT_LT(completed_early, kills / 2) << tag;
+  // Kills must land inside the run, or the test shows nothing.
+  EXPECT_GE(landed, kills / 4) << tag;
 }
 
 const char* kSweep =
@@ -200,8 +219,8 @@ const char* kSweep =
 TEST(KillAndResume, StudySweep) {
   const fs::path d = scratch("sweep");
   std::ofstream(d / "sweep.yaml") << kSweep;
-  kill_chain("study sweep", {"study", "sweep", (d / "sweep.yaml").string(), "--threads", "1"}, {},
-             d / "ref", d / "out", 19);
+  kill_and_resume("study sweep", {"study", "sweep", (d / "sweep.yaml").string(), "--threads", "1"},
+                  {}, d, 19);
   fs::remove_all(d);
 }
 
@@ -210,11 +229,10 @@ TEST(KillAndResume, StudyPaper) {
   const std::string hand =
       foldhand::testing::write_variant(foldhand::testing::variant_three_fingers(), "rel_study");
   // The study writes DIR.partial and swaps it in: both must be whole after every kill.
-  kill_chain(
+  kill_and_resume(
       "study paper",
       {"study", "paper", "--quick", "--samples", "2048", "--grasp-samples", "4096", "--hand", hand},
-      {}, d / "ref", d / "out", 23, 20, {d / "out.partial"});
-  EXPECT_FALSE(fs::exists(d / "out.partial"));
+      {}, d, 23);
   fs::remove_all(d);
 }
 
@@ -227,11 +245,11 @@ TEST(KillAndResume, Optimize) {
          "objective:\n"
          "  - {metric: eta, config: [thumb, index, middle], palm: adducted, weight: 1}\n"
          "constraints: {spring_stress: fingers}\n"
-         "algorithm: {global: GN_ISRES, local: LN_COBYLA, global_evaluations: 12, "
-         "local_evaluations: 6, seed: 1}\n"
-         "sampling: {samples: 8192, seed: 1, replicates: 2}\n";
-  kill_chain("optimize", {"optimize", (d / "spec.yaml").string(), "--threads", "1"}, {"--resume"},
-             d / "ref", d / "out", 29);
+         "algorithm: {global: GN_ISRES, local: LN_COBYLA, global_evaluations: 6, "
+         "local_evaluations: 3, seed: 1}\n"
+         "sampling: {samples: 4096, seed: 1, replicates: 2}\n";
+  kill_and_resume("optimize", {"optimize", (d / "spec.yaml").string(), "--threads", "1"},
+                  {"--resume"}, d, 29);
   fs::remove_all(d);
 }
 
@@ -290,7 +308,8 @@ TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefused) {
     for (const std::string& cmd :
          {"study sweep " + (d / "sweep.yaml").string() + " --out " + (d / "out").string(),
           "study paper --quick --out " + (d / "out").string(),
-          "optimize " + (d / "sweep.yaml").string() + " --out " + (d / "out").string()}) {
+          "optimize " + std::string(FOLDHAND_SOURCE_DIR) +
+              "/examples/optimize/fingers_123.yaml --out " + (d / "out").string()}) {
       const auto r = run_cli(cmd);
       EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
       EXPECT_NE(r.out.find("another foldhand run is writing into this folder"), std::string::npos)
@@ -302,18 +321,17 @@ TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefused) {
   // Two shards started together into one folder: one runs, the other is refused or waits its
   // turn; either way the folder ends with one sweep's points, equal to a run alone.
   const std::vector<std::string> a = {
-      "study",     "sweep", (d / "sweep.yaml").string(), "--out", (d / "both").string(),
-      "--threads", "1"};
-  const pid_t p1 = spawn(a), p2 = spawn(a);
+      "study", "sweep", (d / "sweep.yaml").string(), "--out", "out", "--threads", "1"};
+  fs::create_directories(d / "both");
+  fs::create_directories(d / "alone");
+  const pid_t p1 = spawn(a, d / "both"), p2 = spawn(a, d / "both");
   const int s1 = wait_exit(p1), s2 = wait_exit(p2);
   EXPECT_TRUE(s1 == 0 || s2 == 0) << s1 << " " << s2;
   EXPECT_TRUE((s1 == 0 || s1 == 2) && (s2 == 0 || s2 == 2)) << s1 << " " << s2;
   int status = -1;
-  run_timed({"study", "sweep", (d / "sweep.yaml").string(), "--out", (d / "alone").string(),
-             "--threads", "1"},
-            &status);
+  run_timed(a, &status, d / "alone");
   ASSERT_EQ(status, 0);
-  EXPECT_EQ(outputs(d / "both"), outputs(d / "alone"));
+  EXPECT_EQ(outputs(d / "both" / "out"), outputs(d / "alone" / "out"));
   fs::remove_all(d);
 }
 

@@ -293,6 +293,31 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
   EXPECT_EQ(again.rotation_rad, r.rotation_rad);
 }
 
+// Table III's mechanism on this model (MODEL-NOTES §6, last sentence; model/inhand/README.md): the
+// fan carries the sphere about its own axis. The palm base frame's z is the fan axis and the thumb
+// and index frames turn by Rz(−φ) (side +1), so a point they carry from the lift-off centre c0
+// moves along −ẑ × c0 and at most 2‖c0_xy‖ sin(φ_max / 2), φ_max the larger frame angle (the
+// middle frame stays put). Checked at every palm step the tripod example holds: the centre's
+// displacement in the palm plane points along that tangent, stays within that chord, and the
+// sphere's twist has the frames' sense. None of it is read from the simulation's own geometry.
+TEST(InHand, TheFanCarriesTheSphereAboutItsAxis) {
+  const ih::InHandResult r = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
+  ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+  const Eigen::Vector3d c0 = r.steps[0].center_m;
+  const Eigen::Vector2d c0xy(c0.x(), c0.y());
+  const Eigen::Vector2d tangent = Eigen::Vector2d(c0.y(), -c0.x()).normalized();  // −ẑ × c0
+  for (size_t k = 1; k < r.steps.size(); ++k) {
+    const ih::InHandStep& s = r.steps[k];
+    const Eigen::Vector2d d(s.center_m.x() - c0.x(), s.center_m.y() - c0.y());
+    ASSERT_GT(d.norm(), 1e-4) << "step " << s.step;  // the fan moved it
+    EXPECT_GT(d.normalized().dot(tangent), std::cos(15.0 * M_PI / 180)) << "step " << s.step;
+    const double phi_max = std::max(s.thumb_frame_rad, s.index_frame_rad);
+    EXPECT_GT(phi_max, 0.0);
+    EXPECT_LE(d.norm(), 2 * c0xy.norm() * std::sin(0.5 * phi_max)) << "step " << s.step;
+    EXPECT_LT(s.rotation_rad, 0.0) << "step " << s.step;  // Rz(−φ): the frames' sense
+  }
+}
+
 // The sweep's in-hand metrics (optimize/objective/design_metrics.hpp) are the simulation's own
 // figures in the labelled units: travel = the palm fraction the grasp held to, rotation in
 // degrees, translation in mm; no grasp (the built-in hand) is travel 0 and no rotation.

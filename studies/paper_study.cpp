@@ -1,5 +1,6 @@
 #include "studies/paper_study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include "model/palm/palm_table.hpp"
 #include "model/plot/hand_figure.hpp"
 #include "model/workspace/workspace_export.hpp"
+#include "studies/benchmark/grasp_benchmark.hpp"
 #include "studies/report_document.hpp"
 #include "studies/staged_folder.hpp"
 #include "studies/table1/table1.hpp"
@@ -351,6 +353,93 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
           "No posture of the sample is a grasp instance, so there is nothing to plot; "
           "more postures (--grasp-samples) may find some.");
     results["grasping_workspace"] = j;
+  }
+
+  // ---- Grasp benchmark, Sec. IV.A and Table II, simulated in MuJoCo (studies/benchmark/) ----
+  doc.heading(2, "Grasp benchmark: Table II (MuJoCo)");
+  {
+    namespace bm = benchmark;
+    bm::GraspBenchmarkOptions bo;
+    // Quick: the short protocol (1 s windows) and one run a cell; default: the paper's 2 s
+    // windows, three perturbed repeats, and every run's plot, trace and scene in table2/.
+    if (opt.quick) {
+      bo.protocol = bm::GraspProtocol::quick();
+      bo.repeats = 1;
+    }
+    bo.seed = opt.seed;
+    bo.keep_traces = !opt.quick;
+    const std::string key = base_key + format("|table2|%d|%d|%llu", opt.quick ? 1 : 0, bo.repeats,
+                                              static_cast<unsigned long long>(bo.seed));
+    Json j;
+    if (cache.load("table2", key, j) &&
+        (opt.quick || fs::exists(opt.out_dir + "/table2/table2.json"))) {
+      progress("Table II benchmark: cached");
+    } else {
+      progress("Table II benchmark (MuJoCo) ...");
+      bo.progress = [](const std::string& cell) { progress("Table II " + cell + " ..."); };
+      const bm::GraspBenchmarkResult r = bm::run_grasp_benchmark(in.hand, bo);
+      if (!opt.quick)
+        bm::write_benchmark(r, opt.out_dir + "/table2",
+                            {{"version", kVersion},
+                             {"hand_file", in.hand_source},
+                             {"hand_sha256", in.hand_sha256}});
+      j = bm::score_table_json(r);
+      cache.store("table2", key, j);
+    }
+    doc.paragraph(format(
+        "Each configuration grasps each object, lifts it, then the wrist shakes it about x and "
+        "about y (Sec. IV.A after Jamone et al.); 2 points a stage held still, 0 dropped or "
+        "shaken violently, 1 in between; mean of %d run%s with perturbed start poses (seed "
+        "%llu)%s. Cells `simulated (paper)`; the protocol, its thresholds and the contact "
+        "parameters are estimates stated in studies/benchmark/README.md%s.",
+        bo.repeats, bo.repeats == 1 ? "" : "s", static_cast<unsigned long long>(bo.seed),
+        opt.quick ? ", short protocol (1 s windows instead of 2 s)" : "",
+        opt.quick ? "" : "; every run's plot, trace and MuJoCo scene are in `table2/`"));
+    std::vector<std::string> header = {"object"};
+    for (const auto& c : j["columns"]) {
+      header.push_back(c.get<std::string>() + " U");
+      header.push_back(c.get<std::string>() + " F");
+    }
+    std::vector<std::vector<std::string>> rows;
+    int f_above = 0, f_below = 0, compared = 0, within1 = 0;
+    std::vector<std::string> reasons;
+    for (const auto& r : j["rows"]) {
+      std::vector<std::string> row = {r["object"].get<std::string>()};
+      const auto& cells = r["cells"];
+      for (size_t k = 0; k < cells.size(); ++k) {
+        const auto& c = cells[k];
+        const std::string paper =
+            c["paper"].is_null() ? "/" : format("%.0f", c["paper"].get<double>());
+        if (c["score"].is_null()) {
+          row.push_back("n/a (" + paper + ")");
+          const std::string why = c.value("not_applicable", "");
+          if (!why.empty() && std::find(reasons.begin(), reasons.end(), why) == reasons.end())
+            reasons.push_back(why);
+          continue;
+        }
+        row.push_back(format("%.2g (%s)", c["score"].get<double>(), paper.c_str()));
+        if (!c["paper"].is_null()) {
+          ++compared;
+          within1 += std::abs(c["score"].get<double>() - c["paper"].get<double>()) <= 1.0;
+        }
+        // U and F of one configuration stand side by side: k even is U, k + 1 its F.
+        if (k % 2 == 0 && k + 1 < cells.size() && !cells[k + 1]["score"].is_null()) {
+          const double u = c["score"].get<double>(), f = cells[k + 1]["score"].get<double>();
+          f_above += f > u;
+          f_below += f < u;
+        }
+      }
+      rows.push_back(row);
+    }
+    doc.table(header, rows);
+    std::string note = format(
+        "%d of %d cells with a published score are within 1 point of it. The paper's claim that "
+        "palm extension raises the score: F above U in %d (configuration, object) pairs, below "
+        "in %d, equal in the rest.",
+        within1, compared, f_above, f_below);
+    for (const auto& why : reasons) note += " n/a: " + why + ".";
+    doc.paragraph(note);
+    results["table2"] = j;
   }
 
   // ---- In-hand rotation, Sec. III.C and Table III ----

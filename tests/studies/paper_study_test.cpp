@@ -45,8 +45,8 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   EXPECT_NE(slurp(d / "hand.mjcf.xml").find("joint2=\"palm_servo\""), std::string::npos);
   const std::string md = slurp(d / "report.md");
   for (const char* h : {"Reachable workspace (Fig. 3b–d)", "Palm fold table", "Table I",
-                        "Grasping workspace (Fig. 3e)", "In-hand rotation (Sec. III.C, Table III)",
-                        "Model files", "Provenance"})
+                        "Grasping workspace (Fig. 3e)", "Grasp benchmark: Table II (MuJoCo)",
+                        "In-hand rotation (Sec. III.C, Table III)", "Model files", "Provenance"})
     EXPECT_NE(md.find(h), std::string::npos) << h;
   const auto j = nlohmann::json::parse(slurp(d / "results.json"));
   EXPECT_EQ(j["hand_sha256"],
@@ -71,7 +71,8 @@ TEST(PaperStudy, QuickReportHasEverySectionAndResumesFromTheCache) {
   const CliRun b = run_cli("study paper --quick --out " + d.string());
   ASSERT_EQ(b.status, 0) << b.out;
   for (const char* s : {"workspace fixed: cached", "palm table: cached", "Table I: cached",
-                        "Fig. 3e: cached", "in-hand rotation: cached", "model files: cached"})
+                        "Fig. 3e: cached", "Table II benchmark: cached", "in-hand rotation: cached",
+                        "model files: cached", "hand figure: cached"})
     EXPECT_NE(b.out.find(s), std::string::npos) << s << "\n" << b.out;
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "results.json")), j);
   fs::remove_all(d);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "model/hand/default_hand.hpp"
+#include "model/kinematics/analytic_jacobian.hpp"
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_table.hpp"
@@ -52,6 +53,19 @@ void chain_jet(benchmark::State& state, const char* finger) {
   const auto q = random_postures(c, kN);
   for (auto _ : state) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_jacobian(c, &q[i * kMaxDofs]));
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+}
+
+// The closed-form Jacobian (analytic_jacobian.hpp) on the same postures as chain_jet.
+void chain_analytic(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 1024;
+  const auto q = random_postures(c, kN);
+  for (auto _ : state) {
+    for (int i = 0; i < kN; ++i)
+      benchmark::DoNotOptimize(fingertip_jacobian_analytic(c, &q[i * kMaxDofs]));
   }
   state.SetItemsProcessed(state.iterations() * kN);
 }
@@ -111,6 +125,8 @@ BENCHMARK_CAPTURE(chain_double, index_tip, "index");
 BENCHMARK_CAPTURE(chain_pose_double, thumb_full_pose, "thumb");
 BENCHMARK_CAPTURE(chain_jet, thumb_tip_jacobian, "thumb");
 BENCHMARK_CAPTURE(chain_jet, index_tip_jacobian, "index");
+BENCHMARK_CAPTURE(chain_analytic, thumb_tip_jacobian, "thumb");
+BENCHMARK_CAPTURE(chain_analytic, index_tip_jacobian, "index");
 // 2^20 ≈ 10^6 samples per finger (5 fingers) and a total of 10^6 samples (2^18 per finger ≈ 1.3 M),
 // on one and two threads; includes the palm fold table solve and every hull.
 BENCHMARK(workspace)

@@ -2,6 +2,8 @@
 // model and the firmware's integer units; the C text is assembled only after all checks passed.
 #include "firmware_params/header_generator.hpp"
 
+#include "model/grasp/grasp_configuration.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -297,11 +299,13 @@ GeneratedHeader generate_hand_params_header(const FirmwareInputs& in, const Head
 
   // ---------------------------------------------------------------- thumb force control
   const auto& c = hand.control;
-  const auto& thumb = hand.fingers[0];
-  const int thumb_sensor = hand.sensor_index(thumb.sensor);
-  if (thumb_sensor < 0)
-    throw InputError(hsrc, 0, "fingers[0].sensor",
-                     "the thumb (finger 1) needs a fingertip sensor for force control");
+  // The force-controlled finger is the thumb, found by name wherever it sits in the finger list
+  // (Sec. III.C); a hand without one gets no force-control section, only the safety limits.
+  const int thumb = model::grasp::thumb_index(hand);
+  const int thumb_sensor = thumb < 0 ? -1 : hand.sensor_index(hand.fingers[thumb].sensor);
+  if (thumb >= 0 && thumb_sensor < 0)
+    throw InputError(hsrc, 0, "fingers[" + std::to_string(thumb) + "].sensor",
+                     "the thumb needs a fingertip sensor for its force control");
   if (!(c.loop_period_s > 0 && c.loop_period_s <= 1))
     throw InputError(hsrc, 0, "control.loop_period_ms", "expected a loop period in (0, 1000] ms");
   const int32_t loop_us = to_int32(c.loop_period_s * 1e6, hsrc, "control.loop_period_ms", "period");
@@ -696,37 +700,40 @@ static inline int32_t hand_finger_tendon_um_to_pulse_us(uint8_t finger, int32_t 
 )";
 
   // ---- thumb force control
-  t << "/* ---- Thumb force control (PD, Sec. III.C) "
-       "------------------------------------------------\n"
-       " * Each loop: e = SETPOINT - force (mN, clamped to +-ERROR_LIMIT), output = KP * e +\n"
-       " * KD_PER_STEP * (e - e_prev) (mdeg of thumb winding per loop, KD_PER_STEP = KD / "
-       "period),\n"
-       " * clamped to +-OUTPUT_CLAMP. Positive output winds the thumb tendon (more force). deg/N "
-       "and\n"
-       " * mdeg/mN are the same number. */\n";
-  t.define_raw("HAND_THUMB_FINGER", "HAND_FINGER_" + finger_ids[0]);
-  t.define_raw("HAND_THUMB_SERVO", "HAND_SERVO_" + servos[fingers[0].servo].id);
-  t.define_raw("HAND_THUMB_SENSOR", "HAND_SENSOR_" + sensor_ids[thumb_sensor]);
-  t.define("HAND_THUMB_FORCE_SETPOINT_MN", setpoint_mn, "200 g in the paper");
-  t.define("HAND_THUMB_KP_MDEG_PER_MN_Q16", kp_q16);
-  t.define("HAND_THUMB_KD_MDEG_S_PER_MN_Q16", kd_q16);
-  t.define("HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16", kd_step_q16, "KD / loop period");
-  t.define("HAND_THUMB_LOOP_PERIOD_US", loop_us);
-  t.define("HAND_THUMB_OUTPUT_CLAMP_MDEG", clamp_mdeg);
-  t.define("HAND_THUMB_ERROR_LIMIT_MN", kErrorLimitMn, "keeps the Q16 products in int64");
-  t << "\n/* ---- Safety limits "
-       "---------------------------------------------------------------------- */\n";
-  t.define("HAND_MAX_FINGERTIP_FORCE_MN", max_tip_mn);
-  t.define("HAND_MAX_TENDON_TENSION_MN", max_tension_mn);
-  t.assert_(
-      "0 < HAND_THUMB_FORCE_SETPOINT_MN && HAND_THUMB_FORCE_SETPOINT_MN < "
-      "HAND_MAX_FINGERTIP_FORCE_MN && HAND_MAX_FINGERTIP_FORCE_MN < HAND_THUMB_ERROR_LIMIT_MN",
-      "0 < setpoint < max fingertip force < error limit");
-  t.assert_("HAND_THUMB_OUTPUT_CLAMP_MDEG > 0 && HAND_THUMB_LOOP_PERIOD_US > 0",
-            "positive clamp and loop period");
-  t.assert_("HAND_THUMB_KP_MDEG_PER_MN_Q16 >= 0 && HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16 >= 0",
-            "non-negative gains");
-  t << R"(
+  if (thumb >= 0) {
+    t << "/* ---- Thumb force control (PD, Sec. III.C) "
+         "------------------------------------------------\n"
+         " * Each loop: e = SETPOINT - force (mN, clamped to +-ERROR_LIMIT), output = KP * e +\n"
+         " * KD_PER_STEP * (e - e_prev) (mdeg of thumb winding per loop, KD_PER_STEP = KD / "
+         "period),\n"
+         " * clamped to +-OUTPUT_CLAMP. Positive output winds the thumb tendon (more force). deg/N "
+         "and\n"
+         " * mdeg/mN are the same number. */\n";
+    t.define("HAND_THUMB_FORCE_CONTROL_AVAILABLE", 1,
+             "1: the thumb's PD below; 0: the hand has no thumb");
+    t.define_raw("HAND_THUMB_FINGER", "HAND_FINGER_" + finger_ids[thumb]);
+    t.define_raw("HAND_THUMB_SERVO", "HAND_SERVO_" + servos[fingers[thumb].servo].id);
+    t.define_raw("HAND_THUMB_SENSOR", "HAND_SENSOR_" + sensor_ids[thumb_sensor]);
+    t.define("HAND_THUMB_FORCE_SETPOINT_MN", setpoint_mn, "200 g in the paper");
+    t.define("HAND_THUMB_KP_MDEG_PER_MN_Q16", kp_q16);
+    t.define("HAND_THUMB_KD_MDEG_S_PER_MN_Q16", kd_q16);
+    t.define("HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16", kd_step_q16, "KD / loop period");
+    t.define("HAND_THUMB_LOOP_PERIOD_US", loop_us);
+    t.define("HAND_THUMB_OUTPUT_CLAMP_MDEG", clamp_mdeg);
+    t.define("HAND_THUMB_ERROR_LIMIT_MN", kErrorLimitMn, "keeps the Q16 products in int64");
+    t << "\n/* ---- Safety limits "
+         "---------------------------------------------------------------------- */\n";
+    t.define("HAND_MAX_FINGERTIP_FORCE_MN", max_tip_mn);
+    t.define("HAND_MAX_TENDON_TENSION_MN", max_tension_mn);
+    t.assert_(
+        "0 < HAND_THUMB_FORCE_SETPOINT_MN && HAND_THUMB_FORCE_SETPOINT_MN < "
+        "HAND_MAX_FINGERTIP_FORCE_MN && HAND_MAX_FINGERTIP_FORCE_MN < HAND_THUMB_ERROR_LIMIT_MN",
+        "0 < setpoint < max fingertip force < error limit");
+    t.assert_("HAND_THUMB_OUTPUT_CLAMP_MDEG > 0 && HAND_THUMB_LOOP_PERIOD_US > 0",
+              "positive clamp and loop period");
+    t.assert_("HAND_THUMB_KP_MDEG_PER_MN_Q16 >= 0 && HAND_THUMB_KD_PER_STEP_MDEG_PER_MN_Q16 >= 0",
+              "non-negative gains");
+    t << R"(
 typedef struct hand_thumb_pd_state {
   int32_t prev_error_mn;
   int32_t primed; /* 0 until the first step: no derivative kick on start-up */
@@ -757,7 +764,21 @@ static inline int32_t hand_thumb_pd_step(hand_thumb_pd_state* s, int32_t force_m
   return (int32_t)u;
 }
 
-/* 1 when a fingertip reading is saturated or at/above the fingertip force limit. */
+)";
+  } else {
+    t << "/* ---- Thumb force control "
+         "----------------------------------------------------------------\n"
+         " * This hand has no finger named thumb, so no finger is force-controlled. */\n";
+    t.define("HAND_THUMB_FORCE_CONTROL_AVAILABLE", 0,
+             "1: the thumb's PD below; 0: the hand has no thumb");
+    t << "\n/* ---- Safety limits "
+         "---------------------------------------------------------------------- */\n";
+    t.define("HAND_MAX_FINGERTIP_FORCE_MN", max_tip_mn);
+    t.define("HAND_MAX_TENDON_TENSION_MN", max_tension_mn);
+    t.assert_("0 < HAND_MAX_FINGERTIP_FORCE_MN && HAND_MAX_TENDON_TENSION_MN > 0",
+              "positive safety limits");
+  }
+  t << R"(/* 1 when a fingertip reading is saturated or at/above the fingertip force limit. */
 static inline int hand_force_over_limit(int32_t force_mn) {
   return force_mn >= HAND_MAX_FINGERTIP_FORCE_MN;
 }

@@ -136,6 +136,28 @@ inline model::Hand variant_fixed_palm() {
   return h;
 }
 
+// (f) No thumb: index, middle, ring and little on their folding palm (nothing is force-controlled,
+// and the paper's rule that Ω contains the thumb has nothing to apply to).
+inline model::Hand variant_no_thumb() {
+  model::Hand h = keep_fingers(model::default_hand(), {"index", "middle", "ring", "little"});
+  h.name = "variant: no thumb";
+  return h;
+}
+
+// (g) The thumb last in the finger list and mounted on the little side (its frame, mirrored):
+// nothing may take finger 1 for the thumb.
+inline model::Hand variant_thumb_last_little_side() {
+  model::Hand h = model::default_hand();
+  h.name = "variant: thumb last, on the little side";
+  model::Finger t = h.fingers.front();
+  h.fingers.erase(h.fingers.begin());
+  t.frame = "little";
+  t.mount.position_m.x() = -t.mount.position_m.x();
+  t.mount.rpy_rad.z() = -t.mount.rpy_rad.z();
+  h.fingers.push_back(t);
+  return h;
+}
+
 struct NamedVariant {
   std::string id;  // short, for test names and file names
   model::Hand hand;

@@ -299,4 +299,52 @@ TEST(GraspCli, JsonKeysAndSeeds) {
   EXPECT_NE(r.out.find("must contain the thumb"), std::string::npos) << r.out;
 }
 
+// The force-controlled finger is the thumb by name: last in the list it is still the one the
+// header's PD drives; a hand without a thumb gets no force-control section and still compiles for
+// the Cortex-M3; grasp configurations need the thumb only where there is one.
+TEST(ThumbByName, HeaderAndConfigurationsFollowTheName) {
+  const fs::path d = scratch("thumb_name");
+  for (const auto& [id, hand] : std::vector<std::pair<std::string, Hand>>{
+           {"no_thumb", foldhand::testing::variant_no_thumb()},
+           {"thumb_last", foldhand::testing::variant_thumb_last_little_side()}}) {
+    const std::string file = foldhand::testing::write_variant(hand, id);
+    write(d / (id + ".json"), foldhand::calibrate::calibration_to_json(
+                                  foldhand::firmware::testing::make_calibration(hand)));
+    const fs::path header = d / (id + ".h");
+    const auto r = run_cli("firmware --hand " + file + " --calib " + (d / (id + ".json")).string() +
+                           " --out " + header.string());
+    ASSERT_EQ(r.status, 0) << id << r.out;
+    const std::string h = slurp(header);
+    const int thumb = hand.finger_index("thumb");
+    if (thumb < 0) {
+      EXPECT_NE(h.find("#define HAND_THUMB_FORCE_CONTROL_AVAILABLE 0"), std::string::npos);
+      EXPECT_EQ(h.find("HAND_THUMB_FINGER"), std::string::npos);
+      EXPECT_EQ(h.find("hand_thumb_pd_step"), std::string::npos);
+    } else {
+      EXPECT_NE(h.find("#define HAND_THUMB_FORCE_CONTROL_AVAILABLE 1"), std::string::npos);
+      EXPECT_NE(h.find("#define HAND_THUMB_FINGER HAND_FINGER_THUMB\n"), std::string::npos);
+      EXPECT_NE(h.find("#define HAND_FINGER_THUMB " + std::to_string(thumb)), std::string::npos);
+    }
+    std::string log;
+    EXPECT_EQ(foldhand::firmware::testing::run("cd '" + d.string() + "' && " +
+                                                   foldhand::firmware::testing::kArmCc +
+                                                   " -x c -c '" + header.string() + "' -o h.o",
+                                               &log),
+              0)
+        << id << log;
+    // Without a thumb any fingers make a configuration; with one, it must take part.
+    const auto g =
+        run_cli("grasp --samples 512 --json --config index,middle --hand " + file, false);
+    EXPECT_EQ(g.status, thumb < 0 ? 0 : 2) << id;
+    const auto t = run_cli("table1 --samples 512 --json --hand " + file, false);
+    ASSERT_EQ(t.status, 0) << id;
+    for (const auto& c : Json::parse(t.out)["rows"])
+      if (c["applicable"].get<bool>())
+        for (size_t i = 0; i < c["config"].size(); ++i)
+          EXPECT_EQ(hand.fingers[c["config"][i].get<size_t>() - 1].name,
+                    c["fingers"][i].get<std::string>());
+  }
+  fs::remove_all(d);
+}
+
 }  // namespace

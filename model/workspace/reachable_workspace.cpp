@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "model/geometry/convex_hull_3d.hpp"
+#include "model/geometry/hull_prefilter.hpp"
 #include "model/geometry/voxel_volume.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/palm/palm_equilibrium.hpp"
@@ -71,7 +72,9 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
         blk.points[start + i] = fingertip_position(chains[f], q);
       }
     }
-    blk.hull = convex_hull_3d(blk.points);
+    // Qhull on the samples not provably interior (model/geometry/hull_prefilter.hpp): the same
+    // hull, a fraction of the points.
+    blk.hull = convex_hull_3d(hull_candidates(blk.points));
     blk.voxels = voxel_keys(blk.points, opt.voxel_size_m);
   });
 

@@ -1,0 +1,122 @@
+#include "model/geometry/hull_prefilter.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+namespace foldhand::model {
+namespace {
+
+// Directions d and −d share one dot product: 13 + 12 axes, 50 extremes at most.
+std::vector<Eigen::Vector3d> directions() {
+  std::vector<Eigen::Vector3d> out;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) {
+        const Eigen::Vector3d v(a, b, c);
+        // One of each ± pair: the first non-zero component positive.
+        const double lead = a != 0 ? a : (b != 0 ? b : c);
+        if (lead > 0) out.push_back(v.normalized());
+      }
+  for (int s1 : {-1, 1})
+    for (int s2 : {-1, 1}) {
+      out.push_back(Eigen::Vector3d(2, s1, s2).normalized());
+      out.push_back(Eigen::Vector3d(s1, 2, s2).normalized());
+      out.push_back(Eigen::Vector3d(s1, s2, 2).normalized());
+    }
+  return out;
+}
+
+struct Plane {
+  Eigen::Vector3d normal;  // outward, unit
+  double offset;           // normal·x + offset = 0 on the plane, < 0 inside
+};
+
+// Facet planes of the hull of `pts` by Qhull; empty when the hull is flat.
+std::vector<Plane> hull_planes(std::vector<Eigen::Vector3d> pts) {
+  std::vector<Plane> planes;
+  std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, devnull.get());
+  char options[] = "qhull Qt";
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(pts.size()), pts.front().data(), False,
+                                options, nullptr, devnull.get());
+  if (code == 0) {
+    facetT* facet;
+    FORALLfacets {
+      planes.push_back(
+          {Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]), facet->offset});
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return planes;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 256) return points;
+  static const std::vector<Eigen::Vector3d> dirs = directions();
+  const size_t nd = dirs.size();
+  std::vector<double> hi(nd, -INFINITY), lo(nd, INFINITY);
+  std::vector<size_t> ihi(nd, 0), ilo(nd, 0);
+  // Extremes of every 8th point: any subset's hull lies inside the hull of all (the argument of
+  // the header needs no true extremes), and 1/8 of them keep P nearly as large for 1/8 the cost.
+  constexpr size_t kStride = 8;
+  for (size_t i = 0; i < points.size(); i += kStride) {
+    const Eigen::Vector3d& p = points[i];
+    for (size_t k = 0; k < nd; ++k) {
+      const double v = dirs[k].dot(p);
+      if (v > hi[k]) {
+        hi[k] = v;
+        ihi[k] = i;
+      }
+      if (v < lo[k]) {
+        lo[k] = v;
+        ilo[k] = i;
+      }
+    }
+  }
+  std::vector<size_t> idx(ihi);
+  idx.insert(idx.end(), ilo.begin(), ilo.end());
+  std::sort(idx.begin(), idx.end());
+  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  if (idx.size() < 4) return points;
+  std::vector<Eigen::Vector3d> ext;
+  for (size_t i : idx) ext.push_back(points[i]);
+  const std::vector<Plane> planes = hull_planes(ext);
+  if (planes.size() < 4) return points;
+  // Margin: 1e-9 of the extent, ~1e6 times the planes' rounding (a few ulps of the extent).
+  double extent = 0;
+  for (size_t k = 0; k < nd; ++k) extent = std::max(extent, hi[k] - lo[k]);
+  const double margin = 1e-9 * extent;
+  // Structure of arrays so the all-planes test (no early exit for interior points) vectorises.
+  const size_t np = planes.size();
+  std::vector<double> nx(np), ny(np), nz(np), off(np);
+  for (size_t f = 0; f < np; ++f) {
+    nx[f] = planes[f].normal.x();
+    ny[f] = planes[f].normal.y();
+    nz[f] = planes[f].normal.z();
+    off[f] = planes[f].offset + margin;
+  }
+  std::vector<Eigen::Vector3d> kept;
+  for (const Eigen::Vector3d& p : points) {
+    double worst = -INFINITY;
+    for (size_t f = 0; f < np; ++f)
+      worst = std::max(worst, nx[f] * p.x() + ny[f] * p.y() + nz[f] * p.z() + off[f]);
+    if (worst >= 0) kept.push_back(p);
+  }
+  // P's vertices lie on its facets (worst ≈ +margin), so they are kept: P ⊂ hull(kept).
+  return kept;
+}
+
+}  // namespace foldhand::model

@@ -1,0 +1,72 @@
+// The interior-point filter before Quickhull (model/geometry/hull_prefilter.hpp) against Qhull on
+// all points: the same volume to rounding on balls, boxes, flat sets and fingertip samples, and
+// the reachable workspace's hulls against Qhull on every sample it kept.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/geometry/convex_hull_3d.hpp"
+#include "model/geometry/hull_prefilter.hpp"
+#include "model/hand/default_hand.hpp"
+#include "model/workspace/reachable_workspace.hpp"
+
+using namespace foldhand::model;
+
+namespace {
+std::vector<Eigen::Vector3d> cloud(int kind, int n, std::mt19937& rng) {
+  std::normal_distribution<double> nd(0, 1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Vector3d> p;
+  while (static_cast<int>(p.size()) < n) {
+    Eigen::Vector3d v(u(rng), u(rng), u(rng));
+    if (kind == 0 && v.norm() > 1) continue;                        // solid ball
+    if (kind == 2) v = Eigen::Vector3d(nd(rng), nd(rng), nd(rng));  // Gaussian: long tails
+    if (kind == 3) v.z() = 0.3 * v.x() - 0.2 * v.y();               // flat
+    p.push_back(0.05 * v + Eigen::Vector3d(0.01, 0.1, 0.02));       // workspace-sized, off-origin
+  }
+  return p;
+}
+}  // namespace
+
+TEST(HullPrefilter, SameHullVolumeAsQhullOnAllPoints) {
+  std::mt19937 rng(4);
+  for (int kind = 0; kind < 3; ++kind)
+    for (int n : {300, 5000, 65536}) {
+      const auto p = cloud(kind, n, rng);
+      const auto kept = hull_candidates(p);
+      const ConvexHull3 all = convex_hull_3d(p), filtered = convex_hull_3d(kept);
+      EXPECT_NEAR(filtered.volume_m3, all.volume_m3, 1e-12 * all.volume_m3)
+          << "kind " << kind << " n " << n;
+      EXPECT_EQ(filtered.vertices.size(), all.vertices.size()) << "kind " << kind << " n " << n;
+      if (n == 65536 && kind == 0) EXPECT_LT(kept.size(), p.size() / 4);  // it does filter
+    }
+}
+
+TEST(HullPrefilter, FlatSetIsReturnedWhole) {
+  std::mt19937 rng(5);
+  const auto p = cloud(3, 4000, rng);
+  EXPECT_EQ(hull_candidates(p).size(), p.size());
+}
+
+TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
+  WorkspaceOptions o;
+  o.state = HandState::kCompliant;
+  o.samples = 1 << 15;
+  o.keep_points = true;
+  const WorkspaceResult r = reachable_workspace(default_hand(), o);
+  std::vector<Eigen::Vector3d> all;
+  for (const auto& f : r.fingers) {
+    EXPECT_NEAR(f.volume.hull_m3, convex_hull_3d(f.points).volume_m3, 1e-12 * f.volume.hull_m3)
+        << f.name;
+    const size_t per = f.points.size() / o.replicates;
+    for (int k = 0; k < o.replicates; ++k) {
+      const std::vector<Eigen::Vector3d> rep(f.points.begin() + k * per,
+                                             f.points.begin() + (k + 1) * per);
+      EXPECT_NEAR(f.volume.hull_replicates_m3[k], convex_hull_3d(rep).volume_m3,
+                  1e-12 * f.volume.hull_m3)
+          << f.name << " replicate " << k;
+    }
+    all.insert(all.end(), f.points.begin(), f.points.end());
+  }
+  EXPECT_NEAR(r.hand.hull_m3, convex_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3);
+}

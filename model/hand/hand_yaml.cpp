@@ -21,6 +21,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
 #include "model/io/utf8.hpp"
+#include "model/kinematics/finger_chain.hpp"
 
 namespace foldhand::model {
 namespace {
@@ -170,9 +171,11 @@ const Bound* bound_of(const std::string& path) {
 }
 
 // Integer keys and list sizes (documented beside the number bounds).
-constexpr int kMaxLayer = 64;          // |layer|
-constexpr size_t kMaxFingers = 16;     // fingers[]
-constexpr size_t kMaxPhalanges = 8;    // fingers[].phalanges[]
+constexpr int kMaxLayer = 64;       // |layer|
+constexpr size_t kMaxFingers = 16;  // fingers[]
+// fingers[].phalanges[]: as many as a FingerChain holds (its fixed-size joint arrays), so a hand
+// that validates is one every command can evaluate.
+constexpr size_t kMaxPhalangesPerFinger = static_cast<size_t>(model::kMaxPhalanges);
 constexpr size_t kMaxTextBytes = 256;  // every string
 
 // The file value to write for SI value v. Among doubles f near v/to_si, take those whose f·to_si
@@ -1099,10 +1102,10 @@ class Validator {
                                   h.sensors[s].finger + "', not on '" + f.name + "'");
       }
       if (f.phalanges.empty()) fail(p + ".phalanges", "a finger needs at least one phalanx");
-      if (f.phalanges.size() > kMaxPhalanges)
-        fail(elem(p + ".phalanges", kMaxPhalanges), "at most " + std::to_string(kMaxPhalanges) +
-                                                        " phalanges per finger, got " +
-                                                        std::to_string(f.phalanges.size()));
+      if (f.phalanges.size() > kMaxPhalangesPerFinger)
+        fail(elem(p + ".phalanges", kMaxPhalangesPerFinger),
+             "at most " + std::to_string(kMaxPhalangesPerFinger) + " phalanges per finger, got " +
+                 std::to_string(f.phalanges.size()));
       for (size_t j = 0; j < f.phalanges.size(); ++j) {
         const Phalanx& ph = f.phalanges[j];
         const std::string q = elem(p + ".phalanges", j);

@@ -504,3 +504,20 @@ TEST(FixedPalm, SuiteVariantsValidateAndRoundTrip) {
 }
 
 }  // namespace
+
+// A finger of more phalanges than a kinematic chain holds is refused on its key at validation,
+// not later by the command that builds the chain.
+TEST(HandBounds, PhalangesBeyondWhatAChainHoldsAreRefusedOnTheKey) {
+  fm::Hand h = fm::default_hand();
+  while (h.fingers[1].phalanges.size() < 4)
+    h.fingers[1].phalanges.push_back(h.fingers[1].phalanges.back());
+  EXPECT_NO_THROW(fm::parse_hand_yaml(fm::hand_to_yaml(h), "four.yaml"));
+  h.fingers[1].phalanges.push_back(h.fingers[1].phalanges.back());
+  try {
+    fm::validate_hand(h, "five.yaml");
+    FAIL() << "five phalanges accepted";
+  } catch (const foldhand::InputError& e) {
+    EXPECT_EQ(e.key(), "fingers[1].phalanges[4]");
+    EXPECT_NE(std::string(e.what()).find("at most 4"), std::string::npos) << e.what();
+  }
+}

@@ -52,7 +52,7 @@ struct WorkspaceResult {
 
 // `palm_table` (optional) supplies the fold table for the folding state; it is solved from the
 // hand (options.palm_table_rows rows) when absent. A caller evaluating one hand many times passes
-// it once: each table row is an Ipopt solve (bench/bench_model.cpp).
+// it once: each table row is an equilibrium solve (model/palm/palm_solver.hpp; bench_model).
 WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& options,
                                     const PalmTable* palm_table = nullptr);
 

@@ -76,11 +76,10 @@ void run(const PalmOptions& o) {
   if (const std::string why = model::palm_fold_refusal(h); !why.empty())
     return run_fixed(o, in, why);
   const model::PalmTable table = model::palm_fold_table(h, o.rows);
-  const int si = h.servo_index(h.palm.servo);
-  const model::Servo* servo = si >= 0 ? &h.servos[static_cast<size_t>(si)] : nullptr;
+  // A palm that folds has its servo (validate_hand refuses moving frames without one).
+  const model::Servo* servo = &h.servos[static_cast<size_t>(h.servo_index(h.palm.servo))];
   // Row angles are release angles from the wound end (PalmTableRow::servo_angle_rad).
-  const std::optional<model::ServoMap> map =
-      servo ? std::optional<model::ServoMap>(model::ServoMap(*servo)) : std::nullopt;
+  const model::ServoMap map(*servo);
   double max_torque = 0;
   for (const auto& r : table.rows) max_torque = std::max(max_torque, r.servo_torque_nm);
 
@@ -115,16 +114,14 @@ void run(const PalmOptions& o) {
     j["full_release_mm"] = table.full_release_m * 1e3;
     j["pulley_radius_mm"] = h.palm.pulley_radius_m * 1e3;
     j["max_servo_torque_nm"] = max_torque;
-    if (servo) {
-      j["servo_stall_torque_nm"] = servo->stall_torque_nm;
-      j["servo_direction"] = servo->direction;
-      j["wound_pulse_us"] = map->wound_pulse_us();
-    }
+    j["servo_stall_torque_nm"] = servo->stall_torque_nm;
+    j["servo_direction"] = servo->direction;
+    j["wound_pulse_us"] = map.wound_pulse_us();
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     for (const auto& r : table.rows) {
       nlohmann::ordered_json row;
       row["servo_angle_deg"] = r.servo_angle_rad * kRadToDeg;
-      if (map) row["pulse_us"] = map->pulse_at_release_us(r.servo_angle_rad);
+      row["pulse_us"] = map.pulse_at_release_us(r.servo_angle_rad);
       row["tendon_release_mm"] = r.tendon_release_m * 1e3;
       for (size_t k = 0; k < h.palm.frames.size(); ++k)
         row["frame_angles_deg"][h.palm.frames[k].name] = r.frame_angles_rad[k] * kRadToDeg;
@@ -144,13 +141,11 @@ void run(const PalmOptions& o) {
   std::snprintf(buf, sizeof buf, "full release %.3f mm on a %.1f mm pulley\n",
                 table.full_release_m * 1e3, h.palm.pulley_radius_m * 1e3);
   out << buf;
-  if (map) {
-    std::snprintf(buf, sizeof buf,
-                  "servo angle from the wound (adducted) end; %s direction %+d: the wound end is "
-                  "pulse %.1f us\n",
-                  servo->name.c_str(), servo->direction, map->wound_pulse_us());
-    out << buf;
-  }
+  std::snprintf(buf, sizeof buf,
+                "servo angle from the wound (adducted) end; %s direction %+d: the wound end is "
+                "pulse %.1f us\n",
+                servo->name.c_str(), servo->direction, map.wound_pulse_us());
+  out << buf;
   out << "\n";
   out << "servo[deg] pulse[us] release[mm]";
   for (const auto& f : h.palm.frames)
@@ -160,8 +155,7 @@ void run(const PalmOptions& o) {
   out << " torque[Nm]\n";
   for (const auto& r : table.rows) {
     std::snprintf(buf, sizeof buf, "%10.2f %9.1f %11.3f", r.servo_angle_rad * kRadToDeg,
-                  map ? map->pulse_at_release_us(r.servo_angle_rad) : NAN,
-                  r.tendon_release_m * 1e3);
+                  map.pulse_at_release_us(r.servo_angle_rad), r.tendon_release_m * 1e3);
     out << buf;
     for (size_t k = 0; k < h.palm.frames.size(); ++k) {
       if (h.palm.frames[k].side == 0) continue;

@@ -189,7 +189,8 @@ std::vector<Trend> table1_trends(const std::vector<Table1Row>& rows, uint64_t mi
     return Stat{r.quality.vm.mean, r.quality.vm.mean_se, r.instances};
   };
   {
-    Judge j{min_n};
+    Judge j;
+    j.min_n = min_n;
     for (const auto& r : rows) {
       if (!r.u.computed() || !r.f.computed()) continue;
       j.add(stat(r.f, "eta"), stat(r.u, "eta"), names_text(r.names) + " F",
@@ -202,7 +203,8 @@ std::vector<Trend> table1_trends(const std::vector<Table1Row>& rows, uint64_t mi
   // configurations of different sizes, larger against smaller.
   for (const char* m : {"mssv", "mvm"})
     for (bool folding : {false, true}) {
-      Judge j{min_n};
+      Judge j;
+      j.min_n = min_n;
       const char* mode = folding ? " F" : " U";
       for (const auto& a : rows)
         for (const auto& b : rows) {

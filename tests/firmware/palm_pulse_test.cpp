@@ -206,7 +206,7 @@ int use(void) {
 TEST(FixedPalm, CliPalmAndFirmware) {
   const std::string dir = scratch_dir("fixed-cli");
   write_text(dir + "/struct.yaml", model::hand_to_yaml(foldhand::testing::fixed_palm_hand()));
-  for (const std::string hand :
+  for (const std::string& hand :
        {dir + "/struct.yaml",
         std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/fixed_palm_three_fingers.yaml"}) {
     SCOPED_TRACE(hand);

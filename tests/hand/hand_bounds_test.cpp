@@ -207,7 +207,9 @@ TEST(HandBounds, DocumentedBoundsAreTheReadersBounds) {
       const Refusal r = parse(emit(t));
       // Relations with other keys may refuse an end (pulse_min = 100000 > neutral); the bound
       // itself must not.
-      if (r.refused) EXPECT_EQ(r.what.find("expected "), std::string::npos) << v << ": " << r.what;
+      if (r.refused) {
+        EXPECT_EQ(r.what.find("expected "), std::string::npos) << v << ": " << r.what;
+      }
     }
   }
 }

@@ -38,7 +38,9 @@ TEST(HullPrefilter, SameHullVolumeAsQhullOnAllPoints) {
       EXPECT_NEAR(filtered.volume_m3, all.volume_m3, 1e-12 * all.volume_m3)
           << "kind " << kind << " n " << n;
       EXPECT_EQ(filtered.vertices.size(), all.vertices.size()) << "kind " << kind << " n " << n;
-      if (n == 65536 && kind == 0) EXPECT_LT(kept.size(), p.size() / 4);  // it does filter
+      if (n == 65536 && kind == 0) {
+        EXPECT_LT(kept.size(), p.size() / 4);  // it does filter
+      }
     }
 }
 

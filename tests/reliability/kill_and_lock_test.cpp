@@ -34,11 +34,7 @@ using Json = nlohmann::json;
 namespace {
 
 fs::path scratch(const std::string& tag) {
-  const fs::path d =
-      fs::temp_directory_path() / ("foldhand_rel_" + tag + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return foldhand::testing::scratch_dir("rel_" + tag);
 }
 
 // Starts the CLI with `args` in folder `cwd` (when given), output discarded.
@@ -71,6 +67,19 @@ double run_timed(const std::vector<std::string>& args, int* status, const fs::pa
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+bool parses_as_json(const std::string& text) {
+  return Json::accept(text);
+}
+
+bool parses_as_yaml(const std::string& text) {
+  try {
+    const YAML::Node n = YAML::Load(text);
+    return n.IsDefined();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // Every output file is whole: JSON and YAML parse, a PNG ends with its IEND chunk, CSV and
 // Markdown end with a newline. A JSON-lines journal may end in a torn line (its reader
 // recovers it, which the resumed run then shows), every line before it must parse.
@@ -82,9 +91,9 @@ void expect_every_file_whole(const fs::path& dir, const std::string& when) {
     const std::string text = slurp(e.path());
     if (e.path().filename().string().find(".tmp") != std::string::npos) continue;  // staging
     if (ext == ".json") {
-      EXPECT_NO_THROW((void)Json::parse(text)) << when << ": " << p;
+      EXPECT_TRUE(parses_as_json(text)) << when << ": " << p;
     } else if (ext == ".yaml") {
-      EXPECT_NO_THROW((void)YAML::Load(text)) << when << ": " << p;
+      EXPECT_TRUE(parses_as_yaml(text)) << when << ": " << p;
     } else if (ext == ".png") {
       ASSERT_GE(text.size(), 20u) << when << ": " << p;
       EXPECT_EQ(text.substr(1, 3), "PNG") << when << ": " << p;
@@ -96,7 +105,7 @@ void expect_every_file_whole(const fs::path& dir, const std::string& when) {
       while (true) {
         const size_t nl = text.find('\n', start);
         if (nl == std::string::npos) break;  // the torn tail, if any
-        EXPECT_NO_THROW((void)Json::parse(text.substr(start, nl - start))) << when << ": " << p;
+        EXPECT_TRUE(parses_as_json(text.substr(start, nl - start))) << when << ": " << p;
         start = nl + 1;
       }
     }
@@ -283,7 +292,9 @@ TEST(KillAndResume, CalibrateFitReport) {
     kill(pid, SIGKILL);
     wait_exit(pid);
     expect_every_file_whole(d / "rep", "calibrate fit after kill " + std::to_string(k + 1));
-    if (fs::exists(d / "calib.json")) EXPECT_NO_THROW((void)Json::parse(slurp(d / "calib.json")));
+    if (fs::exists(d / "calib.json")) {
+      EXPECT_TRUE(parses_as_json(slurp(d / "calib.json")));
+    }
   }
   ASSERT_EQ(run_timed(args, &status) >= 0, true);
   ASSERT_EQ(status, 0);
@@ -292,8 +303,9 @@ TEST(KillAndResume, CalibrateFitReport) {
   EXPECT_EQ(a.size(), b.size());
   for (const auto& [rel, content] : a) {
     ASSERT_TRUE(b.count(rel)) << rel;
-    if (rel.find(".md") == std::string::npos)  // the report names its own folder's files
+    if (rel.find(".md") == std::string::npos) {  // the report names its own folder's files
       EXPECT_TRUE(b.at(rel) == content) << rel;
+    }
   }
   fs::remove_all(d);
 }

@@ -125,9 +125,11 @@ TEST(PaperStudy, RunsOnAThreeFingerHandWithTheRowsItLacksNotApplicable) {
   }
   EXPECT_EQ(applicable, 2);  // (1,2,3) U and F: the only paper row of thumb, index, middle
   // One configuration: "more fingers" has nothing to compare.
-  for (const auto& t : j["table1_trends"])
-    if (t["claim"].get<std::string>().find("more fingers") != std::string::npos)
+  for (const auto& t : j["table1_trends"]) {
+    if (t["claim"].get<std::string>().find("more fingers") != std::string::npos) {
       EXPECT_EQ(t["verdict"], "n/a");
+    }
+  }
   EXPECT_NE(slurp(d / "report.md").find("n/a: the hand has no finger named"), std::string::npos);
   fs::remove_all(d);
 }
@@ -177,8 +179,11 @@ TEST(PaperStudy, RunsOnAFixedPalmAndSaysWhatDoesNotApply) {
   EXPECT_FALSE(j["workspace"].contains("folding"));
   EXPECT_FALSE(j["palm"]["applicable"].get<bool>());
   EXPECT_FALSE(j["inhand"]["applicable"].get<bool>());
-  for (const auto& c : j["table1"])
-    if (c["palm"] == "folding") EXPECT_FALSE(c["applicable"].get<bool>());
+  for (const auto& c : j["table1"]) {
+    if (c["palm"] == "folding") {
+      EXPECT_FALSE(c["applicable"].get<bool>());
+    }
+  }
   const std::string md = slurp(d / "report.md");
   EXPECT_NE(md.find("does not fold"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "hand.mjcf.xml"));

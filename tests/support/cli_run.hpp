@@ -2,6 +2,7 @@
 // Running the built `foldhand` (FOLDHAND_CLI, defined for every test executable) from a test, and
 // reading a file whole: shared by the CLI tests of every area.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,15 @@ inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// A fresh, empty folder of the system's temporary directory, unique to this test process.
+inline std::filesystem::path scratch_dir(const std::string& tag) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("foldhand_" + tag + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 inline std::string slurp(const std::filesystem::path& p) {

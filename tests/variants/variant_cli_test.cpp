@@ -30,11 +30,7 @@ using Json = nlohmann::json;
 namespace {
 
 fs::path scratch(const std::string& tag) {
-  const fs::path d =
-      fs::temp_directory_path() / ("foldhand_variant_" + tag + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return foldhand::testing::scratch_dir("variant_" + tag);
 }
 
 void write(const fs::path& p, const std::string& text) {
@@ -338,11 +334,13 @@ TEST(ThumbByName, HeaderAndConfigurationsFollowTheName) {
     EXPECT_EQ(g.status, thumb < 0 ? 0 : 2) << id;
     const auto t = run_cli("table1 --samples 512 --json --hand " + file, false);
     ASSERT_EQ(t.status, 0) << id;
-    for (const auto& c : Json::parse(t.out)["rows"])
-      if (c["applicable"].get<bool>())
-        for (size_t i = 0; i < c["config"].size(); ++i)
-          EXPECT_EQ(hand.fingers[c["config"][i].get<size_t>() - 1].name,
-                    c["fingers"][i].get<std::string>());
+    for (const auto& c : Json::parse(t.out)["rows"]) {
+      if (!c["applicable"].get<bool>()) continue;
+      for (size_t i = 0; i < c["config"].size(); ++i) {
+        EXPECT_EQ(hand.fingers[c["config"][i].get<size_t>() - 1].name,
+                  c["fingers"][i].get<std::string>());
+      }
+    }
   }
   fs::remove_all(d);
 }

@@ -258,11 +258,14 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
 
   // ---- sampling ----
   if (top.has("sampling")) {
-    const Map m(top.get("sampling"), source, "sampling",
-                {"samples", "seed", "replicates", "palm_table_rows", "tendon_tension_n"});
+    const Map m(
+        top.get("sampling"), source, "sampling",
+        {"samples", "seed", "replicates", "holdout_factor", "palm_table_rows", "tendon_tension_n"});
     s.sampling.samples = static_cast<uint64_t>(m.integer("samples", s.sampling.samples, 64));
     s.sampling.seed = static_cast<uint64_t>(m.integer("seed", 1, 0));
     s.sampling.replicates = static_cast<int>(m.integer("replicates", s.sampling.replicates, 0));
+    s.sampling.holdout_factor =
+        static_cast<int>(m.integer("holdout_factor", s.sampling.holdout_factor, 4));
     s.sampling.palm_table_rows =
         static_cast<int>(m.integer("palm_table_rows", s.sampling.palm_table_rows, 3));
     s.sampling.tendon_tension_n = m.number("tendon_tension_n", s.sampling.tendon_tension_n);

@@ -57,9 +57,12 @@ struct AlgorithmSpec {
 };
 
 struct SamplingSpec {
-  uint64_t samples = 8192;   // grasp postures per configuration and evaluation
-  uint64_t seed = 1;         // the fixed point set
-  int replicates = 4;        // extra seeds for the sampling error at the start and optimum
+  uint64_t samples = 8192;  // grasp postures per configuration and evaluation
+  uint64_t seed = 1;        // the fixed point set
+  int replicates = 4;       // extra seeds for the sampling error at the start and optimum
+  // Hold-out re-evaluation of the start and the optimum: this many independent point sets of
+  // `samples` postures each (seeds derived from `seed`, disjoint from the run's), ≥ 4.
+  int holdout_factor = 4;
   int palm_table_rows = 17;  // fold-table rows per folding evaluation
   double tendon_tension_n = 5.0;
 };

@@ -43,6 +43,11 @@ std::vector<std::string> words(const std::string& s) {
   return w;
 }
 
+// How gtest names a failing command (instead of its bytes).
+void PrintTo(const GoldenCommand& c, std::ostream* os) {
+  *os << "commands.txt:" << c.line << ": foldhand " << c.args;
+}
+
 // commands.txt, parsed the way scripts/regen-golden parses it.
 std::vector<GoldenCommand> load_commands() {
   std::vector<GoldenCommand> cmds;
@@ -118,9 +123,10 @@ TEST_P(Golden, OutputsAreByteIdentical) {
   const std::string cmd = "cd '" + dir.string() + "' && '" + cli() + "' " + c.args + " > '" + out +
                           "' 2> '" + log.string() + "'";
   const int st = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0)
-      << "foldhand " << c.args << " (in " << dir << ") failed:\n"
-      << slurp(log);
+  const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+  ASSERT_TRUE(ok) << cli() << " " << c.args << " (in " << dir << ") exited with status "
+                  << (WIFEXITED(st) ? WEXITSTATUS(st) : -1) << ":\n"
+                  << slurp(log);
   bool all_same = true;
   for (const auto& f : c.files) {
     const fs::path want = kGolden / "expected" / f, got = dir / f;

@@ -6,6 +6,7 @@
 
 #include "calibrate/dates.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 
 namespace foldhand::calibrate {
 
@@ -28,9 +29,7 @@ const char* coverage_status_name(CoverageStatus s) {
 namespace {
 
 std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  return io::fmt("%g", v);
 }
 
 std::string front_end_text(double v_ref, double r_f, int bits, double v_adc) {

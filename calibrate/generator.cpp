@@ -9,6 +9,7 @@
 #include "calibrate/alignment.hpp"
 #include "calibrate/log_reader.hpp"
 #include "model/io/atomic_file.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 
 namespace foldhand::calibrate {
@@ -116,9 +117,7 @@ double generator_truth_force_n(const GeneratorOptions& o, double adc) {
 namespace {
 
 std::string fmt(double v, int decimals, bool decimal_comma) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s(buf);
+  std::string s = io::fmt("%.*f", decimals, v);
   if (decimal_comma) std::replace(s.begin(), s.end(), '.', ',');
   return s;
 }

@@ -13,15 +13,14 @@
 #include "calibrate/models.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
+#include "model/io/text_format.hpp"
 
 namespace foldhand::calibrate {
 
 namespace {
 
 std::string num(double v, int prec = 4) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", prec, v);
-  return b;
+  return io::fmt("%.*g", prec, v);
 }
 
 std::string safe_name(const std::string& s) {

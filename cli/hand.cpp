@@ -9,32 +9,24 @@
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/hand/spring_rate.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 #include "model/palm/palm_folds.hpp"
+#include "model/util/angle.hpp"
 
 namespace {
 
 using namespace foldhand::model;
-
-constexpr double kToDeg = 180.0 / M_PI;
-
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* f, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(buf, sizeof buf, f, ap);
-  va_end(ap);
-  return buf;
-}
+using foldhand::kRadToDeg;
+using foldhand::io::fmt;
 
 std::string spring_text(const TorsionSpring& s) {
   std::string t = fmt("%.4g N·mm/rad, unloaded at %.4g deg", s.rate_nm_per_rad * 1e3,
-                      s.unloaded_angle_rad * kToDeg);
+                      s.unloaded_angle_rad * kRadToDeg);
   if (s.geometry) {
     const auto& g = *s.geometry;
     t += fmt(" (from wire %.4g × OD %.4g mm × %.4g coils × %.4g deg, %s)", g.wire_diameter_m * 1e3,
-             g.outer_diameter_m * 1e3, g.total_coils, g.free_leg_angle_rad * kToDeg,
+             g.outer_diameter_m * 1e3, g.total_coils, g.free_leg_angle_rad * kRadToDeg,
              wire_material_name(g.material));
   } else {
     t += " (given by rate)";
@@ -59,7 +51,8 @@ std::string summary(const Hand& h, const std::string& source) {
   o += fmt("  %-10s %4s %5s %16s %10s\n", "frame", "side", "layer", "abduction deg", "hole deg");
   for (const auto& f : p.frames)
     o += fmt("  %-10s %+4d %+5d %7.4g .. %-6.4g %10.4g\n", f.name.c_str(), f.side, f.layer,
-             f.abduction_min_rad * kToDeg, f.abduction_max_rad * kToDeg, f.hole_angle_rad * kToDeg);
+             f.abduction_min_rad * kRadToDeg, f.abduction_max_rad * kRadToDeg,
+             f.hole_angle_rad * kRadToDeg);
   for (const auto& s : p.springs)
     o += "  spring " + s.inner + " -> " + s.outer + ": " + spring_text(s.spring) + "\n";
   for (const auto& t : p.tendons) {
@@ -75,10 +68,11 @@ std::string summary(const Hand& h, const std::string& source) {
              f.tendon_pulley_radius_m * 1e3);
     o += fmt("    mount (%.4g, %.4g, %.4g) mm, rpy (%.4g, %.4g, %.4g) deg\n",
              f.mount.position_m.x() * 1e3, f.mount.position_m.y() * 1e3,
-             f.mount.position_m.z() * 1e3, f.mount.rpy_rad.x() * kToDeg,
-             f.mount.rpy_rad.y() * kToDeg, f.mount.rpy_rad.z() * kToDeg);
+             f.mount.position_m.z() * 1e3, f.mount.rpy_rad.x() * kRadToDeg,
+             f.mount.rpy_rad.y() * kRadToDeg, f.mount.rpy_rad.z() * kRadToDeg);
     o += fmt("    base axis (%.4g, %.4g, %.4g), range %.4g .. %.4g deg, spring ", f.base.axis.x(),
-             f.base.axis.y(), f.base.axis.z(), f.base.min_rad * kToDeg, f.base.max_rad * kToDeg) +
+             f.base.axis.y(), f.base.axis.z(), f.base.min_rad * kRadToDeg,
+             f.base.max_rad * kRadToDeg) +
          spring_text(f.base.spring) + "\n";
     for (size_t j = 0; j < f.phalanges.size(); ++j) {
       const Phalanx& q = f.phalanges[j];
@@ -86,18 +80,19 @@ std::string summary(const Hand& h, const std::string& source) {
           fmt("    phalanx %zu: length %.4g mm, thickness %.4g mm, width %.4g mm, joint %.4g .. "
               "%.4g deg, contact at %.3g, moment arm %.4g mm, dorsal %.4g N/mm\n",
               j + 1, q.length_m * 1e3, q.thickness_m * 1e3, q.width_m * 1e3,
-              q.joint_min_rad * kToDeg, q.joint_max_rad * kToDeg, q.contact_at,
+              q.joint_min_rad * kRadToDeg, q.joint_max_rad * kRadToDeg, q.contact_at,
               q.tendon_moment_arm_m * 1e3, q.dorsal.rate_n_per_m * 1e-3);
     }
   }
 
   o += fmt("\nservos: %zu\n", h.servos.size());
   for (const auto& s : h.servos)
-    o += fmt(
-        "  %-14s %-14s ch %d, pulse %g/%g/%g us of %g, travel %.4g deg, dir %+d, stall "
-        "%.4g N·mm\n",
-        s.name.c_str(), s.model.c_str(), s.channel, s.pulse_min_us, s.pulse_neutral_us,
-        s.pulse_max_us, s.period_us, s.travel_rad * kToDeg, s.direction, s.stall_torque_nm * 1e3);
+    o +=
+        fmt("  %-14s %-14s ch %d, pulse %g/%g/%g us of %g, travel %.4g deg, dir %+d, stall "
+            "%.4g N·mm\n",
+            s.name.c_str(), s.model.c_str(), s.channel, s.pulse_min_us, s.pulse_neutral_us,
+            s.pulse_max_us, s.period_us, s.travel_rad * kRadToDeg, s.direction,
+            s.stall_torque_nm * 1e3);
   o += fmt("\nsensors: %zu\n", h.sensors.size());
   for (const auto& s : h.sensors)
     o +=

@@ -18,11 +18,11 @@
 #include "model/palm/palm_folds.hpp"
 #include "model/palm/palm_table.hpp"
 #include "model/palm/servo_map.hpp"
+#include "model/util/angle.hpp"
 
 namespace {
 
 using namespace foldhand;
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 struct PalmOptions {
   std::string hand;

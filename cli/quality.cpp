@@ -15,6 +15,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 
 namespace {
@@ -59,9 +60,7 @@ Eigen::Vector3d parse_center(const std::string& text) {
 }
 
 std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
+  return foldhand::io::fmt("%.6g", x);
 }
 
 void run(const Options& o) {

@@ -11,7 +11,9 @@
 #include "cli/command.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
+#include "model/util/angle.hpp"
 #include "optimize/springs/spring_json.hpp"
 #include "optimize/springs/tuner.hpp"
 
@@ -19,13 +21,8 @@ namespace {
 
 namespace sp = foldhand::optimize::springs;
 using foldhand::InputError;
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using foldhand::kDeg;
+using foldhand::io::fmt;
 
 // An option that may be absent: CLI11 fills `value`, `given()` says whether the user wrote it.
 struct Opt {

@@ -7,12 +7,12 @@
 #include <cmath>
 
 #include "model/hand/spring_rate.hpp"
+#include "model/util/angle.hpp"
 
 namespace foldhand::model {
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180.0;
 
 TorsionSpring torsion_from_geometry(double wire_mm, double od_mm, double coils, double free_deg,
                                     double unloaded_angle_rad) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "model/io/gnuplot.hpp"
+#include "model/io/text_format.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/kinematics/rotation.hpp"
@@ -118,9 +119,7 @@ double nice_step(double at_least) {
 }
 
 std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", std::abs(v) < 1e-9 ? 0.0 : v);
-  return b;
+  return io::fmt("%.6g", std::abs(v) < 1e-9 ? 0.0 : v);
 }
 
 struct Panel {
@@ -651,8 +650,7 @@ void plot_grasp_workspace(const Hand& hand, const std::vector<PointSet>& sets,
 
 void plot_grasp_workspace(const Hand& hand, const std::vector<Eigen::Vector3d>& points,
                           const std::string& png_path, const std::string& title) {
-  plot_grasp_workspace(hand, {PointSet{"grasp contacts", points, 0}}, png_path,
-                       title);
+  plot_grasp_workspace(hand, {PointSet{"grasp contacts", points, 0}}, png_path, title);
 }
 
 }  // namespace foldhand::model::plot

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "model/io/text_format.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/solvers/jet_nlp.hpp"
@@ -12,6 +13,7 @@
 #include "model/statics/finger_statics.hpp"
 
 namespace foldhand::optimize::sizing {
+using io::fmt;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -23,12 +25,6 @@ double torque_per_rate(const model::DorsalSpring& s, double theta) {
   model::DorsalSpring unit = s;
   unit.rate_n_per_m = 1.0;
   return model::dorsal_spring_torque(unit, theta);
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 std::vector<double> grasp_angles(const model::Finger& f, const SizingOptions& opt) {

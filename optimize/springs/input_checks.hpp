@@ -5,13 +5,12 @@
 #include <string>
 
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 
 namespace foldhand::optimize::springs::detail {
 
 inline std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+  return io::fmt("%g", v);
 }
 
 inline void require(bool ok, const char* key, const std::string& msg) {

@@ -4,12 +4,12 @@
 #include <numbers>
 
 #include "model/hand/spring_rate.hpp"
+#include "model/util/angle.hpp"
 #include "optimize/springs/wire_table.hpp"
 
 namespace foldhand::optimize::springs {
 
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // JSON has no infinity: a spring at zero deflection has no finite safety factor.
 nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nullptr;
@@ -58,7 +58,7 @@ nlohmann::json to_json(const TorsionSpringDesign& s, const TorsionAnalysis& a) {
   j["active_coils"] = a.rates.active_coils;
   j["spring_index"] = a.spring_index;
   j["wahl_ki"] = a.wahl_ki;
-  j["deflection_deg"] = a.deflection_rad * kDeg;
+  j["deflection_deg"] = a.deflection_rad * kRadToDeg;
   j["moment_nmm"] = a.moment_nm * 1e3;
   j["stress_mpa"] = a.stress_pa * 1e-6;
   j["tensile_strength_mpa"] = a.tensile_strength_pa * 1e-6;
@@ -67,7 +67,7 @@ nlohmann::json to_json(const TorsionSpringDesign& s, const TorsionAnalysis& a) {
   j["safety_factor"] = finite_or_null(a.safety_factor);
   j["stress_margin"] = a.stress_margin;
   j["within_allowable"] = a.within_allowable();
-  j["max_deflection_deg"] = a.max_deflection_rad * kDeg;
+  j["max_deflection_deg"] = a.max_deflection_rad * kRadToDeg;
   j["wound_mean_diameter_mm"] = a.wound_mean_diameter_m * 1e3;
   j["wound_inner_diameter_mm"] = a.wound_inner_diameter_m * 1e3;
   j["wound_body_length_mm"] = a.wound_body_length_m * 1e3;
@@ -93,7 +93,7 @@ nlohmann::json to_json(double target, const TorsionSpace& sp, const TorsionSearc
   s["max_coils"] = sp.max_coils;
   s["leg1_mm"] = sp.leg1_m * 1e3;
   s["leg2_mm"] = sp.leg2_m * 1e3;
-  s["deflection_deg"] = sp.working_deflection_rad * kDeg;
+  s["deflection_deg"] = sp.working_deflection_rad * kRadToDeg;
   if (sp.arbor_diameter_m) s["arbor_mm"] = *sp.arbor_diameter_m * 1e3;
   if (sp.max_body_length_m) s["max_body_length_mm"] = *sp.max_body_length_m * 1e3;
   s["material"] = model::wire_material_name(sp.material);

@@ -8,9 +8,11 @@
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
+#include "model/io/text_format.hpp"
 #include "studies/benchmark/grasp_benchmark.hpp"
 
 namespace foldhand::studies::benchmark {
+using io::fmt;
 namespace {
 
 using model::grasp::PalmMode;
@@ -23,12 +25,6 @@ double r4(double v) {
 
 const char* palm_letter(PalmMode p) {
   return p == PalmMode::kAdducted ? "U" : "F";
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 // A file-name form of a cell's run: cube_1-2-4_U_r1.

@@ -1,0 +1,13 @@
+#pragma once
+// The angle-conversion constants, each spelled one way: degrees × kDeg = radians, radians ×
+// kRadToDeg = degrees. Files may hold degrees when the key says so (`_deg`); the model works in
+// radians. (Both are kept, not `x / kDeg`, because printed degrees are compared byte for byte and
+// x · (180/π) and x / (π/180) can differ in the last bit.)
+#include <numbers>
+
+namespace foldhand {
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+}  // namespace foldhand

@@ -65,14 +65,22 @@ void run(const OptimizeCli& o) {
   const auto sizing = studies::size_optimized_hand(spec, r, metrics);
   const auto outs =
       studies::write_optimization_outputs(o.out, spec, in.hand, in.source, in.sha256, r, sizing);
+  // The gains in and out of sample last on stderr, where a long run's progress ended.
+  std::fputs(studies::holdout_summary_text(spec, r).c_str(), stderr);
   if (o.json) {
     cli::emit(io::read_file(outs.result_json));
   } else {
     cli::emit(studies::format(
         "objective %.5g -> %.5g (%+.1f %%; sampling sd %.2g) in %d "
-        "evaluations, %.1f s (%s)\nhand: %s\nreport: %s\n",
+        "evaluations, %.1f s (%s)\nout of sample: gain %+.4g ± %.2g over %zu sets (in sample "
+        "%+.4g): %s\nhand: %s\nreport: %s\n",
         r.start.objective, r.best.objective, 100 * (r.best.objective / r.start.objective - 1),
         r.best_replicates.sd, r.evaluations, r.wall_s, r.stop_reason.c_str(),
+        r.holdout.objective.gain, r.holdout.objective.gain_se, r.holdout.seeds.size(),
+        r.holdout.objective.in_sample_gain,
+        !r.holdout.error.empty() ? "not evaluated"
+        : r.holdout.holds        ? "holds"
+                                 : "does not hold",
         outs.hand_yaml.c_str(), outs.report_md.c_str()));
   }
 }

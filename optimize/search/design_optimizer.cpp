@@ -16,6 +16,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/version.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/sampling/unit_cube_sampler.hpp"
 
 namespace foldhand::optimize {
 namespace {
@@ -55,6 +56,26 @@ double sample_sd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
+// Mean, standard error and paired statistics of a metric at the start and the optimum over the
+// hold-out sets (HoldoutTerm).
+HoldoutTerm holdout_term(const std::vector<double>& start, const std::vector<double>& best,
+                         double in_sample_gain) {
+  HoldoutTerm t;
+  const double root_n = std::sqrt(static_cast<double>(start.size()));
+  std::vector<double> diff(start.size());
+  for (size_t j = 0; j < start.size(); ++j) diff[j] = best[j] - start[j];
+  t.start_mean = mean(start);
+  t.best_mean = mean(best);
+  t.start_se = sample_sd(start) / root_n;
+  t.best_se = sample_sd(best) / root_n;
+  t.gain = t.best_mean - t.start_mean;
+  t.gain_se = std::hypot(t.start_se, t.best_se);
+  t.one_set_sd = sample_sd(diff);
+  t.gain_se_paired = t.one_set_sd / root_n;
+  t.in_sample_gain = in_sample_gain;
+  return t;
+}
+
 bool variables_move_palm(const OptimizationSpec& spec) {
   for (const auto& v : spec.variables)
     if (model::parameter_moves_palm(v.path)) return true;
@@ -83,7 +104,7 @@ class Run {
     }
     planned_ = 1 + spec.algorithm.global_evaluations * (spec.algorithm.global != "none") +
                spec.algorithm.local_evaluations * (spec.algorithm.local != "none") +
-               2 * spec.sampling.replicates +
+               2 * spec.sampling.replicates + 2 * spec.sampling.holdout_factor +
                (spec.sensitivity.enabled ? 2 * static_cast<int>(spec.variables.size()) : 0);
   }
 
@@ -352,6 +373,7 @@ class Run {
       try {
         r.start_replicates = replicates(r.start);
         r.best_replicates = best_ == 0 ? r.start_replicates : replicates(r.best);
+        r.holdout = holdout(r.start, r.best);
         if (spec_.sensitivity.enabled) r.sensitivities = sensitivities(r.best);
       } catch (const StopSearch& s) {
         r.stop_reason = s.reason;
@@ -382,6 +404,48 @@ class Run {
       s.metric_sd.push_back(sample_sd(v));
     }
     return s;
+  }
+
+  // The start and the optimum on the hold-out sets (HoldoutSummary), start first, set by set.
+  HoldoutSummary holdout(const Evaluation& start, const Evaluation& best) {
+    HoldoutSummary h;
+    h.seed = holdout_seed(spec_.sampling);
+    const int sets = spec_.sampling.holdout_factor;
+    h.samples_per_set = spec_.sampling.samples;
+    h.samples = h.samples_per_set * static_cast<uint64_t>(sets);
+    const size_t terms = spec_.objective.size();
+    std::vector<std::vector<double>> ms(terms), mb(terms);
+    // Copies, not references: evaluate() appends to the history a reference would point into.
+    auto at = [&](const Evaluation& e, uint64_t seed) -> Evaluation {
+      return evaluate(e.x, "holdout", seed, true, true);
+    };
+    for (const bool optimum : {false, true}) {
+      if (optimum && best_ == 0) break;  // the start is the optimum: the same evaluations
+      for (int j = 0; j < sets; ++j) {
+        const uint64_t seed = h.seed + static_cast<uint64_t>(j);
+        if (!optimum) h.seeds.push_back(seed);
+        const Evaluation e = at(optimum ? best : start, seed);
+        if (!e.error.empty() || !e.metrics_evaluated || e.metrics.size() != terms) {
+          if (h.error.empty())
+            h.error = std::string(optimum ? "the optimum" : "the start") + " at hold-out seed " +
+                      std::to_string(seed) + ": " + (e.error.empty() ? "no metrics" : e.error);
+          continue;
+        }
+        (optimum ? h.best_objective : h.start_objective).push_back(e.objective);
+        for (size_t k = 0; k < terms; ++k) (optimum ? mb : ms)[k].push_back(e.metrics[k]);
+      }
+    }
+    if (best_ == 0) {
+      h.best_objective = h.start_objective;
+      mb = ms;
+    }
+    if (!h.error.empty()) return h;
+    h.objective =
+        holdout_term(h.start_objective, h.best_objective, best.objective - start.objective);
+    for (size_t k = 0; k < terms; ++k)
+      h.metrics.push_back(holdout_term(ms[k], mb[k], best.metrics[k] - start.metrics[k]));
+    h.holds = h.objective.gain > 2 * h.objective.gain_se;
+    return h;
   }
 
   std::vector<Sensitivity> sensitivities(const Evaluation& at) {
@@ -432,6 +496,32 @@ class Run {
 };
 
 }  // namespace
+
+uint64_t holdout_seed(const SamplingSpec& sampling) {
+  // The run reads seeds sampling.seed … seed + replicates (the grasp analysis adds its own
+  // streams to each, the same for every seed), the hold-out seeds h … h + sets − 1.
+  const uint64_t run_first = sampling.seed;
+  const uint64_t run_count = static_cast<uint64_t>(sampling.replicates) + 1;
+  const uint64_t sets = static_cast<uint64_t>(sampling.holdout_factor);
+  const auto overlaps = [&](uint64_t h) {
+    for (uint64_t j = 0; j < sets; ++j)
+      if (h + j - run_first < run_count) return true;  // unsigned: wraps for h + j < run_first
+    return false;
+  };
+  uint64_t h = model::splitmix64(sampling.seed ^ 0x686f6c646f75742eull);  // "holdout."
+  while (overlaps(h)) h = model::splitmix64(h);
+  return h;
+}
+
+uint64_t postures_per_evaluation(const OptimizationSpec& spec) {
+  std::vector<std::pair<std::vector<int>, int>> seen;
+  for (const auto& t : spec.objective) {
+    const auto key =
+        std::make_pair(t.metric.config.fingers, static_cast<int>(t.metric.config.palm));
+    if (std::find(seen.begin(), seen.end(), key) == seen.end()) seen.push_back(key);
+  }
+  return spec.sampling.samples * static_cast<uint64_t>(seen.size());
+}
 
 std::vector<int> objective_fingers(const OptimizationSpec& spec) {
   std::vector<int> f;

@@ -46,7 +46,63 @@ std::string fmt_g(double v) {
   return format("%.5g", v);
 }
 
+// "+0.123 ± 0.045": a value and its standard error with the error's precision.
+std::string pm(double v, double se) {
+  return format("%+.4g ± %.2g", v, se);
+}
+
+std::string percent(double after, double before) {
+  return before != 0 ? format("%+.1f %%", 100 * (after / before - 1)) : "–";
+}
+
+Json holdout_term_json(const optimize::HoldoutTerm& t) {
+  return {{"start_mean", t.start_mean},
+          {"start_se", t.start_se},
+          {"best_mean", t.best_mean},
+          {"best_se", t.best_se},
+          {"gain", t.gain},
+          {"gain_se", t.gain_se},
+          {"gain_se_paired", t.gain_se_paired},
+          {"one_set_sd", t.one_set_sd},
+          {"in_sample_gain", t.in_sample_gain}};
+}
+
 }  // namespace
+
+double seconds_per_evaluation(const OptimizationResult& r) {
+  double s = 0;
+  int n = 0;
+  for (const auto& e : r.history)
+    if (e.metrics_evaluated) s += e.seconds, ++n;
+  return n > 0 ? s / n : 0;
+}
+
+std::string holdout_summary_text(const OptimizationSpec& spec, const OptimizationResult& r) {
+  const auto& h = r.holdout;
+  std::string out = format(
+      "optimize: %llu postures per evaluation, %.3f s per evaluation (mean of the journalled "
+      "evaluations)\n",
+      static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
+      seconds_per_evaluation(r));
+  if (!h.error.empty()) return out + "optimize: hold-out re-evaluation failed: " + h.error + "\n";
+  out += format(
+      "optimize: gain in sample (seed %llu): objective %+.4g (one-set sd %.2g); out of sample "
+      "(%zu independent sets x %llu postures, seeds %llu+0..%zu): %s (combined SE; paired %.2g): "
+      "%s\n",
+      static_cast<unsigned long long>(spec.sampling.seed), h.objective.in_sample_gain,
+      h.objective.one_set_sd, h.seeds.size(), static_cast<unsigned long long>(h.samples_per_set),
+      static_cast<unsigned long long>(h.seed), h.seeds.size() - 1,
+      pm(h.objective.gain, h.objective.gain_se).c_str(), h.objective.gain_se_paired,
+      h.holds ? "holds (> 2 SE)" : "does NOT hold out of sample (≤ 2 SE)");
+  for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k) {
+    const auto& t = h.metrics[k];
+    out += format("optimize:   %s: in sample %+.4g (%s), out of sample %s (%s)\n",
+                  optimize::metric_label(spec.objective[k].metric).c_str(), t.in_sample_gain,
+                  percent(r.best.metrics[k], r.start.metrics[k]).c_str(),
+                  pm(t.gain, t.gain_se).c_str(), percent(t.best_mean, t.start_mean).c_str());
+  }
+  return out;
+}
 
 std::optional<SizingOutcome> size_optimized_hand(const OptimizationSpec& spec,
                                                  const OptimizationResult& r,
@@ -164,6 +220,38 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
                     {"best_replicates", r.best_replicates.objective},
                     {"sampling_sd_start", r.start_replicates.sd},
                     {"sampling_sd_best", r.best_replicates.sd}};
+  {
+    const auto& h = r.holdout;
+    Json hj = {{"criterion",
+                "holds when gain > 2 gain_se (gain_se combined: sqrt(start_se^2 + "
+                "best_se^2), se = sd over the sets / sqrt(sets))"},
+               {"seed", h.seed},
+               {"seed_derivation",
+                "splitmix64(sampling.seed ^ 0x686f6c646f75742e), moved on "
+                "while any set's seed is one the run uses"},
+               {"seeds", h.seeds},
+               {"sets", h.seeds.size()},
+               {"samples_per_set", h.samples_per_set},
+               {"samples", h.samples},
+               {"error", h.error}};
+    if (h.error.empty()) {
+      hj["start_objective"] = h.start_objective;
+      hj["best_objective"] = h.best_objective;
+      hj["objective"] = holdout_term_json(h.objective);
+      Json mt = Json::array();
+      for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k) {
+        Json t = holdout_term_json(h.metrics[k]);
+        t["metric"] = optimize::metric_label(spec.objective[k].metric);
+        mt.push_back(t);
+      }
+      hj["metrics"] = mt;
+      hj["holds"] = h.holds;
+    }
+    j["holdout"] = hj;
+  }
+  // What one evaluation costs; "seconds" is a measured duration (differs between runs).
+  j["evaluation_cost"] = {{"postures", optimize::postures_per_evaluation(spec)},
+                          {"seconds", seconds_per_evaluation(r)}};
   Json cons = Json::array();
   for (const auto& c : r.best.constraints)
     cons.push_back(
@@ -329,6 +417,53 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
       static_cast<unsigned long long>(spec.sampling.seed + spec.sampling.replicates),
       r.best.objective - r.start.objective, r.best_replicates.sd, r.start_replicates.mean,
       r.best_replicates.mean));
+  {
+    // Out of sample (issue 18 aim 5): the same difference on point sets the search never saw.
+    const auto& h = r.holdout;
+    d.heading(2, "Out of sample");
+    if (!h.error.empty()) {
+      d.paragraph("The hold-out re-evaluation failed: " + h.error);
+    } else {
+      d.paragraph(format(
+          "The start and the optimum re-evaluated on %zu independent point sets of %llu "
+          "postures each (%llu in all, %.3g× the search's), seeds %llu + 0…%zu (derived from "
+          "seed %llu, disjoint from the run's). Each set is the search's estimator on other "
+          "postures; 'SE' is the sd over the sets / √%zu, the gain's SE combines the two "
+          "(√(SE² + SE²), ignoring the sets' pairing, so it overstates the error; the paired SE "
+          "is beside it). 'one-set sd' is the spread of a gain measured on one set: the error the "
+          "in-sample gain carries.",
+          h.seeds.size(), static_cast<unsigned long long>(h.samples_per_set),
+          static_cast<unsigned long long>(h.samples),
+          static_cast<double>(h.samples) / static_cast<double>(spec.sampling.samples),
+          static_cast<unsigned long long>(h.seed), h.seeds.size() - 1,
+          static_cast<unsigned long long>(spec.sampling.seed), h.seeds.size()));
+      rows.clear();
+      auto row = [&](const std::string& name, double s_in, double b_in,
+                     const optimize::HoldoutTerm& t) {
+        rows.push_back({name, fmt_g(t.in_sample_gain), percent(b_in, s_in),
+                        pm(t.start_mean, t.start_se), pm(t.best_mean, t.best_se),
+                        pm(t.gain, t.gain_se), format("%.2g", t.gain_se_paired),
+                        percent(t.best_mean, t.start_mean), format("%.2g", t.one_set_sd)});
+      };
+      for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k)
+        row(optimize::metric_label(spec.objective[k].metric), r.start.metrics[k], r.best.metrics[k],
+            h.metrics[k]);
+      row("**objective**", r.start.objective, r.best.objective, h.objective);
+      d.table({"metric", "gain in sample", "change", "hold-out start", "hold-out optimum",
+               "hold-out gain ± SE", "paired SE", "change", "one-set sd"},
+              rows);
+      d.paragraph(
+          format("Verdict: the gain %s out of sample — %+.4g against 2 SE = %.3g (in sample %+.4g, "
+                 "one-set sd %.3g).",
+                 h.holds ? "holds" : "does **not** hold", h.objective.gain, 2 * h.objective.gain_se,
+                 h.objective.in_sample_gain, h.objective.one_set_sd));
+    }
+    d.paragraph(
+        format("Cost: %llu postures per evaluation, %.3g s per evaluation (mean over the "
+               "evaluations that sampled metrics).",
+               static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
+               seconds_per_evaluation(r)));
+  }
   if (!o.convergence_png.empty())
     d.image("convergence.png", "Objective per evaluation and best so far");
   else

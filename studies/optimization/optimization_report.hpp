@@ -54,6 +54,15 @@ OptimizationOutputs write_optimization_outputs(
     const std::string& hand_source, const std::string& hand_sha256,
     const optimize::OptimizationResult& result, const std::optional<SizingOutcome>& sizing = {});
 
+// The in-sample and hold-out gains of the objective and of each term, the verdict, and what one
+// evaluation costs (postures, mean seconds): a few lines for stderr at the end of a run; the
+// report and result.json carry the same figures.
+std::string holdout_summary_text(const optimize::OptimizationSpec& spec,
+                                 const optimize::OptimizationResult& result);
+
+// Mean seconds of the evaluations that sampled metrics (their journalled times), 0 if none.
+double seconds_per_evaluation(const optimize::OptimizationResult& result);
+
 // The result as JSON text (what result.json holds; `foldhand optimize --json` prints it).
 std::string optimization_result_json(const optimize::OptimizationSpec& spec,
                                      const std::string& hand_source, const std::string& hand_sha256,

@@ -32,6 +32,15 @@ if(FOLDHAND_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (fuzz/, run by scripts/fuzz): clang only, in their own build dir (build-fuzz).
+# The libraries get coverage instrumentation (fuzzer-no-link); only the fuzz/ executables link
+# libFuzzer's main. Sanitizer reports abort, so every finding is a crash the fuzzer keeps.
+option(FOLDHAND_FUZZ "Build the libFuzzer targets in fuzz/ (clang, -fsanitize=fuzzer,address,undefined)" OFF)
+if(FOLDHAND_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
@@ -113,4 +122,7 @@ if(FOLDHAND_BUILD_TESTS)
 endif()
 if(FOLDHAND_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FOLDHAND_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,8 +1,12 @@
 // `foldhand optimize SPEC.yaml [--hand FILE] --out DIR [--resume] [--json]`: design optimisation
 // of a hand variant (optimize/search/design_optimizer.hpp; the spec: optimize/README.md).
+#include <unistd.h>
+
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
@@ -21,6 +25,23 @@ using namespace foldhand;
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) {
   g_stop.store(true);
+}
+
+// Ctrl-C / SIGTERM stop the optimiser at the next evaluation boundary, where the journal holds
+// every finished evaluation. One evaluation can take seconds (large `samples`), so a run that has
+// not stopped 0.5 s after the signal is ended here: the journal is appended and flushed line by
+// line and --resume drops a torn last line (the kill tests), so only the evaluation in progress
+// is lost, and Ctrl-C is honoured within a second (tests/reliability/limits_test.cpp).
+void start_stop_watchdog() {
+  std::thread([] {
+    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    static const char msg[] =
+        "optimize: interrupted during an evaluation; the finished ones are in the journal. Run "
+        "again with --resume to continue.\n";
+    [[maybe_unused]] const ssize_t n = ::write(2, msg, sizeof msg - 1);
+    ::_exit(130);
+  }).detach();
 }
 
 struct OptimizeCli {
@@ -53,6 +74,7 @@ void run(const OptimizeCli& o) {
   opt.hand_sha256 = in.sha256;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  start_stop_watchdog();
   const auto metrics = optimize::grasp_metric_function(in.hand, spec, o.threads);
   const optimize::OptimizationResult r = optimize::run_optimization(in.hand, spec, metrics, opt);
   if (r.stopped) {

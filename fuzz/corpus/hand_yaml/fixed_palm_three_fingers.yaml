@@ -1,0 +1,85 @@
+schema_version: 1
+name: "Fixed palm, three fingers"
+
+palm:
+  frames:
+    - {name: middle, side: 0, layer: 0, abduction_max_deg: 0}
+
+fingers:
+  - name: thumb
+    frame: middle
+    mount: {position_mm: [22, 40, 14], rpy_deg: [0, -60, 0]}
+    base:
+      axis: [0, 0, 1]
+      min_deg: -18
+      max_deg: 18
+      spring: {wire_diameter_mm: 0.4, outer_diameter_mm: 5, total_coils: 3, free_leg_angle_deg: 60, unloaded_angle_deg: 0}
+    tendon_pulley_radius_mm: 8
+    servo: thumb_servo
+    sensor: thumb_tip
+    phalanges:
+      - {length_mm: 40, thickness_mm: 18, width_mm: 18, joint_max_deg: 116, tendon_moment_arm_mm: 6,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+      - {length_mm: 32, thickness_mm: 16, width_mm: 17, joint_max_deg: 111, tendon_moment_arm_mm: 5.5,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+      - {length_mm: 28, thickness_mm: 15, width_mm: 16, joint_max_deg: 106, contact_at: 0.7, tendon_moment_arm_mm: 5,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+  - name: index
+    frame: middle
+    mount: {position_mm: [17, 86, 0], rpy_deg: [0, 0, 0]}
+    base:
+      axis: [0, 0, 1]
+      min_deg: -18
+      max_deg: 18
+      spring: {wire_diameter_mm: 0.4, outer_diameter_mm: 5, total_coils: 3, free_leg_angle_deg: 60, unloaded_angle_deg: 0}
+    tendon_pulley_radius_mm: 8
+    servo: index_servo
+    sensor: index_tip
+    phalanges:
+      - {length_mm: 46, thickness_mm: 15, width_mm: 16, joint_max_deg: 116, tendon_moment_arm_mm: 6,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+      - {length_mm: 42, thickness_mm: 14, width_mm: 15, joint_max_deg: 104, contact_at: 0.7, tendon_moment_arm_mm: 5,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+  - name: middle
+    frame: middle
+    mount: {position_mm: [0, 88, 0], rpy_deg: [0, 0, 0]}
+    base:
+      axis: [0, 0, 1]
+      min_deg: -18
+      max_deg: 18
+      spring: {wire_diameter_mm: 0.4, outer_diameter_mm: 5, total_coils: 3, free_leg_angle_deg: 60, unloaded_angle_deg: 0}
+    tendon_pulley_radius_mm: 8
+    servo: middle_servo
+    sensor: middle_tip
+    phalanges:
+      - {length_mm: 48, thickness_mm: 15, width_mm: 16, joint_max_deg: 116, tendon_moment_arm_mm: 6,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+      - {length_mm: 44, thickness_mm: 14, width_mm: 15, joint_max_deg: 104, contact_at: 0.7, tendon_moment_arm_mm: 5,
+         dorsal_spring: {anchor_proximal_mm: 6, anchor_distal_mm: 6, bearing_radius_mm: 3, alpha0_deg: 100, rate_n_per_mm: 0.3, free_length_mm: 9}}
+
+servos:
+  - {name: thumb_servo,  model: HPS-0618SG, channel: 0, pulse_min_us: 500, pulse_neutral_us: 1500, pulse_max_us: 2500, travel_deg: 180, stall_torque_nmm: 180}
+  - {name: index_servo,  model: HPS-0618SG, channel: 1, pulse_min_us: 500, pulse_neutral_us: 1500, pulse_max_us: 2500, travel_deg: 180, stall_torque_nmm: 180}
+  - {name: middle_servo, model: HPS-0618SG, channel: 2, pulse_min_us: 500, pulse_neutral_us: 1500, pulse_max_us: 2500, travel_deg: 180, stall_torque_nmm: 180}
+
+sensors:
+  - {name: thumb_tip,  finger: thumb,  model: "FlexiForce A101", full_scale_n: 44.48, front_end: {v_ref_v: -1, feedback_resistance_ohm: 10000, adc_bits: 12, adc_reference_v: 3.3}}
+  - {name: index_tip,  finger: index,  model: "FlexiForce A101", full_scale_n: 44.48, front_end: {v_ref_v: -1, feedback_resistance_ohm: 10000, adc_bits: 12, adc_reference_v: 3.3}}
+  - {name: middle_tip, finger: middle, model: "FlexiForce A101", full_scale_n: 44.48, front_end: {v_ref_v: -1, feedback_resistance_ohm: 10000, adc_bits: 12, adc_reference_v: 3.3}}
+
+contact:
+  friction_mu: 0.8
+
+control:
+  thumb_force_setpoint_n: 1.96133
+  kp_deg_per_n: 0.3
+  kd_deg_s_per_n: 0.001
+  loop_period_ms: 10
+  output_clamp_deg: 3
+  max_fingertip_force_n: 20
+  max_tendon_tension_n: 30
+
+envelope:
+  length_mm: 203
+  width_mm: 72
+  thickness_mm: 45

@@ -21,6 +21,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
 #include "model/io/utf8.hpp"
+#include "model/io/yaml_map.hpp"
 #include "model/kinematics/finger_chain.hpp"
 
 namespace foldhand::model {
@@ -254,34 +255,9 @@ const std::vector<std::string> kControlKeys = {
 const std::vector<std::string> kEnvelopeKeys = {"length_mm", "width_mm", "thickness_mm"};
 const std::vector<std::string> kMaterials = {"music_wire", "stainless_302"};
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] =
-          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  size_t best_d = SIZE_MAX;
-  for (const auto& c : candidates) {
-    const size_t d = edit_distance(word, c);
-    if (d < best_d) best = c, best_d = d;
-  }
-  return best;
-}
-
-std::string join_list(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
+using io::edit_distance;
+using io::join_list;
+using io::nearest;
 
 std::string child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -295,8 +271,8 @@ std::string elem(const std::string& path, size_t i) {
 using LineMap = std::map<std::string, int>;
 
 int line_of(const YAML::Node& n) {
-  return n.Mark().line + 1;
-}  // null mark: line −1 → 0
+  return io::yaml_line(n);
+}
 
 // User text echoed in a message: invalid UTF-8 and control bytes shown as \xNN.
 std::string shown(const std::string& s) {
@@ -304,10 +280,7 @@ std::string shown(const std::string& s) {
 }
 
 std::string kind_of(const YAML::Node& n) {
-  if (n.IsMap()) return "a mapping";
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsNull()) return "nothing (null)";
-  return "'" + shown(n.Scalar()) + "'";
+  return io::yaml_kind(n);
 }
 
 class Reader {
@@ -323,87 +296,42 @@ class Reader {
   std::string file_;
 };
 
-bool is_nonfinite_word(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
-  if (!s.empty() && s[0] == '.') s.erase(0, 1);
-  return s == "inf" || s == "infinity" || s == "nan";
-}
-
-// A mapping with its keys checked against the schema on construction.
+// A mapping of the hand file: io::YamlMap (unknown, duplicate and ill-typed keys refused) plus
+// the hand's units and plausibility bounds, and every key's line recorded for the validator.
 class MapView {
  public:
   MapView(Reader& r, const YAML::Node& n, std::string path, const std::vector<std::string>& keys,
           int line_hint = 0)
-      : r_(r), node_(n), path_(std::move(path)) {
-    line_ = line_of(n) > 0 ? line_of(n) : line_hint;
-    if (!n.IsMap())
-      r.fail(line_, path_, "expected a mapping (key: value lines), got " + kind_of(n));
-    for (const auto& kv : n) {
-      const YAML::Node k = kv.first;
-      const int kline = line_of(k);
-      if (!k.IsScalar()) r.fail(kline, path_, "keys must be plain names, got " + kind_of(k));
-      const std::string name = k.Scalar();
-      const std::string p = child(path_, shown(name));
-      if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
-        const std::string near = nearest(name, keys);
-        std::string msg = "unknown key '" + shown(name) + "'; did you mean '" + near + "'?";
-        if (edit_distance(name, near) > 3) msg += " (valid keys here: " + join_list(keys) + ")";
-        r.fail(kline, p, msg);
-      }
-      if (entries_.count(name)) r.fail(kline, p, "duplicate key '" + shown(name) + "'");
-      const YAML::Node v = kv.second;
-      const int vline = (v.IsNull() || line_of(v) <= 0) ? kline : line_of(v);
-      entries_[name] = {v, vline};
-      r.lines[p] = vline;
-    }
+      : r_(r), map_(n, r.file(), std::move(path), keys, line_hint) {
+    for (const auto& e : map_.entries()) r.lines[map_.key(e.key)] = e.line;
   }
 
-  const std::string& path() const { return path_; }
-  int line() const { return line_; }
-  bool has(const std::string& key) const { return entries_.count(key) > 0; }
-  int line_of_key(const std::string& key) const {
-    auto it = entries_.find(key);
-    return it == entries_.end() ? line_ : it->second.line;
-  }
-
-  // The value of a required key (present and not null).
+  const std::string& path() const { return map_.path(); }
+  int line() const { return map_.line(); }
+  bool has(const std::string& key) const { return map_.has(key); }
+  int line_of_key(const std::string& key) const { return map_.line_of(key); }
   const YAML::Node& need(const std::string& key, const std::string& expected) const {
-    auto it = entries_.find(key);
-    if (it == entries_.end())
-      r_.fail(line_, child(path_, key), "missing required key (expected " + expected + ")");
-    if (it->second.node.IsNull())
-      r_.fail(it->second.line, child(path_, key), "missing value (expected " + expected + ")");
-    return it->second.node;
+    return map_.need(key, expected);
   }
 
   double number(const std::string& key, const Unit& u) const {
     const std::string what = "a number" + (u.name[0] ? std::string(" in ") + u.name : "");
-    return to_number(need(key, what), child(path_, key), line_of_key(key), u);
+    return to_number(need(key, what), child(path(), key), line_of_key(key), u);
   }
   double number_or(const std::string& key, const Unit& u, double default_si) const {
     return has(key) ? number(key, u) : default_si;
   }
-  int integer(const std::string& key) const {
-    return to_integer(need(key, "an integer"), child(path_, key), line_of_key(key));
-  }
-  int integer_or(const std::string& key, int def) const { return has(key) ? integer(key) : def; }
-  std::string string(const std::string& key) const {
-    return to_string(need(key, "a string"), child(path_, key), line_of_key(key));
-  }
+  int integer(const std::string& key) const { return map_.integer(key); }
+  int integer_or(const std::string& key, int def) const { return map_.integer_or(key, def); }
+  std::string string(const std::string& key) const { return map_.string(key); }
   std::string string_or(const std::string& key, const std::string& def) const {
-    return has(key) ? string(key) : def;
+    return map_.string_or(key, def);
   }
-  // A sequence (possibly empty).
   const YAML::Node& sequence(const std::string& key, const std::string& of) const {
-    const YAML::Node& n = need(key, "a sequence of " + of);
-    if (!n.IsSequence())
-      r_.fail(line_of_key(key), child(path_, key),
-              "expected a sequence of " + of + ", got " + kind_of(n));
-    return n;
+    return map_.sequence(key, of);
   }
   Eigen::Vector3d vector3(const std::string& key, const Unit& u) const {
-    const std::string p = child(path_, key);
+    const std::string p = child(path(), key);
     const std::string what =
         "a list of 3 numbers" + (u.name[0] ? " in " + std::string(u.name) : "");
     const YAML::Node& n = need(key, what);
@@ -420,62 +348,28 @@ class MapView {
     return v;
   }
 
+  // A number in the key's file unit, checked against its plausibility bound before any
+  // conversion can overflow or hide it, returned in SI.
   double to_number(const YAML::Node& n, const std::string& p, int line, const Unit& u) const {
-    const std::string what = "a number" + (u.name[0] ? std::string(" in ") + u.name : "");
-    if (n.IsNull()) r_.fail(line, p, "missing value (expected " + what + ")");
-    if (!n.IsScalar()) r_.fail(line, p, "expected " + what + ", got " + kind_of(n));
-    const std::string& s = n.Scalar();
-    if (n.Tag() == "!")
-      r_.fail(line, p, "expected " + what + ", got the quoted string \"" + shown(s) + "\"");
-    if (is_nonfinite_word(s)) r_.fail(line, p, "every number must be finite, got '" + s + "'");
-    std::string_view sv(s);
-    if (!sv.empty() && sv[0] == '+') sv.remove_prefix(1);
-    double x = 0;
-    auto res = std::from_chars(sv.data(), sv.data() + sv.size(), x, std::chars_format::general);
-    if (res.ec == std::errc::result_out_of_range)
-      r_.fail(line, p, "every number must be finite, '" + s + "' is out of the double range");
-    if (res.ec != std::errc() || res.ptr != sv.data() + sv.size() || sv.empty())
-      r_.fail(line, p, "expected " + what + ", got '" + shown(s) + "'");
-    if (!std::isfinite(x)) r_.fail(line, p, "every number must be finite, got '" + s + "'");
-    // Plausibility in the file's own unit, before any conversion can overflow or hide it.
+    const double x = io::yaml_number(n, r_.file(), line, p, u.name);
     if (const Bound* b = bound_of(p)) {
       if (!b->admits(x)) r_.fail(line, p, b->expected(u) + ", got " + format_number(x));
     }
     const double si = x * u.to_si;
     if (!std::isfinite(si))
-      r_.fail(line, p, "'" + s + "' " + unit_suffix(u) + " is out of the double range in SI");
+      r_.fail(line, p,
+              "'" + n.Scalar() + "' " + unit_suffix(u) + " is out of the double range in SI");
     return si;
   }
-  int to_integer(const YAML::Node& n, const std::string& p, int line) const {
-    if (n.IsNull()) r_.fail(line, p, "missing value (expected an integer)");
-    if (!n.IsScalar() || n.Tag() == "!") r_.fail(line, p, "expected an integer, got " + kind_of(n));
-    std::string_view sv(n.Scalar());
-    if (!sv.empty() && sv[0] == '+') sv.remove_prefix(1);
-    long long x = 0;
-    auto res = std::from_chars(sv.data(), sv.data() + sv.size(), x);
-    if (res.ec != std::errc() || res.ptr != sv.data() + sv.size() || sv.empty() ||
-        x < -1000000000LL || x > 1000000000LL)
-      r_.fail(line, p, "expected an integer, got '" + shown(n.Scalar()) + "'");
-    return static_cast<int>(x);
-  }
   std::string to_string(const YAML::Node& n, const std::string& p, int line) const {
-    if (n.IsNull()) r_.fail(line, p, "missing value (expected a string)");
-    if (!n.IsScalar()) r_.fail(line, p, "expected a string, got " + kind_of(n));
-    return n.Scalar();
+    return io::yaml_string(n, r_.file(), line, p);
   }
 
   Reader& reader() const { return r_; }
 
  private:
-  struct Entry {
-    YAML::Node node;
-    int line;
-  };
   Reader& r_;
-  YAML::Node node_;
-  std::string path_;
-  int line_ = 0;
-  std::map<std::string, Entry> entries_;
+  io::YamlMap map_;
 };
 
 // Elements of a sequence, each with its path and line recorded.

@@ -10,6 +10,7 @@
 #include "model/hand/hand_parameter.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
+#include "model/io/yaml_map.hpp"
 
 namespace foldhand::optimize {
 namespace {
@@ -18,83 +19,48 @@ int line_of(const YAML::Node& n) {
   return n.Mark().line + 1;
 }
 
-// A mapping whose keys are checked against the allowed set.
+// A mapping of the spec: io::YamlMap (unknown keys with the nearest suggested, keys written twice,
+// ill-typed values refused with file, line and key) with the spec's defaults.
 class Map {
  public:
   Map(const YAML::Node& node, std::string source, std::string path,
       std::initializer_list<const char*> allowed)
-      : node_(node), source_(std::move(source)), path_(std::move(path)) {
-    if (!node.IsMap())
-      throw InputError(source_, line_of(node), path_.empty() ? "<top>" : path_,
-                       "expected a mapping");
-    std::set<std::string> ok(allowed.begin(), allowed.end());
-    for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
-      if (!ok.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        throw InputError(source_, line_of(kv.first), key(k),
-                         "unknown key; expected one of " + list);
-      }
-    }
-  }
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  bool has(const char* k) const { return static_cast<bool>(node_[k]); }
-  YAML::Node get(const char* k) const { return node_[k]; }
+      : map_(node, source, path, std::vector<std::string>(allowed.begin(), allowed.end()), 0,
+             "a mapping") {}
+  std::string key(const std::string& k) const { return map_.key(k); }
+  bool has(const char* k) const { return map_.has(k); }
+  YAML::Node get(const char* k) const { return map_.get(k); }
   YAML::Node require(const char* k) const {
-    if (!node_[k]) throw InputError(source_, line_of(node_), key(k), "missing");
-    return node_[k];
+    if (!map_.has(k)) throw InputError(map_.file(), map_.line(), key(k), "missing");
+    return map_.get(k);
   }
   double number(const char* k, double fallback, bool required = false) const {
     if (!has(k)) {
       if (required) require(k);
       return fallback;
     }
-    const YAML::Node n = node_[k];
-    double v = 0;
-    try {
-      if (!n.IsScalar() || n.Tag() == "!") throw YAML::Exception(n.Mark(), "");
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError(source_, line_of(n), key(k), "expected a number");
-    }
-    if (!std::isfinite(v)) throw InputError(source_, line_of(n), key(k), "must be finite");
-    return v;
+    return map_.number(k);
   }
   int64_t integer(const char* k, int64_t fallback, int64_t lo) const {
     const double v = number(k, static_cast<double>(fallback));
-    if (v != std::floor(v) || v < static_cast<double>(lo))
-      throw InputError(source_, line_of(node_[k]), key(k),
+    if (v != std::floor(v) || v < static_cast<double>(lo) || v > 9.0e15)
+      throw InputError(map_.file(), map_.line_of(k), key(k),
                        "expected an integer ≥ " + std::to_string(lo));
     return static_cast<int64_t>(v);
   }
-  bool boolean(const char* k, bool fallback) const {
-    if (!has(k)) return fallback;
-    try {
-      return node_[k].as<bool>();
-    } catch (const YAML::Exception&) {
-      throw InputError(source_, line_of(node_[k]), key(k), "expected true or false");
-    }
-  }
+  bool boolean(const char* k, bool fallback) const { return map_.boolean_or(k, fallback); }
+  // Paths, names and labels end up in reports: well-formed UTF-8 without control characters.
   std::string string(const char* k, const std::string& fallback) const {
-    if (!has(k)) return fallback;
-    if (!node_[k].IsScalar())
-      throw InputError(source_, line_of(node_[k]), key(k), "expected a string");
-    return node_[k].as<std::string>();
+    return map_.text_or(k, fallback);
   }
-  const std::string& source() const { return source_; }
+  const std::string& source() const { return map_.file(); }
 
  private:
-  YAML::Node node_;
-  std::string source_, path_;
+  io::YamlMap map_;
 };
 
 YAML::Node load(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(source, e.mark.line + 1, "", std::string("not valid YAML: ") + e.msg);
-  }
+  return io::load_yaml(text, source);
 }
 
 void check_path(const model::Hand& hand, const std::string& path, const std::string& source,

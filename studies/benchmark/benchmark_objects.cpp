@@ -1,12 +1,13 @@
 // The benchmark's objects: the paper's four and the strict YAML reader (grasp_benchmark.hpp).
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <set>
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/utf8.hpp"
+#include "model/io/yaml_map.hpp"
 #include "studies/benchmark/grasp_benchmark.hpp"
 
 namespace foldhand::studies::benchmark {
@@ -16,16 +17,15 @@ int line_of(const YAML::Node& n) {
   return n.Mark().line + 1;
 }
 
+// A plain YAML number (io::yaml_number: quoted, non-finite and malformed numbers refused), then
+// the object's range.
 double positive_number(const YAML::Node& n, const std::string& file, const std::string& key,
                        double max_value, const char* unit) {
-  const std::string t = n.IsScalar() ? n.Scalar() : std::string();
-  double v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (!n.IsScalar() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v) ||
-      !(v > 0) || v > max_value)
+  const double v = io::yaml_number(n, file, line_of(n), key, unit);
+  if (!(v > 0) || v > max_value)
     throw InputError(file, line_of(n), key,
                      "expected a number > 0 and ≤ " + std::to_string(static_cast<int>(max_value)) +
-                         " " + unit + ", got '" + t + "'");
+                         " " + unit + ", got '" + n.Scalar() + "'");
   return v;
 }
 
@@ -58,19 +58,11 @@ std::vector<BenchmarkObject> paper_objects() {
 }
 
 std::vector<BenchmarkObject> parse_objects_yaml(const std::string& text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file, e.mark.line + 1, "", "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = io::load_yaml(text, file);
   if (!root.IsMap())
     throw InputError(file, root ? line_of(root) : 0, "objects",
                      "expected a mapping with the key 'objects' (a list of objects)");
-  for (const auto& kv : root)
-    if (kv.first.as<std::string>() != "objects")
-      throw InputError(file, line_of(kv.first), kv.first.as<std::string>(),
-                       "unknown key; expected objects");
+  const io::YamlMap top(root, file, "", {"objects"});
   const YAML::Node list = root["objects"];
   if (!list || !list.IsSequence() || list.size() == 0)
     throw InputError(file, list ? line_of(list) : 1, "objects",
@@ -84,16 +76,8 @@ std::vector<BenchmarkObject> parse_objects_yaml(const std::string& text, const s
       throw InputError(file, line_of(o), at,
                        "expected a mapping with name, shape, size_mm, mass_g (length_mm for a "
                        "cylinder)");
-    std::set<std::string> seen;
-    for (const auto& kv : o) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen.insert(k).second)
-        throw InputError(file, line_of(kv.first), at + "." + k, "written twice");
-      if (k != "name" && k != "shape" && k != "size_mm" && k != "length_mm" && k != "mass_g" &&
-          k != "note")
-        throw InputError(file, line_of(kv.first), at + "." + k,
-                         "unknown key; expected name, shape, size_mm, length_mm, mass_g or note");
-    }
+    const io::YamlMap keys(o, file, at,
+                           {"name", "shape", "size_mm", "length_mm", "mass_g", "note"});
     auto need = [&](const char* k) {
       if (!o[k]) throw InputError(file, line_of(o), at + "." + k, "missing");
       return o[k];
@@ -133,6 +117,8 @@ std::vector<BenchmarkObject> parse_objects_yaml(const std::string& text, const s
       if (!o["note"].IsScalar())
         throw InputError(file, line_of(o["note"]), at + ".note", "expected text");
       b.note = o["note"].Scalar();
+      // The note reaches table2.md and the JSON report: well-formed UTF-8, no control bytes.
+      io::require_utf8_text(b.note, file, line_of(o["note"]), at + ".note");
     }
     out.push_back(b);
   }

@@ -3,7 +3,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -13,6 +12,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
+#include "model/io/yaml_map.hpp"
 #include "model/sampling/unit_cube_sampler.hpp"
 
 namespace foldhand::studies::sweep {
@@ -60,44 +60,19 @@ YAML::Node load_yaml(const std::string& text, const std::string& file) {
   }
 }
 
-// Rejects keys outside `allowed` and keys written twice (yaml-cpp keeps both silently).
+// Rejects keys outside `allowed` and keys written twice: the one strict reader (io::YamlMap).
 void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
                 const std::vector<std::string>& allowed) {
-  std::set<std::string> seen;
-  for (const auto& kv : map) {
-    const auto k = kv.first.as<std::string>();
-    const std::string key = prefix.empty() ? k : prefix + "." + k;
-    if (!seen.insert(k).second) throw InputError(file, line_of(kv.first), key, "written twice");
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == k;
-    if (!ok) {
-      std::string list;
-      for (size_t i = 0; i < allowed.size(); ++i)
-        list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + allowed[i];
-      throw InputError(file, line_of(kv.first), key, "unknown key; expected " + list);
-    }
-  }
+  const io::YamlMap checked(map, file, prefix, allowed);
 }
 
 double number(const YAML::Node& n, const std::string& file, const std::string& key) {
-  const std::string t = n.IsScalar() ? n.Scalar() : std::string();
-  double v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (!n.IsScalar() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
-    throw InputError(file, line_of(n), key, "expected a finite number, got '" + t + "'");
-  return v;
+  return io::yaml_number(n, file, line_of(n), key);
 }
 
 uint64_t count(const YAML::Node& n, const std::string& file, const std::string& key,
                uint64_t min_value) {
-  const std::string t = n.IsScalar() ? n.Scalar() : std::string();
-  uint64_t v = 0;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (!n.IsScalar() || r.ec != std::errc() || r.ptr != t.data() + t.size() || v < min_value)
-    throw InputError(
-        file, line_of(n), key,
-        "expected a whole number ≥ " + std::to_string(min_value) + ", got '" + t + "'");
-  return v;
+  return io::yaml_count(n, file, line_of(n), key, min_value);
 }
 
 // The unit a key path's number is written in, from its last key: "mm" for

@@ -3,7 +3,9 @@
 #include "calibrate/calibration.hpp"
 
 #include <boost/math/distributions/students_t.hpp>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "calibrate/dates.hpp"
@@ -215,6 +217,11 @@ struct Reader {
   int integer(const Json& obj, const std::string& path, const char* key) const {
     const Json& v = member(obj, path, key);
     if (!v.is_number_integer()) fail(join(path, key), "expected an integer");
+    // get<int> wraps a larger value silently (4294967308 would read as 12).
+    const bool in_range = v.is_number_unsigned()
+                              ? v.get<uint64_t>() <= uint64_t{INT_MAX}
+                              : v.get<int64_t>() >= INT_MIN && v.get<int64_t>() <= INT_MAX;
+    if (!in_range) fail(join(path, key), "expected an integer within ±2147483647");
     return v.get<int>();
   }
   std::vector<double> numbers(const Json& v, const std::string& path) const {
@@ -242,6 +249,17 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source, line_of_byte(text, e.byte > 0 ? e.byte - 1 : 0), "",
                      std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double is out_of_range ("number overflow parsing '1e999'"), not a
+    // parse_error, and carries no position: the line is where that text first occurs (found by
+    // fuzz/fuzz_calibration_json).
+    const std::string what = e.what();
+    const size_t q = what.find('\'');
+    const size_t q2 = q == std::string::npos ? q : what.find('\'', q + 1);
+    const size_t at =
+        q2 == std::string::npos ? std::string::npos : text.find(what.substr(q + 1, q2 - q - 1));
+    throw InputError(source, at == std::string::npos ? 0 : line_of_byte(text, at), "number",
+                     "not valid JSON: " + what);
   }
   Reader r{source};
   CalibrationSet set;

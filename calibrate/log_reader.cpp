@@ -6,7 +6,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
@@ -22,37 +25,81 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
+std::string_view trim_view(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
+// A line of the log: a view into the text (a 200 MB log is not copied line by line).
 struct Line {
   int number;
-  std::string text;
+  std::string_view text;
 };
 
-std::vector<Line> split_lines(const std::string& text) {
-  std::vector<Line> out;
-  size_t start = 0;
-  int n = 1;
-  // A UTF-8 byte-order mark is common in exported spreadsheets.
-  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
-  while (start <= text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string l = text.substr(start, end - start);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    out.push_back({n++, l});
-    if (end == text.size()) break;
-    start = end + 1;
+// The lines of a text, read on demand: the layout search looks at the first few (kept, so it can
+// look back and ahead), the data rows are then read one at a time and not kept, so a large log
+// costs its values, not a second copy of its lines.
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {
+    // A UTF-8 byte-order mark is common in exported spreadsheets.
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
   }
-  return out;
-}
+  // Line i of the kept ones, reading on as far as needed; false past the end of the text.
+  bool has(size_t i) {
+    while (kept_.size() <= i) {
+      Line l;
+      if (!read(l)) return false;
+      kept_.push_back(l);
+    }
+    return true;
+  }
+  const Line& operator[](size_t i) const { return kept_[i]; }
+  // From kept line i on, every line in turn (the kept ones, then those not yet read).
+  void rewind_to(size_t i) { next_kept_ = i; }
+  bool next(Line& l) {
+    if (next_kept_ < kept_.size()) {
+      l = kept_[next_kept_++];
+      return true;
+    }
+    return read(l);
+  }
+  // Newlines not yet read: an upper bound on the rows to come.
+  size_t remaining_newlines() const {
+    return done_ ? 0 : static_cast<size_t>(std::count(text_.begin() + pos_, text_.end(), '\n'));
+  }
+
+ private:
+  bool read(Line& out) {
+    if (done_) return false;
+    size_t end = text_.find('\n', pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    std::string_view l = text_.substr(pos_, end - pos_);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    out = {number_++, l};
+    if (end == text_.size())
+      done_ = true;
+    else
+      pos_ = end + 1;
+    return true;
+  }
+  std::string_view text_;
+  size_t pos_ = 0;
+  int number_ = 1;
+  bool done_ = false;
+  std::vector<Line> kept_;
+  size_t next_kept_ = 0;
+};
 
 // Splits one record; double quotes protect delimiters, "" inside quotes is a literal quote.
 // Returns false on an unterminated quote.
-bool split_fields(const std::string& line, char delim, std::vector<std::string>& fields) {
+bool split_fields(std::string_view line, char delim, std::vector<std::string>& fields) {
   fields.clear();
   std::string cur;
   bool quoted = false;
@@ -81,13 +128,15 @@ bool split_fields(const std::string& line, char delim, std::vector<std::string>&
   if (quoted) return false;
   fields.push_back(trim(cur));
   // A trailing delimiter (common in exports) leaves one empty field; drop it.
-  if (fields.size() > 1 && fields.back().empty() && !line.empty() && trim(line).back() == delim)
+  // (The trimmed line can be empty when the delimiter is a tab: "\t" alone.)
+  const std::string_view trimmed = trim_view(line);
+  if (fields.size() > 1 && fields.back().empty() && !trimmed.empty() && trimmed.back() == delim)
     fields.pop_back();
   return true;
 }
 
-bool is_comment(const std::string& t) {
-  return t.empty() || t[0] == '#' || t.rfind("//", 0) == 0 || t[0] == '%';
+bool is_comment(std::string_view t) {
+  return t.empty() || t[0] == '#' || t.substr(0, 2) == "//" || t[0] == '%';
 }
 
 // Strict number: the whole field, finite. With decimal_comma, ',' is the decimal separator.
@@ -193,19 +242,19 @@ struct Layout {
   size_t first_data;
 };
 
-size_t next_content(const std::vector<Line>& lines, size_t i) {
-  while (i < lines.size() && is_comment(trim(lines[i].text))) ++i;
+size_t next_content(Lines& lines, size_t i) {
+  while (lines.has(i) && is_comment(trim_view(lines[i].text))) ++i;
   return i;
 }
 
 // Finds the header: the first line that splits into ≥ 2 non-numeric fields with some delimiter and
 // is followed (after an optional units row) by a numeric record with as many fields. Lines before
 // it are preamble ("Results Table 1", instrument settings).
-bool find_layout(const std::vector<Line>& lines, Layout& out) {
+bool find_layout(Lines& lines, Layout& out) {
   const char delims[] = {'\t', ';', ','};
   std::vector<std::string> f, g;
-  for (size_t i = next_content(lines, 0); i < lines.size(); i = next_content(lines, i + 1)) {
-    const std::string& text = lines[i].text;
+  for (size_t i = next_content(lines, 0); lines.has(i); i = next_content(lines, i + 1)) {
+    const std::string_view text = lines[i].text;
     for (char d : delims) {
       if (text.find(d) == std::string::npos) continue;
       if (!split_fields(text, d, f) || f.size() < 2) continue;
@@ -215,14 +264,14 @@ bool find_layout(const std::vector<Line>& lines, Layout& out) {
         if (s.empty() || looks_numeric(s, dc)) names = false;
       if (!names) continue;
       size_t j = next_content(lines, i + 1);
-      if (j >= lines.size()) continue;
+      if (!lines.has(j)) continue;
       bool units = false;
       size_t u = 0;
       if (split_fields(lines[j].text, d, g) && is_units_row(g)) {
         units = true;
         u = j;
         j = next_content(lines, j + 1);
-        if (j >= lines.size()) continue;
+        if (!lines.has(j)) continue;
       }
       if (!split_fields(lines[j].text, d, g) || g.size() != f.size()) continue;
       if (!looks_numeric(g[0], dc)) continue;
@@ -271,10 +320,10 @@ double time_unit_to_s(const std::string& unit) {
 }
 
 Table parse_table(const std::string& text, const std::string& source, const ParseOptions& opt) {
-  const std::vector<Line> lines = split_lines(text);
+  Lines lines(text);
   Layout lay{};
   if (!find_layout(lines, lay))
-    throw InputError(source, 0, "",
+    throw InputError(source, 0, "header",
                      "no header row found: expected a row of column names separated by ',', ';' "
                      "or tab, followed by numeric rows with as many fields");
   Table t;
@@ -311,9 +360,14 @@ Table parse_table(const std::string& text, const std::string& source, const Pars
     t.columns.push_back(col);
   }
   t.values.assign(t.columns.size(), {});
-  for (size_t i = next_content(lines, lay.first_data); i < lines.size();
-       i = next_content(lines, i + 1)) {
-    const Line& l = lines[i];
+  // At most one row a remaining line: reserved once, so the columns never grow by reallocation
+  // (which briefly holds twice a column).
+  const size_t most_rows = lines.remaining_newlines() + 2;  // + the kept first data row, the last
+  for (auto& v : t.values) v.reserve(most_rows);
+  t.lines.reserve(most_rows);
+  lines.rewind_to(lay.first_data);
+  for (Line l; lines.next(l);) {
+    if (is_comment(trim_view(l.text))) continue;
     // A malformed line is refused (default) or, with skip_bad_lines, recorded and skipped.
     auto bad = [&](const std::string& key, const std::string& msg) {
       if (!opt.skip_bad_lines)
@@ -355,6 +409,20 @@ Table parse_table(const std::string& text, const std::string& source, const Pars
 }
 
 Table read_table(const std::string& path, const ParseOptions& opt) {
+  // A regular file is read at its size in one piece: io::read_file's string stream holds up to
+  // three copies of a large log while it grows. Anything else (a pipe, a folder, an unreadable
+  // path, a file that changed size meanwhile) goes through io::read_file, which names the error.
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    std::ifstream in(path, std::ios::binary);
+    if (!ec && in) {
+      std::string text(static_cast<size_t>(size), '\0');
+      if (in.read(text.data(), static_cast<std::streamsize>(size)) &&
+          in.peek() == std::char_traits<char>::eof())
+        return parse_table(text, path, opt);
+    }
+  }
   return parse_table(io::read_file(path), path, opt);
 }
 
@@ -481,6 +549,10 @@ LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_t
     out.time_s.resize(rows);
     for (size_t r = 0; r < rows; ++r) {
       out.time_s[r] = t.values[time_col][r] * k;
+      // A finite value can overflow in the unit conversion (1e307 min).
+      if (!std::isfinite(out.time_s[r]))
+        throw InputError(t.source, t.lines[r], col.name,
+                         "time out of range in seconds (expected a finite number)");
       if (r > 0 && !(out.time_s[r] > out.time_s[r - 1]))
         throw InputError(t.source, t.lines[r], col.name,
                          "time must increase strictly (previous row has " +
@@ -501,7 +573,12 @@ LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_t
     }
     out.has_force = true;
     out.force_n.resize(rows);
-    for (size_t r = 0; r < rows; ++r) out.force_n[r] = t.values[force_col][r] * k;
+    for (size_t r = 0; r < rows; ++r) {
+      out.force_n[r] = t.values[force_col][r] * k;
+      if (!std::isfinite(out.force_n[r]))  // 1e306 kN
+        throw InputError(t.source, t.lines[r], col.name,
+                         "force out of range in N (expected a finite number)");
+    }
   }
   for (int c : adc_cols) {
     const TableColumn& col = t.columns[c];

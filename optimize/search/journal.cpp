@@ -2,8 +2,12 @@
 // nlohmann::json with 17 significant digits, which reads back to the identical double.
 #include "optimize/search/journal.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "model/io/input_error.hpp"
 
@@ -22,22 +26,53 @@ Json to_json(const Evaluation& e) {
       {"error", e.error}, {"seconds", e.seconds}};
 }
 
+// An entry that is JSON but not an evaluation the journal could have written.
+struct BadEntry : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// An integer of T's range: nlohmann's get<int> casts a float such as 1e10 (undefined behaviour)
+// and wraps a larger integer silently.
+template <class T>
+T integer(const Json& v, const char* key) {
+  if (v.is_number_unsigned() && v.get<uint64_t>() <= uint64_t{std::numeric_limits<T>::max()})
+    return static_cast<T>(v.get<uint64_t>());
+  if (v.is_number_integer() && !v.is_number_unsigned() &&
+      v.get<int64_t>() >= int64_t{std::numeric_limits<T>::min()} &&
+      (v.get<int64_t>() < 0 ||
+       static_cast<uint64_t>(v.get<int64_t>()) <= uint64_t{std::numeric_limits<T>::max()}))
+    return static_cast<T>(v.get<int64_t>());
+  throw BadEntry(std::string("'") + key + "' is not an integer in range");
+}
+
+// A finite number (the journal writes no other; 1e999 reads as infinity).
+double finite(const Json& v, const char* key) {
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw BadEntry(std::string("'") + key + "' is not a finite number");
+  return d;
+}
+std::vector<double> finite_list(const Json& v, const char* key) {
+  std::vector<double> out;
+  for (const auto& x : v.get<std::vector<Json>>()) out.push_back(finite(x, key));
+  return out;
+}
+
 Evaluation from_json(const Json& j) {
   Evaluation e;
-  e.index = j.at("index").get<int>();
+  e.index = integer<int>(j.at("index"), "index");
   e.phase = j.at("phase").get<std::string>();
-  e.seed = j.at("seed").get<uint64_t>();
-  e.x = j.at("x").get<std::vector<double>>();
-  e.objective = j.at("objective").get<double>();
-  e.metrics = j.at("metrics").get<std::vector<double>>();
+  e.seed = integer<uint64_t>(j.at("seed"), "seed");
+  e.x = finite_list(j.at("x"), "x");
+  e.objective = finite(j.at("objective"), "objective");
+  e.metrics = finite_list(j.at("metrics"), "metrics");
   for (const auto& c : j.at("constraints"))
-    e.constraints.push_back({c.at(0).get<std::string>(), c.at(1).get<double>(),
-                             c.at(2).get<double>(), c.at(3).get<double>(),
+    e.constraints.push_back({c.at(0).get<std::string>(), finite(c.at(1), "constraints"),
+                             finite(c.at(2), "constraints"), finite(c.at(3), "constraints"),
                              c.at(4).get<std::string>()});
   e.feasible = j.at("feasible").get<bool>();
   e.metrics_evaluated = j.at("metrics_evaluated").get<bool>();
   e.error = j.at("error").get<std::string>();
-  e.seconds = j.at("seconds").get<double>();
+  e.seconds = finite(j.at("seconds"), "seconds");
   return e;
 }
 
@@ -79,7 +114,7 @@ Journal::Journal(const std::string& path, const JournalHeader& header, bool resu
       }
       try {
         recorded_.push_back(from_json(j));
-      } catch (const Json::exception& e) {
+      } catch (const std::exception& e) {  // Json::exception or BadEntry
         if (i + 1 == lines.size()) break;
         throw InputError(path, n, "", std::string("not a journal entry: ") + e.what());
       }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
@@ -84,14 +85,24 @@ std::optional<PointRecord> read_point(const std::string& path, const Manifest& m
     if (j.at("spec_sha256") != m.spec_sha256 || j.at("hand_sha256") != m.hand_sha256 ||
         j.at("version") != m.version)
       return std::nullopt;
+    // Only what point_to_json writes: a non-negative integer index (get<uint64_t> would cast
+    // -1.5 with undefined behaviour) and finite numbers (1e999 reads as infinity).
+    const auto finite = [](const Json& v) {
+      const double d = v.get<double>();
+      if (!std::isfinite(d)) throw std::invalid_argument("not a finite number");
+      return d;
+    };
     PointRecord p;
+    if (!j.at("index").is_number_unsigned() &&
+        !(j.at("index").is_number_integer() && j.at("index").get<int64_t>() >= 0))
+      return std::nullopt;
     p.index = j.at("index").get<uint64_t>();
-    p.values = j.at("values").get<std::vector<double>>();
+    for (const auto& v : j.at("values").get<std::vector<Json>>()) p.values.push_back(finite(v));
     p.ok = j.at("status") == "ok";
     p.reason = j.value("reason", "");
     for (const auto& v : j.at("metrics"))
-      p.metrics.push_back(v.is_null() ? std::nullopt : std::optional<double>(v.get<double>()));
-    p.seconds = j.value("seconds", 0.0);
+      p.metrics.push_back(v.is_null() ? std::nullopt : std::optional<double>(finite(v)));
+    p.seconds = finite(j.value("seconds", Json(0.0)));
     return p;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: the runner recomputes it, the merger reports it

@@ -85,13 +85,13 @@ TEST(Reader, ColumnsByNameAndCrlf) {
 }
 
 TEST(ReaderErrors, NoHeader) {
-  expect_error("1,2,3\n4,5,6\n", 0, "", "no header row");
+  expect_error("1,2,3\n4,5,6\n", 0, "header", "no header row");
 }
 
 TEST(ReaderErrors, NoDataRows) {
-  expect_error("Force (N),ADC\n# nothing\n", 0, "", "no header row");
+  expect_error("Force (N),ADC\n# nothing\n", 0, "header", "no header row");
   // A header followed only by a units row and no numbers is no table either.
-  expect_error("Force,ADC\n(N),(counts)\n", 0, "", "no header row");
+  expect_error("Force,ADC\n(N),(counts)\n", 0, "header", "no header row");
 }
 
 TEST(ReaderErrors, FieldCount) {

@@ -1,0 +1,180 @@
+// Limits (issue 19 item 5): Ctrl-C ends a long run within a second and leaves no partial output,
+// and a large calibration log is read in memory bounded by its data. The oracles are the
+// process's own exit (signal or status 130, observed by waitpid), the files left behind, and the
+// kernel's peak-RSS count of a child (getrusage): what these bound is the promise itself, the
+// machine's speed is not asserted (the one-second bound is far above the latency, 0.5 s at most
+// by design, see cli/optimize.cpp).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "calibrate/log_reader.hpp"
+#include "tests/support/cli_run.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Starts the CLI with `args`, stdout to `out`, stderr to `err`.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(FOLDHAND_CLI));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FOLDHAND_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// SIGINT to `pid`; waits up to `limit` for it to end. Returns the wait status, or -1 if it was
+// still running at the limit (it is then killed).
+int interrupt(pid_t pid, std::chrono::milliseconds limit, double* latency_s) {
+  const auto t0 = Clock::now();
+  kill(pid, SIGINT);
+  int st = 0;
+  while (Clock::now() - t0 < limit) {
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      *latency_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      return st;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &st, 0);
+  return -1;
+}
+
+bool ended_by_interrupt(int st) {
+  return (WIFSIGNALED(st) && WTERMSIG(st) == SIGINT) || (WIFEXITED(st) && WEXITSTATUS(st) == 130);
+}
+
+}  // namespace
+
+// 10^7 samples a finger takes tens of seconds; Ctrl-C after the start ends it at once and leaves
+// neither the PLY nor any JSON on stdout (outputs are written whole at the end, atomically).
+TEST(Limits, WorkspaceInterruptedWithinASecondLeavesNoOutput) {
+  const fs::path dir = foldhand::testing::scratch_dir("limits_ws");
+  const pid_t pid = spawn({"workspace", "--state", "compliant", "--samples", "10000000", "--json",
+                           "--ply", (dir / "ws.ply").string()},
+                          dir / "stdout", dir / "stderr");
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // into the sampling
+  double latency = 0;
+  const int st = interrupt(pid, std::chrono::milliseconds(1000), &latency);
+  ASSERT_NE(st, -1) << "still running 1 s after SIGINT";
+  EXPECT_TRUE(ended_by_interrupt(st)) << "wait status " << st;
+  EXPECT_EQ(fs::file_size(dir / "stdout"), 0u);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "stdout" || name == "stderr") << "left behind: " << name;
+  }
+  std::printf("workspace: SIGINT latency %.3f s\n", latency);
+  fs::remove_all(dir);
+}
+
+// The optimiser stops between evaluations; with 2^20 samples an evaluation takes seconds, so the
+// stop must not wait for it (cli/optimize.cpp's watchdog). The journal left is whole JSON lines
+// (a torn last line is allowed: --resume drops it, tests/reliability/kill_and_lock_test.cpp).
+TEST(Limits, OptimizeInterruptedWithinASecondDuringALongEvaluation) {
+  const fs::path dir = foldhand::testing::scratch_dir("limits_opt");
+  {
+    std::ofstream spec(dir / "spec.yaml");
+    spec << "variables:\n"
+            "  - {path: \"fingers[index].phalanges[0].length_mm\", min: 35, max: 55}\n"
+            "objective:\n"
+            "  - {metric: eta, config: [1, 2, 3], palm: folding, weight: 1}\n"
+            "  - {metric: mssv, config: [1, 2, 3], palm: folding, weight: 1}\n"
+            "algorithm:\n  global: GN_ISRES\n  local: none\n  global_evaluations: 50\n"
+            "sampling:\n  samples: 1048576\n  replicates: 1\n";
+  }
+  const fs::path out = dir / "run";
+  const pid_t pid =
+      spawn({"optimize", (dir / "spec.yaml").string(), "--out", out.string(), "--threads", "1"},
+            dir / "stdout", dir / "stderr");
+  ASSERT_GT(pid, 0);
+  // Wait for the journal's header: the first evaluation is then under way.
+  const auto t0 = Clock::now();
+  while (!(fs::exists(out / "journal.jsonl") && fs::file_size(out / "journal.jsonl") > 0) &&
+         Clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(out / "journal.jsonl")) << foldhand::testing::slurp(dir / "stderr");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  double latency = 0;
+  const int st = interrupt(pid, std::chrono::milliseconds(1000), &latency);
+  ASSERT_NE(st, -1) << "still running 1 s after SIGINT";
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 130) << "wait status " << st;
+  EXPECT_NE(foldhand::testing::slurp(dir / "stderr").find("--resume"), std::string::npos);
+  std::ifstream j(out / "journal.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(j, line));
+  EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+  std::printf("optimize: SIGINT latency %.3f s\n", latency);
+  fs::remove_all(dir);
+}
+
+// A 1.5-million-row log (about 30 MB) is read in a child process; its peak RSS above the
+// process's size before reading stays under the file's size plus 40 bytes a row (3 columns: 24
+// bytes of values and 4 of line number, and slack; the text itself once, no copy of its lines).
+// The reader held 2.5 times that before (122 MB for a 20 MB, 1M-row log; 49 MB now).
+TEST(Limits, LargeLogReadInMemoryBoundedByItsData) {
+  const fs::path dir = foldhand::testing::scratch_dir("limits_log");
+  const fs::path log = dir / "big.csv";
+  const int rows = 1500000;
+  {
+    std::FILE* f = std::fopen(log.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("Time (s),Force (N),ADC\n", f);
+    for (int i = 0; i < rows; ++i) {
+      const double ph = (i % 2000) / 1000.0;
+      const double force = (ph < 1 ? ph : 2 - ph) * 20;
+      std::fprintf(f, "%.2f,%.4f,%d\n", i * 0.01, force, static_cast<int>(force * 150));
+    }
+    std::fclose(f);
+  }
+  const double file_mb = static_cast<double>(fs::file_size(log)) / (1 << 20);
+  int pipefd[2];
+  ASSERT_EQ(pipe(pipefd), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    const auto t = foldhand::calibrate::read_table(log.string());
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    const long out[2] = {static_cast<long>(t.lines.size()), after.ru_maxrss - before.ru_maxrss};
+    [[maybe_unused]] const ssize_t n = write(pipefd[1], out, sizeof out);
+    _exit(0);
+  }
+  close(pipefd[1]);
+  long got[2] = {0, 0};
+  ASSERT_EQ(read(pipefd[0], got, sizeof got), static_cast<ssize_t>(sizeof got));
+  close(pipefd[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  EXPECT_EQ(got[0], rows);
+  const double grown_mb = got[1] / 1024.0;
+  const double bound_mb = file_mb + 40.0 * rows / (1 << 20);
+  std::printf("log of %.1f MB, %d rows: peak RSS grew %.1f MB (bound %.1f MB)\n", file_mb, rows,
+              grown_mb, bound_mb);
+  EXPECT_LT(grown_mb, bound_mb);
+  fs::remove_all(dir);
+}

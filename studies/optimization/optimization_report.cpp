@@ -46,9 +46,13 @@ std::string fmt_g(double v) {
   return format("%.5g", v);
 }
 
-// "+0.123 ± 0.045": a value and its standard error with the error's precision.
+// "+0.123 ± 0.045": a gain and its standard error; mean_pm without the sign.
 std::string pm(double v, double se) {
   return format("%+.4g ± %.2g", v, se);
+}
+
+std::string mean_pm(double v, double se) {
+  return format("%.4g ± %.2g", v, se);
 }
 
 std::string percent(double after, double before) {
@@ -440,8 +444,8 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
       rows.clear();
       auto row = [&](const std::string& name, double s_in, double b_in,
                      const optimize::HoldoutTerm& t) {
-        rows.push_back({name, fmt_g(t.in_sample_gain), percent(b_in, s_in),
-                        pm(t.start_mean, t.start_se), pm(t.best_mean, t.best_se),
+        rows.push_back({name, format("%+.4g", t.in_sample_gain), percent(b_in, s_in),
+                        mean_pm(t.start_mean, t.start_se), mean_pm(t.best_mean, t.best_se),
                         pm(t.gain, t.gain_se), format("%.2g", t.gain_se_paired),
                         percent(t.best_mean, t.start_mean), format("%.2g", t.one_set_sd)});
       };

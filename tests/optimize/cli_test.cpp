@@ -58,10 +58,20 @@ TEST(OptimizeCli, TinyRunWritesAValidHandAndTheResult) {
                            (d / "out").string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(slurp(d / "out" / "result.json"));
-  for (const char* k : {"version", "spec_sha256", "hand_sha256", "optimized_hand_sha256",
-                        "sampling", "variables", "objective_terms", "objective",
-                        "constraints_at_best", "sensitivities", "evaluations", "wall_s", "sizing"})
+  for (const char* k :
+       {"version", "spec_sha256", "hand_sha256", "optimized_hand_sha256", "sampling", "variables",
+        "objective_terms", "objective", "constraints_at_best", "sensitivities", "evaluations",
+        "wall_s", "sizing", "holdout", "evaluation_cost"})
     EXPECT_TRUE(j.contains(k)) << k;
+  // The hold-out re-evaluation: 4 sets (the default) of the run's 2048 postures, start and optimum.
+  EXPECT_EQ(j["holdout"]["sets"], 4);
+  EXPECT_EQ(j["holdout"]["samples"], 4 * 2048);
+  EXPECT_EQ(j["holdout"]["start_objective"].size(), 4u);
+  EXPECT_EQ(j["holdout"]["best_objective"].size(), 4u);
+  EXPECT_NE(j["holdout"]["seed"], 1);
+  EXPECT_EQ(j["evaluation_cost"]["postures"], 2048);  // one configuration of 2048 postures
+  EXPECT_NE(slurp(d / "out" / "report.md").find("## Out of sample"), std::string::npos);
+  EXPECT_NE(r.out.find("gain in sample"), std::string::npos) << r.out;  // stderr, merged
   EXPECT_GE(j["objective"]["best"].get<double>(), j["objective"]["start"].get<double>());
   EXPECT_EQ(j["sampling"]["seed"], 1);
   EXPECT_TRUE(fs::exists(d / "out" / "report.md"));

@@ -95,6 +95,8 @@ foldhand_library(foldhand_model model
   PkgConfig::IPOPT qhull_r_c Threads::Threads)
 foldhand_library(foldhand_calibrate calibrate foldhand_model)
 foldhand_library(foldhand_firmware_params firmware_params foldhand_model foldhand_calibrate)
+# The header's C helpers: a checked-in C file embedded into the generator at build time.
+include(${CMAKE_CURRENT_SOURCE_DIR}/firmware_params/runtime/embed_runtime.cmake)
 foldhand_library(foldhand_optimize optimize foldhand_model NLopt::nlopt)
 # Table II in MuJoCo (studies/benchmark/): Debian's libmujoco-dev, linked privately so that its
 # include paths reach no other target.

@@ -56,7 +56,7 @@ void run(const BenchmarkCli& o) {
   cli::emit(bm::benchmark_markdown(r));
 }
 
-cli::Command reg(56, [](CLI::App& app) {
+cli::Command reg("benchmark", 56, [](CLI::App& app) {
   auto o = std::make_shared<BenchmarkCli>();
   auto* b = app.add_subcommand("benchmark", "Simulated benchmarks (MuJoCo)");
   b->require_subcommand(1);

@@ -31,6 +31,7 @@ struct ForceTable {
   double max_error_n = 0;
   double max_error_percent_fs = 0;
   int worst_code = 0;
+  bool operator==(const ForceTable&) const = default;
 };
 
 // Builds the table for `points` ∈ {17, 33}. Throws InputError (file `source`, key

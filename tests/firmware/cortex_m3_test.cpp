@@ -1,12 +1,15 @@
 // The self-test program (firmware_params/example/selftest.c) built against a generated header
 // for the Cortex-M3 and run under qemu-system-arm with semihosting must print exactly what the
 // host build prints; the host's numbers are then checked against the double-precision model:
-// every ADC code against the calibration curve, the PD steps against the PD law in double, the
-// servo/tendon maps against the servo geometry, the palm lookup against palm_fold_table.
+// every ADC code against the calibration curve, the PD steps against the one PD reference
+// (model/control/thumb_pd.hpp), the servo/tendon maps against the servo geometry, the palm lookup
+// against palm_fold_table.
 #include <map>
 
 #include "firmware_fixture.hpp"
 #include "firmware_params/c_identifier.hpp"
+#include "firmware_params/firmware_params.hpp"
+#include "model/control/thumb_pd.hpp"
 
 namespace foldhand::firmware::testing {
 namespace {
@@ -134,20 +137,27 @@ TEST_F(CortexM3, ForceConversionWithinHalfPercentOfFullScale) {
   }
 }
 
-// The PD law in double with the header's quantised gains; the integer result may differ from it
-// by the rounding of two Q16 products (≤ 1 mdeg), and from the law with the exact gains by the
-// gain quantisation on top.
-TEST_F(CortexM3, PdStepsMatchTheDoublePdLaw) {
+// The one PD reference (model/control/thumb_pd.hpp, which the in-hand simulator runs) against the
+// header's integer step: with the header's quantised gains in mN and mdeg the two may differ by
+// the rounding of two Q16 products (≤ 1 mdeg); with the hand's own gains in N and deg, by the gain
+// quantisation (2^-17 per unit of |e| and |Δe|) and the setpoint's rounding to whole mN on top.
+TEST_F(CortexM3, PdStepsMatchThePdReference) {
   ASSERT_TRUE(r_->log.empty()) << r_->log;
   const auto P = lines(r_->host, 'P');
   ASSERT_EQ(P.size(), 300u);
-  const auto& c = r_->inputs.hand.control;
-  const double kp = std::round(c.kp_deg_per_n * 65536) / 65536;
-  const double kd_step = std::round(c.kd_deg_s_per_n / c.loop_period_s * 65536) / 65536;
-  const double setpoint = std::round(c.thumb_force_setpoint_n * 1000);
-  const double clamp = c.output_clamp_deg * 1000;
-  double prev = 0;
-  bool primed = false;
+  namespace ctl = model::control;
+  const ThumbControl t = *compute_firmware_params(r_->inputs, HeaderOptions{}).thumb;
+  ctl::ThumbPd quantised;
+  quantised.setpoint = t.force_setpoint_mn;
+  quantised.kp = t.kp_mdeg_per_mn_q16 / 65536.0;
+  quantised.period_s = t.loop_period_us * 1e-6;
+  quantised.kd = t.kd_per_step_mdeg_per_mn_q16 / 65536.0 * quantised.period_s;
+  quantised.output_clamp = t.output_clamp_mdeg;
+  quantised.error_limit = t.error_limit_mn;
+  ctl::ThumbPd exact = ctl::thumb_pd_from_control(r_->inputs.hand.control);
+  exact.error_limit = t.error_limit_mn / 1000.0;
+  ctl::ThumbPdState<double> sq, se;
+  double prev_e = 0;
   int saturated = 0, clamped = 0, inside = 0;
   for (const auto& row : P) {
     const long long force = row[1];
@@ -155,14 +165,17 @@ TEST_F(CortexM3, PdStepsMatchTheDoublePdLaw) {
       EXPECT_EQ(row[2], 0);
       continue;
     }
-    const double e = std::clamp(setpoint - double(force), -16777216.0, 16777216.0);
-    double u = kp * e + (primed ? kd_step * (e - prev) : 0.0);
-    prev = e;
-    primed = true;
-    const double u_clamped = std::clamp(u, -clamp, clamp);
-    EXPECT_LE(std::abs(row[2] - u_clamped), 1.0) << "step " << row[0];
+    const bool first = !sq.primed;
+    const double u = ctl::thumb_pd_step(quantised, double(force), sq);
+    const double u_exact = 1000 * ctl::thumb_pd_step(exact, force / 1000.0, se);
+    EXPECT_LE(std::abs(row[2] - u), 1.0) << "step " << row[0];
+    const double e = sq.prev_error, de = first ? 0 : e - prev_e;
+    prev_e = e;
+    const double slack = 1.0 + (std::abs(e) + std::abs(de)) / 131072 +
+                         exact.kp * std::abs(exact.setpoint * 1000 - t.force_setpoint_mn);
+    EXPECT_LE(std::abs(row[2] - u_exact), slack) << "step " << row[0];
     if (force == 2147483647LL) ++saturated;
-    if (std::abs(u) >= clamp)
+    if (std::abs(u) >= t.output_clamp_mdeg)
       ++clamped;
     else
       ++inside;

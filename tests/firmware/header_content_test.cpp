@@ -4,6 +4,7 @@
 
 #include "firmware_fixture.hpp"
 #include "firmware_params/c_identifier.hpp"
+#include "model/control/thumb_pd.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
@@ -117,9 +118,10 @@ TEST(HeaderContent, SourceHashChangesWhenAnyInputChanges) {
 // gains are checked for what they mean, not by repeating the generator's llround(x·65536): the
 // physical gains are read from the hand file's text (deg/N, ms: the units the file states), each
 // Q16 value divided by 2^16 must be the nearest representable number (within half an LSB), and
-// the header's own PD step, compiled and run on the host, must give the PD law's closed form
-// u = kp·e + (kd/T)·(e − e_prev) in mdeg to within 1 mdeg (|e| < 10^4 mN: the Q16 error of each
-// gain is ≤ 2^-17, so ≤ 0.08 mdeg a term, plus the rounding of each product to 0.5 mdeg).
+// the header's own PD step, compiled and run on the host, must give the one PD reference
+// (model/control/thumb_pd.hpp: u = kp·e + (kd/T)·(e − e_prev)) in mdeg to within 1 mdeg (|e| < 10^4
+// mN: the Q16 error of each gain is ≤ 2^-17, so ≤ 0.08 mdeg a term, plus the rounding of each
+// product to 0.5 mdeg).
 TEST(HeaderContent, FixedPointConstantsMatchTheHand) {
   const model::Hand hand = model::default_hand();
   const std::string t = generate_hand_params_header(make_inputs(hand), HeaderOptions{}).text;
@@ -165,10 +167,16 @@ TEST(HeaderContent, FixedPointConstantsMatchTheHand) {
   long u1 = 0, u2 = 0, u3 = 0;
   out >> u1 >> u2 >> u3;
   ASSERT_TRUE(out) << log;
-  const double kd_step = kd / period_s;
-  EXPECT_NEAR(u1, kp * setpoint, 1.0) << log;
-  EXPECT_NEAR(u2, kp * -3000 + kd_step * (-3000 - setpoint), 1.0) << log;
-  EXPECT_NEAR(u3, kp * 4000 + kd_step * (4000 + 3000), 1.0) << log;
+  // The one PD reference (model/control/thumb_pd.hpp) with the file's gains, in N and deg.
+  model::control::ThumbPd pd = model::control::thumb_pd_from_control(c);
+  pd.kp = kp;
+  pd.kd = kd;
+  pd.period_s = period_s;
+  pd.setpoint = setpoint / 1000.0;
+  model::control::ThumbPdState<double> st;
+  const std::pair<long, int> steps[] = {{u1, 0}, {u2, setpoint + 3000}, {u3, setpoint - 4000}};
+  for (const auto& [u, force_mn] : steps)
+    EXPECT_NEAR(u, 1000 * model::control::thumb_pd_step(pd, force_mn / 1000.0, st), 1.0) << log;
   std::filesystem::remove_all(dir);
   EXPECT_EQ(macro(t, "HAND_THUMB_LOOP_PERIOD_US"), std::llround(c.loop_period_s * 1e6));
   EXPECT_EQ(macro(t, "HAND_THUMB_OUTPUT_CLAMP_MDEG"), std::llround(c.output_clamp_deg * 1e3));

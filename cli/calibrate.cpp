@@ -197,7 +197,7 @@ void run_eval(const EvalCli& o) {
   cli::emit(out.str());
 }
 
-foldhand::cli::Command reg(300, [](CLI::App& app) {
+foldhand::cli::Command reg("calibrate", 300, [](CLI::App& app) {
   auto* c = app.add_subcommand("calibrate", "FlexiForce calibration from tensile-test logs");
   c->require_subcommand(1);
 

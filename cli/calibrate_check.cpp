@@ -44,8 +44,8 @@ void run_check(const CheckCli& o) {
   calibrate::require_coverage(rep, o.file);
 }
 
-cli::Command reg(302, [](CLI::App& app) {
-  auto* calibrate = app.get_subcommand("calibrate");
+cli::Command reg("calibrate check", 2, [](CLI::App& parent) {
+  auto* calibrate = &parent;
   auto o = std::make_shared<CheckCli>();
   auto* c = calibrate->add_subcommand(
       "check",

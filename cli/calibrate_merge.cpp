@@ -52,8 +52,8 @@ void run_merge(const MergeCli& o) {
   for (const auto& n : r.notes) std::cerr << "  " << n << "\n";
 }
 
-cli::Command reg(301, [](CLI::App& app) {
-  auto* calibrate = app.get_subcommand("calibrate");
+cli::Command reg("calibrate merge", 1, [](CLI::App& parent) {
+  auto* calibrate = &parent;
   auto o = std::make_shared<MergeCli>();
   auto* c = calibrate->add_subcommand(
       "merge",

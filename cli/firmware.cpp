@@ -79,7 +79,7 @@ void run(const Options& o) {
               << h.source_hash.substr(0, 16) << "…)\n";
 }
 
-foldhand::cli::Command reg(500, [](CLI::App& app) {
+foldhand::cli::Command reg("firmware", 500, [](CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* c = app.add_subcommand("firmware",
                                "Generate the STM32 parameter header (hand_params.h) from a hand "

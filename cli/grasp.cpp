@@ -48,7 +48,7 @@ void run(const GraspCli& o) {
   cli::emit(std::string(buf) + "  (G in metres; ± one standard error over replicates)\n");
 }
 
-cli::Command reg(50, [](CLI::App& app) {
+cli::Command reg("grasp", 50, [](CLI::App& app) {
   auto o = std::make_shared<GraspCli>();
   auto* c = app.add_subcommand("grasp", "Grasping workspace, eta, MSSV and MVM of a configuration");
   c->add_option(

@@ -111,7 +111,7 @@ std::string summary(const Hand& h, const std::string& source) {
   return o;
 }
 
-foldhand::cli::Command reg(20, [](CLI::App& app) {
+foldhand::cli::Command reg("hand", 20, [](CLI::App& app) {
   auto* hand = app.add_subcommand("hand", "Show, validate or write hand description files");
   hand->require_subcommand(1);
 

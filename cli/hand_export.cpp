@@ -39,8 +39,8 @@ void run(const ExportOptions& o) {
   cli::emit(e.text, o.out);
 }
 
-cli::Command reg(21, [](CLI::App& app) {
-  CLI::App* hand = app.get_subcommand("hand");  // registered by cli/hand.cpp (order 20)
+cli::Command reg("hand export", 1, [](CLI::App& parent) {
+  CLI::App* hand = &parent;
   auto opts = std::make_shared<ExportOptions>();
   auto* c = hand->add_subcommand(
       "export",

@@ -68,8 +68,8 @@ void run(const PlotOptions& o) {
   plot::plot_hand(in.hand, o.out, f);
 }
 
-cli::Command reg(22, [](CLI::App& app) {
-  CLI::App* hand = app.get_subcommand("hand");  // registered by cli/hand.cpp (order 20)
+cli::Command reg("hand plot", 2, [](CLI::App& parent) {
+  CLI::App* hand = &parent;
   auto opts = std::make_shared<PlotOptions>();
   auto* c = hand->add_subcommand(
       "plot",

@@ -162,7 +162,7 @@ void run(const InHandCliOptions& o) {
   cli::emit(out.str(), o.out);
 }
 
-cli::Command reg(75, [](CLI::App& app) {
+cli::Command reg("inhand", 75, [](CLI::App& app) {
   auto opts = std::make_shared<InHandCliOptions>();
   auto* c = app.add_subcommand("inhand",
                                "In-hand rotation of a sphere by thumb, index and middle while the "

@@ -1,12 +1,13 @@
 // foldhand: design optimisation, geometry/spring tuning and sensor calibration for tendon-driven
 // hands with a folding palm. Each subcommand lives in its own file under cli/.
-#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "cli/command.hpp"
+#include "cli/command_tree.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
@@ -37,10 +38,14 @@ int main(int argc, char** argv) {
       "tendon-driven hands with a folding palm"};
   app.set_version_flag("--version", std::string("foldhand ") + kVersion);
   app.require_subcommand(1);
-  auto& reg = cli::registry();
-  std::stable_sort(reg.begin(), reg.end(),
-                   [](const auto& a, const auto& b) { return a.order < b.order; });
-  for (auto& c : reg) c.setup(app);
+  // The tree from the registered paths, parents first; a registration that cannot be built is a
+  // bug of this program, reported before any argument is looked at.
+  try {
+    cli::build_command_tree(app, cli::registry());
+  } catch (const std::logic_error& e) {
+    std::cerr << "foldhand: internal error: " << e.what() << "\n";
+    return 1;
+  }
   // One error path: every refusal of input — a file, a spec, a log, or the command line itself —
   // prints `foldhand: error: …` and exits 2. Only --help and --version (CLI11's Success
   // exceptions) print through CLI11 and exit 0; anything else escaping is an internal error: 1.

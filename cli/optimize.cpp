@@ -107,7 +107,7 @@ void run(const OptimizeCli& o) {
   }
 }
 
-cli::Command reg(60, [](CLI::App& app) {
+cli::Command reg("optimize", 60, [](CLI::App& app) {
   auto o = std::make_shared<OptimizeCli>();
   auto* c = app.add_subcommand(
       "optimize", "Optimise a hand variant's parameters for η/MSSV/MVM (NLopt), spec in YAML");

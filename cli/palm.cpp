@@ -180,7 +180,7 @@ void run(const PalmOptions& o) {
   cli::emit(out.str());
 }
 
-cli::Command reg(30, [](CLI::App& app) {
+cli::Command reg("palm", 30, [](CLI::App& app) {
   auto opts = std::make_shared<PalmOptions>();
   auto* c = app.add_subcommand("palm",
                                "Palm fold table: servo angle -> frame angles, tendon "

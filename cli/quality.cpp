@@ -125,7 +125,7 @@ void run(const Options& o) {
   foldhand::cli::emit(out, o.out_file);
 }
 
-foldhand::cli::Command reg(320, [](CLI::App& app) {
+foldhand::cli::Command reg("quality", 320, [](CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* c = app.add_subcommand(
       "quality",

@@ -432,7 +432,7 @@ Opt& bind(CLI::App* c, Opt& o, const char* name, const char* help) {
   return o;
 }
 
-foldhand::cli::Command reg(400, [](CLI::App& app) {
+foldhand::cli::Command reg("springs", 400, [](CLI::App& app) {
   auto* springs = app.add_subcommand(
       "springs", "Spring tuner: torsion/extension spring rate, stress and real-spring proposals");
   springs->require_subcommand(1);

@@ -13,7 +13,7 @@ struct StudyCli {
   studies::PaperStudyOptions paper;
 };
 
-cli::Command reg(10, [](CLI::App& app) {
+cli::Command reg("study", 10, [](CLI::App& app) {
   auto o = std::make_shared<StudyCli>();
   auto* study = app.add_subcommand("study", "Studies: the paper's analyses on a hand");
   study->require_subcommand(1);

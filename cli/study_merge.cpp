@@ -12,9 +12,9 @@ struct MergeCli {
   std::string out;
 };
 
-cli::Command reg(11, [](CLI::App& app) {
+cli::Command reg("study merge", 2, [](CLI::App& parent) {
   auto o = std::make_shared<MergeCli>();
-  auto* study = app.get_subcommand("study");
+  auto* study = &parent;
   auto* c = study->add_subcommand(
       "merge",
       "Combine sweep shard folders: results.csv/json, plots, report; refuses mismatched, "

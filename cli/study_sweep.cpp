@@ -1,5 +1,5 @@
 // `foldhand study sweep SPEC --out DIR [--shard K/N]`: a design sweep over hand parameters
-// (studies/sweep/sweep_run.hpp). Registered after `study` (order 10) so it can attach to it.
+// (studies/sweep/sweep_run.hpp). Registered by path under `study` (cli/command.hpp).
 #include "cli/command.hpp"
 #include "cli/hand_input.hpp"
 #include "model/io/output_lock.hpp"
@@ -15,9 +15,9 @@ struct SweepCli {
   bool retry_failed = false, dry_run = false;
 };
 
-cli::Command reg(11, [](CLI::App& app) {
+cli::Command reg("study sweep", 1, [](CLI::App& parent) {
   auto o = std::make_shared<SweepCli>();
-  auto* study = app.get_subcommand("study");
+  auto* study = &parent;
   auto* c = study->add_subcommand(
       "sweep",
       "Grid or Sobol' design over hand parameters, each point evaluated for the spec's "

@@ -53,7 +53,7 @@ void run(const Table1Cli& o) {
   cli::emit(o.json ? j.dump(2) + "\n" : md);
 }
 
-cli::Command reg(51, [](CLI::App& app) {
+cli::Command reg("table1", 51, [](CLI::App& app) {
   auto o = std::make_shared<Table1Cli>();
   auto* c = app.add_subcommand(
       "table1", "The paper's Table I on a hand, beside the published values, trends judged");

@@ -5,7 +5,7 @@
 #include "model/io/version.hpp"
 
 namespace {
-foldhand::cli::Command reg(900, [](CLI::App& app) {
+foldhand::cli::Command reg("version", 900, [](CLI::App& app) {
   auto* c = app.add_subcommand("version", "Print the tool version");
   c->callback([] { std::cout << "foldhand " << foldhand::kVersion << "\n"; });
 });

@@ -71,7 +71,7 @@ void run(const WorkspaceCli& o) {
   cli::emit(out);
 }
 
-cli::Command reg(40, [](CLI::App& app) {
+cli::Command reg("workspace", 40, [](CLI::App& app) {
   auto o = std::make_shared<WorkspaceCli>();
   auto* c = app.add_subcommand("workspace",
                                "Reachable workspace (Fig. 3b-d): Monte Carlo, "

@@ -262,7 +262,8 @@ TEST(Holdout, ASpecAsksForAtLeastFourSets) {
 // than the unpaired one): the search picks the design its point set favours. Measured, in sample
 // → out of sample: this test +0.83 → −0.03 ± 0.54 (paired SE 0.05) on the shared tree of
 // 17 Dec 14:45 (issue 18 aim 4's estimator in progress); the same budget at 1736c2a +0.47 →
-// −0.05 ± 0.19 (out of sample = the replicate seeds 2–5); at 65536 postures +0.10 → +0.10 ± 0.07.
+// −0.05 ± 0.19 (out of sample = the replicate seeds 2–5); at 65536 postures +0.10 → +0.10 ± 0.07
+// (no overfitting, little found), and the full budget at 65536 +0.63 → +0.78 ± 0.08 (holds; 102 s).
 // Run it with --gtest_also_run_disabled_tests once the example samples enough grasps.
 TEST(Holdout, DISABLED_TheGainOfTheFingers123ExampleHoldsOutOfSample) {
   const fm::Hand hand = fm::default_hand();

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "model/control/thumb_pd.hpp"
 #include "model/grasp/grasp_feasibility.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
@@ -529,10 +530,9 @@ class Simulator {
     budget_ = budget_size_ = std::max(1L, n);
     budget_phase_ = phase;
   }
-  double e_prev_ = 0;
-  bool have_e_prev_ = false;
-  bool touching_ = false;  // any force yet (before the first closing step none)
-  bool lifted_ = false;    // gravity on: the table no longer supports the object
+  control::ThumbPdState<double> pd_state_;  // the thumb's force loop (e_{k-1})
+  bool touching_ = false;                   // any force yet (before the first closing step none)
+  bool lifted_ = false;                     // gravity on: the table no longer supports the object
   // Last evaluated state.
   std::array<ContactEval<double>, kF> contacts_{};
   std::array<bool, kF> sliding_{};
@@ -823,8 +823,7 @@ bool Simulator::try_grasp(const GraspCandidate& c) {
   const int si = hand_.servo_index(th.finger->servo);
   if (si >= 0 && hand_.servos[static_cast<size_t>(si)].travel_rad > 0)
     u_max_ = std::min(u_max_, hand_.servos[static_cast<size_t>(si)].travel_rad);
-  e_prev_ = 0;
-  have_e_prev_ = false;
+  pd_state_ = {};
   touching_ = false;
   lifted_ = false;
   sliding_.fill(false);
@@ -1167,16 +1166,11 @@ bool Simulator::settle_thumb_force() {
 
 // One period of the thumb's discrete PD force loop (item 4), then the new equilibrium.
 double Simulator::pd_increment() {
-  const Control& ctl = hand_.control;
   const double sensed =
       sensed_force_n(hand_, fingers_[0].finger->sensor, touching_ ? contacts_[0].f_n : 0.0, opt_);
-  const double e = ctl.thumb_force_setpoint_n - sensed;
-  const double de = have_e_prev_ && ctl.loop_period_s > 0 ? (e - e_prev_) / ctl.loop_period_s : 0;
-  e_prev_ = e;
-  have_e_prev_ = true;
-  const double du = (ctl.kp_deg_per_n * e + ctl.kd_deg_s_per_n * de) * kDeg;
-  const double clamp = ctl.output_clamp_deg * kDeg;
-  return std::clamp(du, -clamp, clamp);
+  // The hand's law in deg per N (model/control/thumb_pd.hpp), the increment in radians.
+  return control::thumb_pd_step(control::thumb_pd_from_control(hand_.control), sensed, pd_state_) *
+         kDeg;
 }
 
 bool Simulator::pd_period() {

@@ -13,7 +13,6 @@
 //
 // The render step writes the section's report blocks and results.json entries from the steps'
 // JSON alone, so a cached and a freshly computed section give the same bytes.
-#include <cmath>
 #include <functional>
 #include <initializer_list>
 #include <memory>
@@ -23,13 +22,13 @@
 #include <vector>
 
 #include "model/palm/palm_table.hpp"
+#include "model/util/angle.hpp"
 #include "studies/paper_study.hpp"
 #include "studies/report_document.hpp"
 
 namespace foldhand::studies::sections {
 
 using Json = nlohmann::ordered_json;
-inline constexpr double kRadToDeg = 180.0 / M_PI;
 
 void progress(const std::string& msg);  // "foldhand study paper: MSG" on stderr
 

@@ -291,3 +291,26 @@ TEST(Holdout, DISABLED_TheGainOfTheFingers123ExampleHoldsOutOfSample) {
 }
 
 }  // namespace
+
+// The remedy the finding above points to, as a slow check (≈ 70 s on two loaded cores, so
+// DISABLED like the test above): the example's own search budget (no replicates, sensitivities or
+// sizing) with 4× its postures per evaluation. The same criteria. Measured on the tree of 17 Dec
+// 15:31: in sample +0.63 → hold-out +0.71 ± 0.065 (η +21 %, MSSV +22 %, MVM +34 % out of sample).
+TEST(Holdout, DISABLED_TheFingers123SearchAtFourTimesThePosturesHoldsOutOfSample) {
+  const fm::Hand hand = fm::default_hand();
+  const std::string path = std::string(FOLDHAND_SOURCE_DIR) + "/examples/optimize/fingers_123.yaml";
+  fo::OptimizationSpec spec =
+      fo::parse_optimization_spec(foldhand::io::read_file(path), path, hand);
+  spec.sampling.samples *= 4;
+  spec.sampling.replicates = 0;
+  spec.sensitivity.enabled = false;
+  fo::OptimizeOptions o;
+  o.progress = false;
+  const auto r = fo::run_optimization(hand, spec, fo::grasp_metric_function(hand, spec), o);
+  const auto& h = r.holdout;
+  ASSERT_TRUE(h.error.empty()) << h.error;
+  std::cout << foldhand::studies::holdout_summary_text(spec, r);
+  EXPECT_GT(h.objective.gain, 2 * h.objective.gain_se) << "the gain does not hold out of sample";
+  EXPECT_TRUE(h.holds);
+  EXPECT_LE(h.objective.in_sample_gain - h.objective.gain, 3 * h.objective.one_set_sd);
+}

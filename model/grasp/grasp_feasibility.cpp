@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace foldhand::model::grasp {
@@ -92,6 +93,101 @@ double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
     sq += gap * gap;
   }
   return std::sqrt(sq);
+}
+
+double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
+                         const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                         const FeasibilityOptions& opt, int iterations) {
+  constexpr int kMaxRows = 16, kMaxCols = 128;
+  const int nc = static_cast<int>(contacts.size());
+  const int rows = 6 + static_cast<int>(bases.size());
+  if (nc == 0 || rows > kMaxRows || 2 * nc > kMaxCols) return 0;
+  double L = 0, total = 0;
+  for (const auto& c : contacts) {
+    total += c.normal_force_n;
+    L = std::max(L, (c.position_m - center).norm());
+  }
+  if (!(L > 0)) return 0;
+  const double inv_l = 1.0 / L;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxCols>;
+  using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+  using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCols, 1>;
+  // A and w exactly as wrench_balance builds them (the bound is about the same problem).
+  Mat A = Mat::Zero(rows, 2 * nc);
+  VecR w = VecR::Zero(rows);
+  for (int b = 0; b < static_cast<int>(bases.size()); ++b) w(6 + b) = bases[b].torque_nm * inv_l;
+  std::array<double, kMaxCols / 2> cap{};
+  for (int k = 0; k < nc; ++k) {
+    const auto& c = contacts[static_cast<size_t>(k)];
+    Eigen::Vector3d e1, e2;
+    tangent_basis(c.normal, e1, e2);
+    cap[static_cast<size_t>(k)] = opt.friction_mu * std::max(0.0, c.normal_force_n);
+    const Eigen::Vector3d r = c.position_m - center;
+    const Eigen::Vector3d fn = c.normal_force_n * c.normal;
+    w.segment<3>(0) -= fn;
+    w.segment<3>(3) -= r.cross(fn) * inv_l;
+    for (int d = 0; d < 2; ++d) {
+      const Eigen::Vector3d e = d == 0 ? e1 : e2;
+      A.block<3, 1>(0, 2 * k + d) = e;
+      A.block<3, 1>(3, 2 * k + d) = r.cross(e) * inv_l;
+    }
+    if (c.finger >= 0) {
+      const auto& bj = bases[static_cast<size_t>(c.finger)];
+      const Eigen::Vector3d rb = c.position_m - bj.point_m;
+      w(6 + c.finger) -= bj.axis.dot(rb.cross(fn)) * inv_l;
+      for (int d = 0; d < 2; ++d)
+        A(6 + c.finger, 2 * k + d) = bj.axis.dot(rb.cross(d == 0 ? e1 : e2)) * inv_l;
+    }
+  }
+  const double target = opt.tolerance * total;
+  double best = 0;
+  VecC g(2 * nc);
+  // Weak-duality bound at λ (any λ ≠ 0 gives a valid bound).
+  auto bound = [&](const VecR& lambda) {
+    const double ln = lambda.norm();
+    if (!(ln > 0)) return 0.0;
+    g.noalias() = A.transpose() * lambda;
+    double v = lambda.dot(w);
+    for (int k = 0; k < nc; ++k) v -= cap[static_cast<size_t>(k)] * g.segment<2>(2 * k).norm();
+    return v / ln;
+  };
+  best = std::max(best, bound(w));
+  if (best > target * (1 + 1e-9) || iterations <= 0) return best;
+  // Step 1/λ_max(AAᵀ) estimated by power iteration (an estimate suffices, see the header).
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows> aat =
+      A * A.transpose();
+  VecR v = VecR::Ones(rows);
+  double lip = 0;
+  for (int i = 0; i < 8; ++i) {
+    const VecR next = aat * v;
+    lip = next.norm() / v.norm();
+    if (!(lip > 0)) return best;
+    v = next / next.norm();
+  }
+  lip *= 1.05;
+  VecC t = VecC::Zero(2 * nc), y = t, t_prev = t;
+  VecR res(rows);
+  double momentum = 1;
+  for (int it = 0; it < iterations; ++it) {
+    t_prev = t;
+    res.noalias() = A * y;
+    res -= w;
+    t = y - A.transpose() * res / lip;
+    for (int k = 0; k < nc; ++k) {
+      const double nrm = t.segment<2>(2 * k).norm();
+      const double c = cap[static_cast<size_t>(k)];
+      if (nrm > c) t.segment<2>(2 * k) *= c / nrm;
+    }
+    const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
+    y = t + ((momentum - 1) / next) * (t - t_prev);
+    momentum = next;
+    res.noalias() = A * t;
+    res -= w;
+    if (res.norm() <= target) return best;  // a feasible-looking t: leave it to wrench_balance
+    best = std::max(best, bound(-res));
+    if (best > target * (1 + 1e-9)) return best;
+  }
+  return best;
 }
 
 Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,

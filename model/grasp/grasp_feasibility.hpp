@@ -68,4 +68,21 @@ double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
                                    const Eigen::Vector3d& center,
                                    const FeasibilityOptions& options);
 
+// A certified lower bound on the same minimum residual, found by a short dual search and no
+// eigen-decomposition (the cheap pre-filter before wrench_balance in the grasp workspace): by weak
+// duality, for every λ ≠ 0 and every t inside the cones
+//   ‖A t − w‖ ≥ (λ·w − Σ_k μ f_k ‖(Aᵀλ)_k‖) / ‖λ‖,
+// whatever λ is. We try λ = w and then λ = w − A t at `iterations` steps of projected gradient
+// with Nesterov momentum (step from a few power iterations on A Aᵀ: the step only decides how good
+// the λ are, never whether the bound holds) and return the largest bound seen (0 when none is
+// positive). It stops early once the bound exceeds options.tolerance × Σ f_n (the posture is then
+// proved infeasible) or an iterate meets the target. wrench_balance reports feasible only for a t
+// inside the cones with residual ≤ tolerance·Σ f_n, so a bound above that (with a 1e-9 margin for
+// rounding) means wrench_balance rejects the posture too (tested on many postures of the default
+// and variant hands, tests/grasp/grasp_prefilter_test.cpp). Up to 16 rows and 64 contacts (fixed
+// storage, no allocation); larger problems return 0 (nothing rejected).
+double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
+                         const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                         const FeasibilityOptions& options, int iterations = 20);
+
 }  // namespace foldhand::model::grasp

@@ -12,6 +12,7 @@
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/voxel_volume.hpp"
 #include "model/grasp/grasp_quality.hpp"
+#include "model/grasp/radix_voxel_keys.hpp"
 #include "model/io/input_error.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/palm/palm_equilibrium.hpp"
@@ -26,8 +27,10 @@ namespace {
 struct BlockResult {
   std::vector<Eigen::Vector3d> grasp_points, reach_points;
   std::vector<uint64_t> reach_voxels;  // of every contact candidate, before the hull reduction
+  std::vector<double> found_u;         // unit-cube coordinates of the grasps (adaptive centres)
   QualityAccumulator quality;
   uint64_t instances = 0;
+  uint64_t prefilter_rejected = 0, prefilter_false_rejections = 0;
 };
 
 // Akl–Toussaint pre-filter for Quickhull: the extreme points along 26 directions span a polytope
@@ -103,6 +106,62 @@ double hull_volume(const std::vector<Eigen::Vector3d>& pts) {
 
 }  // namespace
 
+GraspEstimator parse_grasp_estimator(const std::string& name) {
+  if (name == "plain") return GraspEstimator::kPlain;
+  if (name == "adaptive") return GraspEstimator::kAdaptive;
+  throw std::invalid_argument("unknown grasp estimator '" + name +
+                              "' (expected plain or adaptive)");
+}
+
+const char* grasp_estimator_name(GraspEstimator e) {
+  return e == GraspEstimator::kPlain ? "plain" : "adaptive";
+}
+
+namespace {
+
+// The boxes of the adaptive proposal about the grasps found so far (grasp_workspace.hpp).
+struct Kernel {
+  int dims = 0;
+  std::vector<double> lo, hi;  // centre k's box: [lo, hi] per dimension, row k
+  std::vector<double> inv_volume;
+  size_t size() const { return inv_volume.size(); }
+  double box_density(const double* u) const {  // (1/K) Σ_k Box_k(u)
+    double sum = 0;
+    for (size_t k = 0; k < size(); ++k) {
+      const double* l = &lo[k * static_cast<size_t>(dims)];
+      const double* h = &hi[k * static_cast<size_t>(dims)];
+      bool in = true;
+      for (int d = 0; d < dims && in; ++d) in = u[d] >= l[d] && u[d] <= h[d];
+      if (in) sum += inv_volume[k];
+    }
+    return size() ? sum / static_cast<double>(size()) : 0.0;
+  }
+};
+
+// Centres: every found grasp, or an evenly spaced subset of at most `cap` in the order found
+// (blocks in index order, so the kernel does not depend on the thread count).
+Kernel make_kernel(const std::vector<double>& found, int dims, double h, int cap) {
+  Kernel k;
+  k.dims = dims;
+  const size_t n = found.size() / static_cast<size_t>(dims);
+  const size_t m = std::min(n, static_cast<size_t>(std::max(cap, 1)));
+  for (size_t j = 0; j < m; ++j) {
+    const size_t src = j * n / m;
+    double vol = 1;
+    for (int d = 0; d < dims; ++d) {
+      const double c = found[src * static_cast<size_t>(dims) + static_cast<size_t>(d)];
+      const double l = std::max(0.0, c - h), u = std::min(1.0, c + h);
+      k.lo.push_back(l);
+      k.hi.push_back(u);
+      vol *= u - l;
+    }
+    k.inv_volume.push_back(1.0 / vol);
+  }
+  return k;
+}
+
+}  // namespace
+
 GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
                            const PalmTable* palm_table) {
   if (opt.replicates < 1 || opt.samples < static_cast<uint64_t>(opt.replicates))
@@ -110,6 +169,14 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   if (const std::string why = configuration_not_applicable(cfg, hand); !why.empty())
     throw InputError("", 0, "palm", why);
   if (cfg.fingers.empty()) throw InputError("", 0, "config", "expected at least one finger");
+  const bool adaptive = opt.estimator == GraspEstimator::kAdaptive;
+  if (adaptive &&
+      (!(opt.explore_fraction > 0 && opt.explore_fraction <= 1) || !(opt.adaptive_fraction >= 0) ||
+       opt.adaptive_rounds < 1 || !(opt.kernel_half_width > 0) ||
+       !(opt.defensive_fraction > 0 && opt.defensive_fraction <= 1)))
+    throw std::invalid_argument(
+        "grasp: adaptive estimator needs explore_fraction in (0, 1], adaptive_fraction >= 0, "
+        "adaptive_rounds >= 1, kernel_half_width > 0 and defensive_fraction in (0, 1]");
   const int threads = resolve_threads(opt.threads);
   const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
   std::vector<FingerChain> chains;
@@ -125,6 +192,12 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
 
   const int R = opt.replicates;
   const uint64_t per_rep = opt.samples / static_cast<uint64_t>(R);
+  // Uniform postures given the full test: all (plain) or the first explore_fraction (adaptive).
+  const uint64_t explore =
+      adaptive ? std::clamp<uint64_t>(static_cast<uint64_t>(std::ceil(
+                                          opt.explore_fraction * static_cast<double>(per_rep))),
+                                      1, per_rep)
+               : per_rep;
   constexpr uint64_t kBlock = 2048;
   const uint64_t blocks_per_rep = (per_rep + kBlock - 1) / kBlock;
   const int n_blocks = static_cast<int>(blocks_per_rep * static_cast<uint64_t>(R));
@@ -136,6 +209,107 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   GraspQualityOptions qopt;
   qopt.wrench.mu = mu;
 
+  // One posture u ∈ [0,1)^dims: its contact candidates go to `reach` (when given, V_r); with
+  // `test` the statics and the wrench balance decide whether it is a grasp instance, which is
+  // then recorded in `out` with importance weight `weight(u)`.
+  struct Scratch {
+    std::vector<LoadedContact> contacts;
+    std::vector<BaseJoint> bases;
+    std::vector<std::array<double, kMaxPhalanges + 2>> qs;
+    std::vector<FingerPose<double>> poses;
+    ContactSet cs;
+  };
+  auto posture = [&](Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach, bool test,
+                     BlockResult& out, auto&& weight) {
+    int d = 0;
+    const double servo = cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
+    sc.contacts.clear();
+    // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the
+    // poses come first; the statics and the wrench balance only decide grasp instances.
+    for (size_t fi = 0; fi < chains.size(); ++fi) {
+      const FingerChain& c = chains[fi];
+      double* q = sc.qs[fi].data();
+      q[0] = interp ? interp->frame_angle(c.frame, servo)
+                    : closed.frame_angles[static_cast<size_t>(c.frame)];
+      q[1] = c.base_min + ui[d++] * (c.base_max - c.base_min);
+      for (int k = 0; k < c.n; ++k)
+        q[2 + k] = c.joint_min[k] + ui[d++] * (c.joint_max[k] - c.joint_min[k]);
+      sc.poses[fi] = finger_pose(c, q);
+      if (reach)
+        for (int k = 0; k < c.n; ++k) reach->push_back(sc.poses[fi].contact[k]);
+    }
+    if (!test) return;
+    // A posture is an instance only if every finger of Ω touches (C_i ≠ 0) and the balance is
+    // feasible. A finger's statics depend on that finger alone, so stopping at the first finger
+    // without a contact rejects exactly the postures the all-fingers test rejected.
+    bool every_finger_touches = true;
+    for (size_t fi = 0; fi < chains.size() && every_finger_touches; ++fi) {
+      const FingerChain& c = chains[fi];
+      const Finger& finger = hand.fingers[static_cast<size_t>(cfg.fingers[fi])];
+      const double* q = sc.qs[fi].data();
+      const FingerPose<double>& pose = sc.poses[fi];
+      const FingerStatics st = finger_statics(finger, c, q, pose, opt.tendon_tension_n);
+      bool touches = false;
+      for (int k = 0; k < c.n; ++k) {
+        if (st.solvable && st.in_contact[k]) {
+          sc.contacts.push_back(
+              {pose.contact[k], pose.contact_normal[k], st.contact_force[k], static_cast<int>(fi)});
+          touches = true;
+        }
+      }
+      every_finger_touches = touches;
+      // Base joint: mount point and axis in the palm frame at this posture.
+      const double a = c.side == 0 ? 0.0 : -double(c.side) * q[0];
+      const Eigen::Matrix3d rz = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      sc.bases[fi] = {rz * c.mount_position, rz * c.mount_rotation * c.base_axis, st.base_torque};
+    }
+    if (!every_finger_touches || sc.contacts.size() < 2) return;
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double total_normal = 0;  // summed in wrench_balance's order: the same target
+    for (const auto& lc : sc.contacts) {
+      center += lc.position_m;
+      total_normal += lc.normal_force_n;
+    }
+    center /= static_cast<double>(sc.contacts.size());
+    // Necessary condition in closed form (proof in grasp_feasibility.cpp): a residual bound
+    // above the target means wrench_balance would reject too. The 1e-9 margin absorbs rounding
+    // between the two computations, so no posture wrench_balance accepts is rejected here.
+    if (wrench_residual_lower_bound(sc.contacts, sc.bases, center, fopt) >
+        fopt.tolerance * total_normal * (1 + 1e-9))
+      return;
+    // Second certified filter: a short dual search (grasp_feasibility.hpp) proves most of the
+    // remaining postures infeasible without wrench_balance's eigen-decomposition; same margin.
+    if (opt.prefilter_iterations >= 0 &&
+        wrench_dual_bound(sc.contacts, sc.bases, center, fopt, opt.prefilter_iterations) >
+            fopt.tolerance * total_normal * (1 + 1e-9)) {
+      ++out.prefilter_rejected;
+      if (opt.audit_prefilter && wrench_balance(sc.contacts, sc.bases, center, fopt).feasible)
+        ++out.prefilter_false_rejections;
+      return;
+    }
+    if (!wrench_balance(sc.contacts, sc.bases, center, fopt).feasible) return;
+    ++out.instances;
+    sc.cs.clear();
+    for (const auto& lc : sc.contacts) {
+      sc.cs.push_back({lc.position_m, lc.normal});
+      out.grasp_points.push_back(lc.position_m);
+    }
+    const double w = weight(ui);
+    if (opt.compute_epsilon)
+      out.quality.add(evaluate_grasp_quality(sc.cs, center, qopt), w);
+    else
+      out.quality.add(grasp_matrix_metrics(sc.cs, center), w);
+    if (adaptive) out.found_u.insert(out.found_u.end(), ui, ui + dims);
+  };
+  auto make_scratch = [&] {
+    Scratch sc;
+    sc.bases.resize(chains.size());
+    sc.qs.resize(chains.size());
+    sc.poses.resize(chains.size());
+    return sc;
+  };
+  const auto unit_weight = [](const double*) { return 1.0; };
+
   parallel_for(n_blocks, threads, [&](int b) {
     const int r = static_cast<int>(static_cast<uint64_t>(b) / blocks_per_rep);
     const uint64_t begin = (static_cast<uint64_t>(b) % blocks_per_rep) * kBlock;
@@ -144,90 +318,90 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
     std::vector<double> u(count * static_cast<uint64_t>(dims));
     sampler.fill(begin, count, u.data());
     BlockResult& out = blocks[static_cast<size_t>(b)];
-    std::vector<LoadedContact> contacts;
-    std::vector<BaseJoint> bases(chains.size());
-    std::vector<std::array<double, kMaxPhalanges + 2>> qs(chains.size());
-    std::vector<FingerPose<double>> poses(chains.size());
-    ContactSet cs;
-    for (uint64_t i = 0; i < count; ++i) {
-      const double* ui = &u[i * static_cast<uint64_t>(dims)];
-      int d = 0;
-      const double servo =
-          cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
-      contacts.clear();
-      // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the
-      // poses come first; the statics and the wrench balance only decide grasp instances.
-      for (size_t fi = 0; fi < chains.size(); ++fi) {
-        const FingerChain& c = chains[fi];
-        double* q = qs[fi].data();
-        q[0] = interp ? interp->frame_angle(c.frame, servo)
-                      : closed.frame_angles[static_cast<size_t>(c.frame)];
-        q[1] = c.base_min + ui[d++] * (c.base_max - c.base_min);
-        for (int k = 0; k < c.n; ++k)
-          q[2 + k] = c.joint_min[k] + ui[d++] * (c.joint_max[k] - c.joint_min[k]);
-        poses[fi] = finger_pose(c, q);
-        for (int k = 0; k < c.n; ++k) out.reach_points.push_back(poses[fi].contact[k]);
-      }
-      // A posture is an instance only if every finger of Ω touches (C_i ≠ 0) and the balance is
-      // feasible. A finger's statics depend on that finger alone, so stopping at the first finger
-      // without a contact rejects exactly the postures the all-fingers test rejected.
-      bool every_finger_touches = true;
-      for (size_t fi = 0; fi < chains.size() && every_finger_touches; ++fi) {
-        const FingerChain& c = chains[fi];
-        const Finger& finger = hand.fingers[static_cast<size_t>(cfg.fingers[fi])];
-        const double* q = qs[fi].data();
-        const FingerPose<double>& pose = poses[fi];
-        const FingerStatics st = finger_statics(finger, c, q, pose, opt.tendon_tension_n);
-        bool touches = false;
-        for (int k = 0; k < c.n; ++k) {
-          if (st.solvable && st.in_contact[k]) {
-            contacts.push_back({pose.contact[k], pose.contact_normal[k], st.contact_force[k],
-                                static_cast<int>(fi)});
-            touches = true;
-          }
-        }
-        every_finger_touches = touches;
-        // Base joint: mount point and axis in the palm frame at this posture.
-        const double a = c.side == 0 ? 0.0 : -double(c.side) * q[0];
-        const Eigen::Matrix3d rz =
-            Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        bases[fi] = {rz * c.mount_position, rz * c.mount_rotation * c.base_axis, st.base_torque};
-      }
-      if (!every_finger_touches || contacts.size() < 2) continue;
-      Eigen::Vector3d center = Eigen::Vector3d::Zero();
-      double total_normal = 0;  // summed in wrench_balance's order: the same target
-      for (const auto& lc : contacts) {
-        center += lc.position_m;
-        total_normal += lc.normal_force_n;
-      }
-      center /= static_cast<double>(contacts.size());
-      // Necessary condition in closed form (proof in grasp_feasibility.cpp): a residual bound
-      // above the target means wrench_balance would reject too. The 1e-9 margin absorbs rounding
-      // between the two computations, so no posture wrench_balance accepts is rejected here.
-      if (wrench_residual_lower_bound(contacts, bases, center, fopt) >
-          fopt.tolerance * total_normal * (1 + 1e-9))
-        continue;
-      if (!wrench_balance(contacts, bases, center, fopt).feasible) continue;
-      ++out.instances;
-      cs.clear();
-      for (const auto& lc : contacts) {
-        cs.push_back({lc.position_m, lc.normal});
-        out.grasp_points.push_back(lc.position_m);
-      }
-      if (opt.compute_epsilon)
-        out.quality.add(evaluate_grasp_quality(cs, center, qopt));
-      else
-        out.quality.add(grasp_matrix_metrics(cs, center));
-    }
+    Scratch sc = make_scratch();
+    for (uint64_t i = 0; i < count; ++i)
+      posture(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < explore, out,
+              unit_weight);
     // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
-    out.reach_voxels = voxel_keys(out.reach_points, opt.voxel_size_m);
+    out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
     reduce_to_hull(out.reach_points);
   });
+
+  // Adaptive rounds: each draws its postures from the kernel of the grasps found before it in
+  // the same replicate; one extra coordinate picks the mixture component.
+  std::vector<std::vector<BlockResult>> rounds;
+  uint64_t tested_per_rep = explore;
+  if (adaptive) {
+    const uint64_t total =
+        static_cast<uint64_t>(std::llround(opt.adaptive_fraction * static_cast<double>(per_rep)));
+    const uint64_t per_round = (total + static_cast<uint64_t>(opt.adaptive_rounds) - 1) /
+                               static_cast<uint64_t>(opt.adaptive_rounds);
+    const uint64_t round_blocks = (per_round + kBlock - 1) / kBlock;
+    std::vector<std::vector<double>> found(static_cast<size_t>(R));
+    for (int r = 0; r < R; ++r)
+      for (uint64_t k = 0; k < blocks_per_rep; ++k) {
+        const auto& f =
+            blocks[static_cast<size_t>(static_cast<uint64_t>(r) * blocks_per_rep + k)].found_u;
+        found[static_cast<size_t>(r)].insert(found[static_cast<size_t>(r)].end(), f.begin(),
+                                             f.end());
+      }
+    const double alpha = opt.defensive_fraction;
+    for (int round = 0; round < opt.adaptive_rounds && per_round > 0; ++round) {
+      std::vector<Kernel> kernels;
+      for (int r = 0; r < R; ++r)
+        kernels.push_back(make_kernel(found[static_cast<size_t>(r)], dims, opt.kernel_half_width,
+                                      opt.max_kernel_centres));
+      std::vector<BlockResult> rb(static_cast<size_t>(round_blocks) * static_cast<size_t>(R));
+      parallel_for(static_cast<int>(rb.size()), threads, [&](int b) {
+        const int r = static_cast<int>(static_cast<uint64_t>(b) / round_blocks);
+        const uint64_t begin = (static_cast<uint64_t>(b) % round_blocks) * kBlock;
+        const uint64_t count = std::min(kBlock, per_round - begin);
+        const Kernel& kern = kernels[static_cast<size_t>(r)];
+        // i.i.d. uniforms, one independent stream per (replicate, round).
+        const UnitCubeSampler sampler(
+            SamplerKind::kRandom, dims + 1, opt.seed,
+            0x6800u + static_cast<uint64_t>(r) * 4096u + static_cast<uint64_t>(round));
+        std::vector<double> v(count * static_cast<uint64_t>(dims + 1));
+        sampler.fill(begin, count, v.data());
+        std::vector<double> x(static_cast<size_t>(dims));
+        BlockResult& out = rb[static_cast<size_t>(b)];
+        Scratch sc = make_scratch();
+        const auto weight = [&](const double* ui) {
+          return kern.size() ? 1.0 / (alpha + (1 - alpha) * kern.box_density(ui)) : 1.0;
+        };
+        for (uint64_t i = 0; i < count; ++i) {
+          const double* vi = &v[i * static_cast<uint64_t>(dims + 1)];
+          if (kern.size() == 0 || vi[0] < alpha) {
+            std::copy(vi + 1, vi + 1 + dims, x.begin());
+          } else {
+            const size_t k =
+                std::min(kern.size() - 1, static_cast<size_t>((vi[0] - alpha) / (1 - alpha) *
+                                                              static_cast<double>(kern.size())));
+            const double* l = &kern.lo[k * static_cast<size_t>(dims)];
+            const double* h = &kern.hi[k * static_cast<size_t>(dims)];
+            for (int d = 0; d < dims; ++d)
+              x[static_cast<size_t>(d)] = l[d] + vi[1 + d] * (h[d] - l[d]);
+          }
+          posture(sc, x.data(), nullptr, true, out, weight);
+        }
+      });
+      for (int r = 0; r < R; ++r)
+        for (uint64_t k = 0; k < round_blocks; ++k) {
+          const auto& f =
+              rb[static_cast<size_t>(static_cast<uint64_t>(r) * round_blocks + k)].found_u;
+          found[static_cast<size_t>(r)].insert(found[static_cast<size_t>(r)].end(), f.begin(),
+                                               f.end());
+        }
+      rounds.push_back(std::move(rb));
+    }
+    tested_per_rep += per_round * static_cast<uint64_t>(rounds.size());
+  }
 
   GraspResult res;
   res.config = cfg;
   res.options = opt;
   res.samples = per_rep * static_cast<uint64_t>(R);
+  res.tested = tested_per_rep * static_cast<uint64_t>(R);
   QualityAccumulator all;
   std::vector<Eigen::Vector3d> grasp_all, reach_all;
   std::vector<std::vector<uint64_t>> grasp_vox, reach_vox;
@@ -241,6 +415,19 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       rv.push_back(std::move(blk.reach_voxels));
       all.merge(blk.quality);
       res.instances += blk.instances;
+      res.prefilter_rejected += blk.prefilter_rejected;
+      res.prefilter_false_rejections += blk.prefilter_false_rejections;
+    }
+    for (auto& rb : rounds) {
+      const size_t round_blocks = rb.size() / static_cast<size_t>(R);
+      for (size_t k = 0; k < round_blocks; ++k) {
+        BlockResult& blk = rb[static_cast<size_t>(r) * round_blocks + k];
+        gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
+        all.merge(blk.quality);
+        res.instances += blk.instances;
+        res.prefilter_rejected += blk.prefilter_rejected;
+        res.prefilter_false_rejections += blk.prefilter_false_rejections;
+      }
     }
     grasp_vox.push_back(voxel_keys(gp, opt.voxel_size_m));
     reach_vox.push_back(voxel_union(rv));

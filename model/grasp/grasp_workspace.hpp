@@ -8,6 +8,26 @@
 //   η   = V_P / V_r, V_r the volume of all contact candidates' positions (Eq. 5), same estimator,
 //         same hand state
 //   MSSV, MVM = means of σ_min(G) and √det(GGᵀ) over instances            (Eq. 6–8; G in metres)
+//
+// Two estimators of P and of the means (GraspEstimator). kPlain tests every posture of V_r's
+// uniform point set. Only 0.02–0.25 % of uniform postures are grasps (default hand), yet
+// within ±0.1 of one in every coordinate of the unit cube 20–40 % are, so kAdaptive (the
+// opt-in) spends its tests where grasps are: per replicate it tests the first `explore_fraction`
+// of the uniform postures, then draws `adaptive_fraction` more in `adaptive_rounds` rounds from
+// the defensive mixture (Hesterberg 1995)
+//   q(u) = α + (1 − α) · (1/K) Σ_k Box_k(u)
+// of the uniform density and boxes of half-width h about the K grasps found so far in that
+// replicate (at most max_kernel_centres of them; q = 1 before the first). Every tested posture
+// passes the same full test, so every grasp point is a point of P and the hull of P's samples
+// converges to the same V_P as kPlain's, from below, with many more points (the plain hull is
+// far from converged at 10^5 postures). MSSV and MVM are self-normalised importance-sampling means
+// with weights p/q = 1/q(u) (≤ 1/α); V_r comes from all the uniform postures, as in kPlain.
+// Replicates adapt independently, so their spread is still an honest error estimate.
+// Measured (default hand, 10^5 postures a cell): 10–40× the instances of kPlain from a quarter of
+// the tests, but the weights are very uneven (Kish's effective instances 3–20, below kPlain's
+// counts), because the boxes cover a tiny part of the grasp region; and its η can fall below
+// kPlain's (0.342 vs 0.399 on a 2^17 cell) when exploration misses a grasp region. So it is not
+// the default; the plain estimator with the certified pre-filter is.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,6 +40,10 @@
 #include "model/sampling/unit_cube_sampler.hpp"
 
 namespace foldhand::model::grasp {
+
+enum class GraspEstimator { kPlain, kAdaptive };
+GraspEstimator parse_grasp_estimator(const std::string& name);  // "plain" | "adaptive"
+const char* grasp_estimator_name(GraspEstimator e);
 
 struct GraspOptions {
   uint64_t samples = 1u << 14;  // postures, split over the replicates
@@ -34,13 +58,32 @@ struct GraspOptions {
   int palm_table_rows = 65;
   int threads = 0;
   bool keep_points = false;  // return the grasping workspace's points (Fig. 3e plots)
+  // Dual-search steps of the certified pre-filter before each wrench balance (< 0: off). It
+  // rejects only postures wrench_balance rejects, so the results do not depend on it.
+  int prefilter_iterations = 20;
+  // Audit (tests): also run wrench_balance on every posture the pre-filter rejects and count
+  // those it would have accepted (GraspResult::prefilter_false_rejections; must stay 0).
+  bool audit_prefilter = false;
+  GraspEstimator estimator = GraspEstimator::kPlain;
+  // kAdaptive's budget, as fractions of the postures of a replicate, and its proposal. Chosen on
+  // the default hand (bench/bench_grasp_estimator.cpp): h = 0.1 keeps 20–40 % of the proposals
+  // grasps; α = 0.2 bounds the weights by 5 and keeps searching the whole cube.
+  double explore_fraction = 0.125;
+  double adaptive_fraction = 0.125;
+  int adaptive_rounds = 4;
+  double kernel_half_width = 0.1;
+  double defensive_fraction = 0.2;
+  int max_kernel_centres = 256;
 };
 
 struct GraspResult {
   GraspConfiguration config;
   GraspOptions options;
   uint64_t samples = 0;
-  uint64_t instances = 0;  // feasible grasps
+  uint64_t instances = 0;           // feasible grasps
+  uint64_t tested = 0;              // postures given the full grasp test (= samples for kPlain)
+  uint64_t prefilter_rejected = 0;  // postures the dual pre-filter proved infeasible
+  uint64_t prefilter_false_rejections = 0;  // with audit_prefilter: of those, balance-feasible
   double eta = 0, eta_se = 0;
   double eta_voxel = 0;
   double grasp_hull_m3 = 0, reach_hull_m3 = 0;

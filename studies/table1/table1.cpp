@@ -183,10 +183,14 @@ std::vector<Trend> table1_trends(const std::vector<Table1Row>& rows, uint64_t mi
   std::vector<Trend> out;
   const auto stat = [](const Table1Cell& c, const char* m) {
     const auto& r = c.result;
-    if (std::string(m) == "eta") return Stat{r.eta, r.eta_se, r.instances};
-    if (std::string(m) == "mssv")
-      return Stat{r.quality.ssv.mean, r.quality.ssv.mean_se, r.instances};
-    return Stat{r.quality.vm.mean, r.quality.vm.mean_se, r.instances};
+    // Importance-weighted instances (the adaptive estimator) count as their effective number;
+    // plain instances have unit weights, so this is r.instances there.
+    const uint64_t n = r.options.estimator == model::grasp::GraspEstimator::kPlain
+                           ? r.instances
+                           : static_cast<uint64_t>(r.quality.effective_instances);
+    if (std::string(m) == "eta") return Stat{r.eta, r.eta_se, n};
+    if (std::string(m) == "mssv") return Stat{r.quality.ssv.mean, r.quality.ssv.mean_se, n};
+    return Stat{r.quality.vm.mean, r.quality.vm.mean_se, n};
   };
   {
     Judge j;
@@ -270,6 +274,11 @@ Json table1_json(const Table1& t) {
         cell["mssv_se"] = g.quality.ssv.mean_se;
         cell["mvm"] = g.quality.vm.mean;
         cell["mvm_se"] = g.quality.vm.mean_se;
+        if (g.options.estimator != model::grasp::GraspEstimator::kPlain) {
+          cell["estimator"] = model::grasp::grasp_estimator_name(g.options.estimator);
+          cell["tested"] = g.tested;
+          cell["effective_instances"] = g.quality.effective_instances;
+        }
       }
       if (r.paper_config)
         cell["paper"] = {{"mssv", c->paper_mssv}, {"mvm", c->paper_mvm}, {"eta", c->paper_eta}};

@@ -97,3 +97,31 @@ TEST(QualityAccumulator, MatrixOnlyInstancesLeaveEpsilonEmpty) {
 
 }  // namespace
 }  // namespace foldhand::model::grasp
+
+using namespace foldhand::model::grasp;
+
+// Importance-weighted summaries (quality_aggregate.hpp): equal weights give the plain summary bit
+// for bit; integer weights give the mean and geometric mean of the values repeated that often,
+// and the self-normalised standard error √(Σ w²(x − m)²)/Σ w.
+TEST(QualityAggregate, WeightedSummaryReducesToPlainAndToRepetition) {
+  const std::vector<double> x = {0.3, 0.1, 0.7, 0.2, 0.9, 0.4};
+  const std::vector<double> ones(x.size(), 2.5);
+  const Summary a = summarize(x), b = summarize_weighted(x, ones);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.mean_se, b.mean_se);
+  EXPECT_EQ(a.p50, b.p50);
+  const std::vector<double> w = {1, 3, 2, 1, 1, 2};
+  std::vector<double> rep;
+  for (size_t i = 0; i < x.size(); ++i)
+    for (int k = 0; k < static_cast<int>(w[i]); ++k) rep.push_back(x[i]);
+  const Summary r = summarize(rep), s = summarize_weighted(x, w);
+  EXPECT_NEAR(s.mean, r.mean, 1e-15);
+  EXPECT_NEAR(s.geometric_mean, r.geometric_mean, 1e-15);
+  double wsum = 0, ss = 0;
+  for (size_t i = 0; i < x.size(); ++i) wsum += w[i];
+  for (size_t i = 0; i < x.size(); ++i) ss += w[i] * w[i] * (x[i] - r.mean) * (x[i] - r.mean);
+  EXPECT_NEAR(s.mean_se, std::sqrt(ss) / wsum, 1e-15);
+  EXPECT_EQ(s.min, 0.1);
+  EXPECT_EQ(s.max, 0.9);
+  EXPECT_NEAR(effective_sample_size(w), 100.0 / 20.0, 1e-12);  // (Σw)² / Σw² = 10² / 20
+}

@@ -1,0 +1,144 @@
+// Grasp analysis, issue 18 aim 4: Table I at 10^5 postures per cell, and the efficiency of the
+// adaptive estimator against the plain one (model/grasp/grasp_workspace.hpp).
+//
+// mode 0: plain estimator without the certified pre-filter (the code before issue 18 aim 4),
+// mode 1: plain with the pre-filter (the default; identical results), mode 2: adaptive (opt-in).
+//  - table1_1e5/mode/threads: `compute_table1` on the default hand, every cell at 10^5
+//    postures (the fold table solved once outside the timed loop), wall time.
+//  - estimator_efficiency/<cell>/mode: the same cell run with `seeds` independent seeds
+//    on one thread; counters: the mean and the spread (sd over seeds) of η, MSSV and MVM, CPU
+//    seconds per run, and sd·√CPU-s (the error one CPU-second buys is sd_1s = sd·√CPU-s; smaller
+//    is better). The adaptive/plain ratio of eta_sd_sqrt_cpu is the figure issue 18 asks to halve.
+//    η's hull estimate is biased low at finite N (it converges from below: plain (1,5) F gives
+//    0.17, 0.21, 0.32, 0.37 at 2.5·10^4, 10^5, 4·10^5, 1.6·10^6), so the means are reported too.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <ctime>
+#include <vector>
+
+#include "model/grasp/grasp_workspace.hpp"
+#include "model/hand/default_hand.hpp"
+#include "model/palm/palm_table.hpp"
+#include "studies/table1/table1.hpp"
+
+using namespace foldhand;
+using namespace foldhand::model;
+using namespace foldhand::model::grasp;
+
+namespace {
+
+const Hand& hand() {
+  static const Hand h = default_hand();
+  return h;
+}
+const PalmTable& table() {
+  static const PalmTable t = palm_fold_table(hand(), 65);
+  return t;
+}
+
+void table1_1e5(benchmark::State& state) {
+  studies::Table1Options o;
+  o.grasp.samples = 100000;
+  o.grasp.estimator = state.range(0) == 2 ? GraspEstimator::kAdaptive : GraspEstimator::kPlain;
+  if (state.range(0) == 0) o.grasp.prefilter_iterations = -1;
+  o.grasp.threads = static_cast<int>(state.range(1));
+  table();
+  uint64_t instances = 0;
+  for (auto _ : state) {
+    const studies::Table1 t = studies::compute_table1(hand(), o, &table());
+    instances = 0;
+    for (const auto& r : t.rows)
+      for (const auto* c : {&r.u, &r.f})
+        if (c->computed()) instances += c->result.instances;
+  }
+  state.counters["instances"] = static_cast<double>(instances);
+  state.SetLabel(grasp_estimator_name(o.grasp.estimator));
+}
+BENCHMARK(table1_1e5)
+    ->ArgNames({"mode", "threads"})
+    ->Args({0, 2})
+    ->Args({1, 2})
+    ->Args({2, 2})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+struct Moments {
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  void add(double x) {
+    sum += x;
+    sum2 += x * x;
+    ++n;
+  }
+  double mean() const { return n ? sum / n : 0; }
+  double sd() const {
+    return n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0;
+  }
+};
+
+void estimator_efficiency(benchmark::State& state, std::vector<int> fingers, PalmMode palm) {
+  const int mode = static_cast<int>(state.range(0));
+  const int seeds = static_cast<int>(state.range(1));
+  GraspOptions o;
+  o.samples = 100000;
+  o.threads = 1;
+  o.estimator = mode == 2 ? GraspEstimator::kAdaptive : GraspEstimator::kPlain;
+  if (mode == 0) o.prefilter_iterations = -1;
+  table();
+  Moments eta, mssv, mvm, inst;
+  double cpu = 0;
+  for (auto _ : state) {
+    for (int s = 0; s < seeds; ++s) {
+      o.seed = 1000 + static_cast<uint64_t>(s);
+      const std::clock_t c0 = std::clock();
+      const GraspResult r = grasp_analysis(hand(), {fingers, palm}, o, &table());
+      cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
+      eta.add(r.eta);
+      mssv.add(r.quality.ssv.mean);
+      mvm.add(r.quality.vm.mean);
+      inst.add(static_cast<double>(r.instances));
+    }
+  }
+  const double cpu_run = cpu / eta.n;
+  state.counters["cpu_s_per_run"] = cpu_run;
+  state.counters["instances"] = inst.mean();
+  state.counters["eta_mean"] = eta.mean();
+  state.counters["eta_sd"] = eta.sd();
+  state.counters["eta_sd_sqrt_cpu"] = eta.sd() * std::sqrt(cpu_run);
+  state.counters["mssv_mean"] = mssv.mean();
+  state.counters["mssv_sd_sqrt_cpu"] = mssv.sd() * std::sqrt(cpu_run);
+  state.counters["mvm_mean"] = mvm.mean();
+  state.counters["mvm_sd_sqrt_cpu"] = mvm.sd() * std::sqrt(cpu_run);
+  state.SetLabel(grasp_estimator_name(o.estimator));
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(estimator_efficiency, five_F, std::vector<int>{0, 1, 2, 3, 4}, PalmMode::kFolding)
+    ->ArgNames({"mode", "seeds"})
+    ->Args({0, 8})
+    ->Args({1, 8})
+    ->Args({2, 8})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(estimator_efficiency, thumb_index_middle_U, std::vector<int>{0, 1, 2},
+                  PalmMode::kAdducted)
+    ->ArgNames({"mode", "seeds"})
+    ->Args({0, 8})
+    ->Args({1, 8})
+    ->Args({2, 8})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(estimator_efficiency, thumb_little_F, std::vector<int>{0, 4}, PalmMode::kFolding)
+    ->ArgNames({"mode", "seeds"})
+    ->Args({0, 8})
+    ->Args({1, 8})
+    ->Args({2, 8})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+BENCHMARK_MAIN();

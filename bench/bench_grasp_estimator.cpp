@@ -11,6 +11,19 @@
 //    is better). The adaptive/plain ratio of eta_sd_sqrt_cpu is the figure issue 18 asks to halve.
 //    η's hull estimate is biased low at finite N (it converges from below: plain (1,5) F gives
 //    0.17, 0.21, 0.32, 0.37 at 2.5·10^4, 10^5, 4·10^5, 1.6·10^6), so the means are reported too.
+//
+// Figures (Release; 2 shared cores, load average 6-8 from other helpers' builds, nice 19, so wall
+// times are several times an idle machine's and only the CPU columns compare; 15:45-15:50 17 Dec):
+//   table1_1e5, 1 thread, CPU s:   mode 0 6.0, mode 1 4.8 (interleaved CLI runs 6.6 -> 3.3-4.9)
+//   callgrind, table1 2·10^4/cell, 1 thread: 9.00 G instructions (1736c2a CLI) -> 6.71 G
+//   estimator_efficiency, 10^5 postures, 8 seeds, CPU s per run | eta sd·√CPU-s:
+//     (1..5) F    mode 0 0.90 | 0.0167   mode 1 0.48 | 0.0122   mode 2 0.74 | 0.0391
+//     (1,2,3) U   mode 0 0.36 | 0.0087   mode 1 0.25 | 0.0073   mode 2 0.32 | 0.0120
+//     (1,5) F     mode 0 0.33 | 0.0124   mode 1 0.21 | 0.0100   mode 2 0.41 | 0.0134
+//   Modes 0 and 1 give the same η, MSSV and MVM for every seed (the pre-filter is certified), so
+//   the error per CPU-second falls by √(CPU ratio): 16-27 %, not the factor 2 issue 18 asks.
+//   The adaptive estimator has 30-45× the instances but a larger spread of η and MSSV/MVM (its
+//   weights are very uneven), so it is worse on every metric and stays opt-in.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -1,11 +1,16 @@
-// Hand parameters by key path, through the canonical hand file (see hand_parameter.hpp for why).
+// Hand parameters by key path, typed, through the schema's field table (hand_schema.hpp): a path
+// is walked over the same records the reader and writer use, a value is checked and converted as
+// the reader would check and convert it, and the edited Hand is validated as a struct
+// (validate_hand). No YAML text is written or parsed: an optimiser or sweep evaluation costs a
+// copy of the hand and one validation. The results equal the former route through the canonical
+// file (write, edit the YAML tree, re-read); tests/hand/hand_parameter_equivalence_test.cpp keeps
+// them equal.
 #include "model/hand/hand_parameter.hpp"
-
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "model/hand/hand_schema.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
@@ -13,6 +18,10 @@
 
 namespace foldhand::model {
 namespace {
+
+using schema::Field;
+using schema::Kind;
+using schema::Record;
 
 struct Step {
   std::string key;    // mapping key, or empty for a list step
@@ -59,119 +68,236 @@ bool is_index(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-std::string keys_of(const YAML::Node& map) {
-  std::string out;
-  for (const auto& kv : map) {
-    if (!out.empty()) out += ", ";
-    out += kv.first.as<std::string>();
-  }
-  return out;
+bool present(const Field& f, const void* rec) {
+  return !f.present || f.present(rec);
 }
 
-std::string names_of(const YAML::Node& seq) {
+// What a path leads to. `field` is the leaf (or the list/record the walk stopped on).
+struct Target {
+  enum class At { kRecord, kList, kVector, kStrings, kLeaf } at = At::kRecord;
+  const Record* record = nullptr;  // kRecord: the record; otherwise the record holding `field`
+  const Field* field = nullptr;
+  void* rec = nullptr;    // the value of `record`
+  int element = -1;       // a vector's or string list's element
+  bool resolved = false;  // the rate of a spring given by wire geometry
+  std::string key;        // the dotted key with list indices as numbers (the reader's form)
+};
+
+std::string element_names(const Target& t) {
   std::string out;
-  for (size_t i = 0; i < seq.size(); ++i) {
+  const size_t n = t.at == Target::At::kList     ? t.field->size(t.rec)
+                   : t.at == Target::At::kVector ? 3
+                                                 : t.field->strings(t.rec)->size();
+  const bool named = t.at == Target::At::kList && t.field->record->named();
+  for (size_t i = 0; i < n; ++i) {
     if (!out.empty()) out += ", ";
     out += std::to_string(i);
-    if (seq[i].IsMap() && seq[i]["name"]) out += " (" + seq[i]["name"].as<std::string>() + ")";
+    if (named)
+      out += " (" + *t.field->record->field("name")->string(t.field->element(t.rec, i)) + ")";
   }
   return out;
 }
 
-double as_number(const YAML::Node& n, const std::string& path, const std::string& source, int line);
-using io::number_text;
+// The old file route's messages, walking the canonical file's keys (present fields only).
+Target locate(Hand& hand, const std::vector<Step>& steps, const std::string& path,
+              const std::string& source, int line) {
+  Target t;
+  t.record = &schema::hand_record();
+  t.rec = &hand;
+  std::string walked;
+  for (const Step& s : steps) {
+    if (!s.key.empty()) {
+      if (t.at != Target::At::kRecord)
+        fail(source, line, path, "'" + walked + "' is not a mapping");
+      const Field* f = t.record->field(s.key);
+      bool resolved = false;
+      if (f && !present(*f, t.rec) && &s == &steps.back() && s.key == "rate_nmm_per_rad" &&
+          static_cast<TorsionSpring*>(t.rec)->geometry)
+        resolved = true;  // a spring by wire geometry: its rate is the resolved one
+      if (!f || (!present(*f, t.rec) && !resolved)) {
+        std::string keys;
+        for (const auto& g : t.record->fields)
+          if (present(g, t.rec)) keys += (keys.empty() ? "" : ", ") + std::string(g.key);
+        fail(source, line, path,
+             "no key '" + s.key + "' at '" + (walked.empty() ? "<top>" : walked) +
+                 "'; valid keys there: " + keys);
+      }
+      walked += (walked.empty() ? "" : ".") + s.key;
+      t.key += (t.key.empty() ? "" : ".") + s.key;
+      t.field = f;
+      t.resolved = resolved;
+      switch (f->kind) {
+        case Kind::kRecord:
+          t.rec = f->child(t.rec), t.record = f->record, t.at = Target::At::kRecord;
+          break;
+        case Kind::kRecordList:
+          t.at = Target::At::kList;
+          break;
+        case Kind::kVector3:
+          t.at = Target::At::kVector;
+          break;
+        case Kind::kStringList:
+          t.at = Target::At::kStrings;
+          break;
+        default:
+          t.at = Target::At::kLeaf;
+      }
+      continue;
+    }
+    if (t.at != Target::At::kList && t.at != Target::At::kVector && t.at != Target::At::kStrings)
+      fail(source, line, path, "'" + walked + "' is not a list");
+    const size_t n = t.at == Target::At::kList     ? t.field->size(t.rec)
+                     : t.at == Target::At::kVector ? 3
+                                                   : t.field->strings(t.rec)->size();
+    long found = -1;
+    if (is_index(s.index)) {
+      const size_t k = std::stoul(s.index);
+      if (k < n) found = static_cast<long>(k);
+    } else if (t.at == Target::At::kList && t.field->record->named()) {
+      const Field& name = *t.field->record->field("name");
+      for (size_t k = 0; k < n && found < 0; ++k)
+        if (*name.string(t.field->element(t.rec, k)) == s.index) found = static_cast<long>(k);
+    }
+    if (found < 0)
+      fail(source, line, path,
+           "'" + walked + "' has no element '" + s.index + "'; it has: " + element_names(t));
+    walked += "[" + s.index + "]";
+    t.key += "[" + std::to_string(found) + "]";
+    if (t.at == Target::At::kList) {
+      t.rec = t.field->element(t.rec, static_cast<size_t>(found));
+      t.record = t.field->record;
+      t.at = Target::At::kRecord;
+    } else {
+      t.element = static_cast<int>(found);
+      t.at = Target::At::kLeaf;
+    }
+  }
+  if (t.at != Target::At::kLeaf) fail(source, line, path, "does not name a single number");
+  return t;
+}
 
-double geometry_rate_nmm_per_rad(const YAML::Node& spring, const std::string& path,
-                                 const std::string& source, int line) {
-  TorsionSpringGeometry g;
-  g.wire_diameter_m = 1e-3 * as_number(spring["wire_diameter_mm"], path, source, line);
-  g.outer_diameter_m = 1e-3 * as_number(spring["outer_diameter_mm"], path, source, line);
-  g.total_coils = as_number(spring["total_coils"], path, source, line);
-  g.material = spring["material"] && spring["material"].as<std::string>() == "stainless_302"
-                   ? WireMaterial::kStainless302
-                   : WireMaterial::kMusicWire;
+// The rate a reader resolves from the spring's geometry as the canonical file writes it.
+double resolved_rate_nmm_per_rad(const TorsionSpring& s) {
+  TorsionSpringGeometry g = *s.geometry;
+  g.wire_diameter_m = 1e-3 * schema::file_value(g.wire_diameter_m, schema::kMm);
+  g.outer_diameter_m = 1e-3 * schema::file_value(g.outer_diameter_m, schema::kMm);
+  g.total_coils = schema::file_value(g.total_coils, schema::kNone);
   return 1e3 * torsion_rate_nm_per_rad(g);
 }
 
-// Walks `steps` from `root`; returns the parent node of the last step and the last step itself
-// resolved to a node. yaml-cpp nodes are handles, so assigning to the result edits the tree.
-struct Located {
-  YAML::Node parent;
-  YAML::Node node;
+std::string text_of(const Target& t) {
+  if (t.field->kind == Kind::kString) return *t.field->string(t.rec);
+  if (t.field->kind == Kind::kChoice) return t.field->choices[t.field->choice(t.rec)];
+  return (*t.field->strings(t.rec))[static_cast<size_t>(t.element)];
+}
+
+double value_of(const Target& t, const std::string& path, const std::string& source, int line) {
+  const Field& f = *t.field;
+  if (t.resolved) return resolved_rate_nmm_per_rad(*static_cast<const TorsionSpring*>(t.rec));
+  switch (f.kind) {
+    case Kind::kNumber:
+      return schema::file_value(*f.number(t.rec), f.unit);
+    case Kind::kVector3:
+      return schema::file_value((*f.vector(t.rec))[t.element], f.unit);
+    case Kind::kInteger:
+      return *f.integer(t.rec);
+    case Kind::kVersion:
+      return 1;
+    default:
+      fail(source, line, path, "is '" + text_of(t) + "', not a number");
+  }
+}
+
+// What the edit leaves to be re-derived, as the reader derives it.
+struct Pending {
+  std::vector<TorsionSpring*> springs;  // geometry changed: resolve the rate again
+  std::vector<std::pair<Eigen::Vector3d*, std::string>> axes;  // normalise, as on reading
 };
 
-Located locate(YAML::Node root, const std::vector<Step>& steps, const std::string& path,
-               const std::string& source, int line) {
-  // yaml-cpp: `node = other` assigns *into* the referenced node; reset() rebinds the handle.
-  YAML::Node cur, parent;
-  cur.reset(root);
-  std::string walked;
-  for (const Step& s : steps) {
-    parent.reset(cur);
-    if (!s.key.empty()) {
-      if (!cur.IsMap()) fail(source, line, path, "'" + walked + "' is not a mapping");
-      if (!cur[s.key] && &s == &steps.back() && s.key == "rate_nmm_per_rad" &&
-          cur["wire_diameter_mm"]) {
-        // A spring by wire geometry: its rate is the resolved one (spring_rate.hpp).
-        cur[s.key] = number_text(geometry_rate_nmm_per_rad(cur, path, source, line));
-      }
-      if (!cur[s.key]) {
-        fail(source, line, path,
-             "no key '" + s.key + "' at '" + (walked.empty() ? "<top>" : walked) +
-                 "'; valid keys there: " + keys_of(cur));
-      }
-      cur.reset(cur[s.key]);
-      walked += (walked.empty() ? "" : ".") + s.key;
-    } else {
-      if (!cur.IsSequence()) fail(source, line, path, "'" + walked + "' is not a list");
-      YAML::Node found;
-      bool ok = false;
-      if (is_index(s.index)) {
-        const size_t k = std::stoul(s.index);
-        if (k < cur.size()) found.reset(cur[k]), ok = true;
-      } else {
-        for (size_t k = 0; k < cur.size() && !ok; ++k)
-          if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].as<std::string>() == s.index)
-            found.reset(cur[k]), ok = true;
-      }
-      if (!ok) {
-        fail(source, line, path,
-             "'" + walked + "' has no element '" + s.index + "'; it has: " + names_of(cur));
-      }
-      cur.reset(found);
-      walked += "[" + s.index + "]";
+// Sets one value as the reader would read it at that key; throws the reader's message (the
+// caller words it as "the values set … make an invalid hand").
+void assign(const Target& t, double v, Pending& pending) {
+  const Field& f = *t.field;
+  const auto refuse = [&](const std::string& msg) { throw InputError("", 0, t.key, msg); };
+  if (f.kind == Kind::kInteger || f.kind == Kind::kVersion) {
+    if (v != std::floor(v) || std::fabs(v) > 1e9)
+      refuse("expected an integer, got '" + io::number_text(v) + "'");
+    if (f.kind == Kind::kVersion) {
+      if (v != 1)
+        refuse("this foldhand reads hand files of schema_version 1, got " +
+               std::to_string(static_cast<int>(v)));
+      return;
     }
+    *f.integer(t.rec) = static_cast<int>(v);
+    return;
   }
-  if (!cur.IsScalar()) fail(source, line, path, "does not name a single number");
-  return {parent, cur};
+  if (f.bound && !f.bound->admits(v))
+    refuse(f.bound->expected(f.unit) + ", got " + schema::format_number(v));
+  const double si = v * f.unit.to_si;
+  if (!std::isfinite(si))
+    refuse("'" + io::number_text(v) + "' " + schema::unit_suffix(f.unit) +
+           " is out of the double range in SI");
+  if (f.kind == Kind::kVector3) {
+    Eigen::Vector3d* vec = f.vector(t.rec);
+    (*vec)[t.element] = si;
+    if (t.record == &schema::base_record())  // reported on the axis, as the reader does
+      pending.axes.push_back({vec, t.key.substr(0, t.key.rfind('['))});
+    return;
+  }
+  auto* spring =
+      t.record == &schema::torsion_spring_record() ? static_cast<TorsionSpring*>(t.rec) : nullptr;
+  if (t.resolved) {
+    // A rate set on a spring described by wire geometry replaces the geometry: the file format
+    // accepts both only when they agree, and the optimiser works in rates.
+    spring->geometry.reset();
+    spring->rate_nm_per_rad = si;
+    return;
+  }
+  *f.number(t.rec) = si;
+  if (spring && spring->geometry) pending.springs.push_back(spring);
 }
 
-double as_number(const YAML::Node& n, const std::string& path, const std::string& source,
-                 int line) {
-  const std::string text = n.as<std::string>();
-  double v = 0;
-  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (r.ec != std::errc() || r.ptr != text.data() + text.size())
-    fail(source, line, path, "is '" + text + "', not a number");
-  return v;
+void settle(Pending& pending) {
+  for (TorsionSpring* s : pending.springs)
+    if (s->geometry) s->rate_nm_per_rad = torsion_rate_nm_per_rad(*s->geometry);
+  for (auto& [axis, key] : pending.axes) {
+    const double norm = axis->norm();
+    if (!(norm > 1e-9))
+      throw InputError("", 0, key,
+                       "the compliant base axis must be a nonzero vector (it is normalised on "
+                       "input)");
+    if (std::fabs(norm - 1.0) > 1e-12) *axis /= norm;
+  }
 }
 
-void collect(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {
-  if (n.IsMap()) {
-    for (const auto& kv : n)
-      collect(kv.second, prefix + (prefix.empty() ? "" : ".") + kv.first.as<std::string>(), out);
-  } else if (n.IsSequence()) {
-    for (size_t k = 0; k < n.size(); ++k) {
-      const bool named = n[k].IsMap() && n[k]["name"];
-      collect(n[k],
-              prefix + "[" + (named ? n[k]["name"].as<std::string>() : std::to_string(k)) + "]",
-              out);
+void collect(const Record& rec, void* obj, const std::string& prefix,
+             std::vector<std::string>& out) {
+  for (const auto& f : rec.fields) {
+    if (!present(f, obj)) continue;
+    const std::string p = prefix + f.key;
+    switch (f.kind) {
+      case Kind::kNumber:
+      case Kind::kInteger:
+      case Kind::kVersion:
+        out.push_back(p);
+        break;
+      case Kind::kVector3:
+        for (int i = 0; i < 3; ++i) out.push_back(p + "[" + std::to_string(i) + "]");
+        break;
+      case Kind::kRecord:
+        collect(*f.record, f.child(obj), p + ".", out);
+        break;
+      case Kind::kRecordList:
+        for (size_t i = 0; i < f.size(obj); ++i) {
+          void* e = f.element(obj, i);
+          const std::string index =
+              f.record->named() ? *f.record->field("name")->string(e) : std::to_string(i);
+          collect(*f.record, e, p + "[" + index + "].", out);
+        }
+        break;
+      default:
+        break;
     }
-  } else if (n.IsScalar()) {
-    double v;
-    const std::string t = n.as<std::string>();
-    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (r.ec == std::errc() && r.ptr == t.data() + t.size()) out.push_back(prefix);
   }
 }
 
@@ -180,45 +306,43 @@ void collect(const YAML::Node& n, const std::string& prefix, std::vector<std::st
 double get_hand_parameter(const Hand& hand, const std::string& path, const std::string& source,
                           int line) {
   const auto steps = parse_path(path, source, line);
-  YAML::Node root = YAML::Load(hand_to_yaml(hand));
-  return as_number(locate(root, steps, path, source, line).node, path, source, line);
+  // The walk hands out mutable accessors; nothing is written through them here.
+  const Target t = locate(const_cast<Hand&>(hand), steps, path, source, line);
+  return value_of(t, path, source, line);
 }
 
 Hand set_hand_parameters(const Hand& hand, const std::vector<HandParameterValue>& values,
                          const std::string& source, int line) {
-  YAML::Node root = YAML::Load(hand_to_yaml(hand));
-  for (const auto& v : values) {
-    if (!std::isfinite(v.value)) fail(source, line, v.path, "value is not a finite number");
-    const auto steps = parse_path(v.path, source, line);
-    Located at = locate(root, steps, v.path, source, line);
-    as_number(at.node, v.path, source, line);  // the key must hold a number already
-    at.node = number_text(v.value);
-    // A rate set on a spring described by wire geometry replaces the geometry: the file format
-    // accepts both only when they agree, and the optimiser works in rates.
-    if (steps.back().key == "rate_nmm_per_rad" && at.parent.IsMap() &&
-        at.parent["wire_diameter_mm"]) {
-      for (const char* k : {"wire_diameter_mm", "outer_diameter_mm", "total_coils",
-                            "free_leg_angle_deg", "material"})
-        at.parent.remove(k);
-    }
-  }
-  YAML::Emitter em;
-  em << root;
-  try {
-    return parse_hand_yaml(em.c_str(), source);
-  } catch (const InputError& e) {
-    std::string paths;
-    for (const auto& v : values) paths += (paths.empty() ? "" : ", ") + v.path;
-    // The re-read names the key that became invalid; say which values caused it.
-    // The re-read's own position (a line of the internal canonical text) means nothing to the
-    // user: keep its key and message only.
+  Hand out = hand;
+  std::string paths;
+  for (const auto& v : values) paths += (paths.empty() ? "" : ", ") + v.path;
+  const auto invalid = [&](const InputError& e) {
+    // The key that became invalid, and the reader's or validator's message without its position.
     std::string what = e.what();
     const std::string mark = "'" + e.key() + "': ";
     const size_t at = e.key().empty() ? std::string::npos : what.find(mark);
     if (at != std::string::npos) what = what.substr(at + mark.size());
-    throw InputError(source, line, e.key(),
-                     std::string("the values set (") + paths + ") make an invalid hand: " + what);
+    return InputError(source, line, e.key(),
+                      std::string("the values set (") + paths + ") make an invalid hand: " + what);
+  };
+  Pending pending;
+  for (const auto& v : values) {
+    if (!std::isfinite(v.value)) fail(source, line, v.path, "value is not a finite number");
+    const Target t = locate(out, parse_path(v.path, source, line), v.path, source, line);
+    value_of(t, v.path, source, line);  // the key must hold a number already
+    try {
+      assign(t, v.value, pending);
+    } catch (const InputError& e) {
+      throw invalid(e);
+    }
   }
+  try {
+    settle(pending);
+    validate_hand(out, source);
+  } catch (const InputError& e) {
+    throw invalid(e);
+  }
+  return out;
 }
 
 bool parameter_moves_palm(const std::string& path) {
@@ -228,7 +352,7 @@ bool parameter_moves_palm(const std::string& path) {
 
 std::vector<std::string> list_hand_parameters(const Hand& hand) {
   std::vector<std::string> out;
-  collect(YAML::Load(hand_to_yaml(hand)), "", out);
+  collect(schema::hand_record(), const_cast<Hand*>(&hand), "", out);
   return out;
 }
 

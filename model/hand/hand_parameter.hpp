@@ -6,9 +6,11 @@
 //   fingers[index].base.spring.rate_nmm_per_rad
 //   fingers[thumb].mount.position_mm[2]         (element of a number list)
 // Values are read and written in the key's own file unit (`_mm`, `_deg`, …): a designer writes
-// bounds in the units of the file. Setting goes through the hand file itself (canonical YAML → edit
-// → parse_hand_yaml), so units are converted and the result validated by the one reader, and an
-// optimiser or sweep can never build a hand that the file format would refuse.
+// bounds in the units of the file. Paths are walked over the hand file's schema (hand_schema.hpp),
+// the keys a canonical file holds; a value set is checked and converted as the reader checks and
+// converts it (its bound in the file unit, integers whole), and the edited Hand validated as a
+// struct (validate_hand), so an optimiser or sweep can never build a hand that the file format
+// would refuse, without writing or parsing any YAML.
 //
 // Torsion springs: setting `…spring.rate_nmm_per_rad` on a spring given by wire geometry replaces
 // the geometry by the rate (the optimiser sizes rates; optimize/springs names real springs later).

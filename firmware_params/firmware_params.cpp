@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "calibrate/coverage.hpp"
@@ -21,8 +22,9 @@ namespace foldhand::firmware {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToMdeg = 180000.0 / kPi;
+// rad → mdeg in one division, as the header has always been computed (1000 · kRadToDeg of
+// model/util/angle.hpp can differ in the last bit, and the header is compared byte for byte).
+constexpr double kRadToMdeg = 180000.0 / std::numbers::pi;
 
 // Round a finite value to int32, or throw naming the key.
 int32_t to_int32(double v, const std::string& source, const std::string& key,
@@ -184,7 +186,7 @@ ServoParams servo_params(const model::Servo& s, size_t i, const std::string& id,
   if (s.direction != 1 && s.direction != -1)
     throw InputError(hsrc, 0, k + "direction", "expected +1 or -1");
   o.direction = s.direction;
-  if (!(s.travel_rad > 0 && s.travel_rad <= 4 * kPi))
+  if (!(s.travel_rad > 0 && s.travel_rad <= 4 * std::numbers::pi))
     throw InputError(hsrc, 0, k + "travel_deg", "expected a travel in (0, 720] degrees");
   o.travel_mdeg = to_int32(s.travel_rad * kRadToMdeg, hsrc, k + "travel_deg", "travel");
   const double span = o.pulse_max_us - o.pulse_min_us;

@@ -1,5 +1,6 @@
-// Reading the optimisation spec strictly: unknown keys, wrong types, empty bounds and unknown
-// paths are refused with the file, line and key (see optimization_spec.hpp).
+// Reading the optimisation spec strictly: unknown keys, wrong types, empty
+// bounds and unknown paths are refused with the file, line and key (see
+// optimization_spec.hpp).
 #include "optimize/spec/optimization_spec.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -19,8 +20,9 @@ int line_of(const YAML::Node& n) {
   return n.Mark().line + 1;
 }
 
-// A mapping of the spec: io::YamlMap (unknown keys with the nearest suggested, keys written twice,
-// ill-typed values refused with file, line and key) with the spec's defaults.
+// A mapping of the spec: io::YamlMap (unknown keys with the nearest suggested,
+// keys written twice, ill-typed values refused with file, line and key) with
+// the spec's defaults.
 class Map {
  public:
   Map(const YAML::Node& node, std::string source, std::string path,
@@ -49,7 +51,8 @@ class Map {
     return static_cast<int64_t>(v);
   }
   bool boolean(const char* k, bool fallback) const { return map_.boolean_or(k, fallback); }
-  // Paths, names and labels end up in reports: well-formed UTF-8 without control characters.
+  // Paths, names and labels end up in reports: well-formed UTF-8 without
+  // control characters.
   std::string string(const char* k, const std::string& fallback) const {
     return map_.text_or(k, fallback);
   }
@@ -65,34 +68,17 @@ YAML::Node load(const std::string& text, const std::string& source) {
 
 void check_path(const model::Hand& hand, const std::string& path, const std::string& source,
                 int line) {
-  model::get_hand_parameter(hand, path, source, line);  // throws with the path named
+  model::get_hand_parameter(hand, path, source,
+                            line);  // throws with the path named
 }
 
 const std::set<std::string> kGlobal = {"GN_ISRES", "GN_CRS2_LM", "GN_DIRECT_L", "GN_MLSL_LDS",
                                        "none"};
 const std::set<std::string> kLocal = {"LN_BOBYQA", "LN_COBYLA", "none"};
 
-}  // namespace
-
-std::string spec_hand_file(const std::string& text, const std::string& source) {
-  const YAML::Node root = load(text, source);
-  if (root.IsMap() && root["hand"] && root["hand"].IsScalar())
-    return root["hand"].as<std::string>();
-  return "";
-}
-
-OptimizationSpec parse_optimization_spec(const std::string& text, const std::string& source,
-                                         const model::Hand& hand) {
-  OptimizationSpec s;
-  s.source = source;
-  s.text_sha256 = io::sha256_hex(text);
-  const YAML::Node root = load(text, source);
-  if (!root || root.IsNull()) throw InputError(source, 1, "", "the spec is empty");
-  const Map top(root, source, "",
-                {"hand", "variables", "objective", "normalise", "constraints", "algorithm",
-                 "sampling", "sensitivity", "propose_springs", "sizing"});
-  s.hand_file = top.string("hand", "");
-
+// Design variables: hand paths, each once, with bounds that hold the start.
+void read_variables(const Map& top, const std::string& source,
+                    [[maybe_unused]] const model::Hand& hand, OptimizationSpec& s) {
   // ---- variables ----
   const YAML::Node vars = top.require("variables");
   if (!vars.IsSequence() || vars.size() == 0)
@@ -117,11 +103,17 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
     if (start < v.min || start > v.max)
       throw InputError(source, v.line, key,
                        "the starting design's value " + std::to_string(start) +
-                           " lies outside [min, max]: the start must be a point of the design "
+                           " lies outside [min, max]: the start must be a "
+                           "point of the design "
                            "space");
     s.variables.push_back(v);
   }
+}
 
+// Objective terms: grasp metrics (not in-hand ones, not instance counts) with
+// positive weights.
+void read_objective(const Map& top, const std::string& source,
+                    [[maybe_unused]] const model::Hand& hand, OptimizationSpec& s) {
   // ---- objective ----
   const YAML::Node obj = top.require("objective");
   if (!obj.IsSequence() || obj.size() == 0)
@@ -133,7 +125,8 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
     t.metric = parse_metric(obj[i], hand, source, key, {"weight"});
     if (is_inhand_metric(t.metric.metric))
       throw InputError(source, line_of(obj[i]), key + ".metric",
-                       "in-hand metrics are step functions of the design (a grasp held or lost), "
+                       "in-hand metrics are step functions of the design (a grasp held or "
+                       "lost), "
                        "not objectives; use them in a sweep (foldhand study sweep)");
     const Map m(obj[i], source, key, {"metric", "config", "palm", "weight"});
     t.weight = m.number("weight", 1.0);
@@ -144,8 +137,11 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
                        "'instances' counts grasps; it is not an objective");
     s.objective.push_back(t);
   }
-  s.normalise = top.boolean("normalise", true);
+}
 
+// Constraints: which checks run, and linear relations between paths.
+void read_constraints(const Map& top, const std::string& source,
+                      [[maybe_unused]] const model::Hand& hand, OptimizationSpec& s) {
   // ---- constraints ----
   if (top.has("constraints")) {
     const Map c(top.get("constraints"), source, "constraints",
@@ -186,7 +182,11 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
       }
     }
   }
+}
 
+// The search: NLopt global and local methods and their budgets.
+void read_algorithm(const Map& top, const std::string& source,
+                    [[maybe_unused]] const model::Hand& hand, OptimizationSpec& s) {
   // ---- algorithm ----
   if (top.has("algorithm")) {
     const Map a(top.get("algorithm"), source, "algorithm",
@@ -196,7 +196,8 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
     if (!kGlobal.count(s.algorithm.global))
       throw InputError(source, line_of(a.get("global")), "algorithm.global",
                        "'" + s.algorithm.global +
-                           "': expected GN_ISRES, GN_CRS2_LM, GN_DIRECT_L, GN_MLSL_LDS or none");
+                           "': expected GN_ISRES, GN_CRS2_LM, GN_DIRECT_L, "
+                           "GN_MLSL_LDS or none");
     s.algorithm.local = a.string("local", s.algorithm.local);
     if (!kLocal.count(s.algorithm.local))
       throw InputError(source, line_of(a.get("local")), "algorithm.local",
@@ -221,7 +222,12 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
   }
   if (s.algorithm.global == "none" && s.algorithm.local == "none")
     throw InputError(source, 1, "algorithm", "both global and local are none: nothing to run");
+}
 
+// Posture sampling, sensitivities, spring proposals and sizing.
+void read_sampling_sensitivity_sizing(const Map& top, const std::string& source,
+                                      [[maybe_unused]] const model::Hand& hand,
+                                      OptimizationSpec& s) {
   // ---- sampling ----
   if (top.has("sampling")) {
     const Map m(
@@ -261,6 +267,34 @@ OptimizationSpec parse_optimization_spec(const std::string& text, const std::str
       throw InputError(source, line_of(m.get("closing_margin")), "sizing.closing_margin",
                        "must be ≥ 0");
   }
+}
+
+}  // namespace
+
+std::string spec_hand_file(const std::string& text, const std::string& source) {
+  const YAML::Node root = load(text, source);
+  if (root.IsMap() && root["hand"] && root["hand"].IsScalar())
+    return root["hand"].as<std::string>();
+  return "";
+}
+
+OptimizationSpec parse_optimization_spec(const std::string& text, const std::string& source,
+                                         const model::Hand& hand) {
+  OptimizationSpec s;
+  s.source = source;
+  s.text_sha256 = io::sha256_hex(text);
+  const YAML::Node root = load(text, source);
+  if (!root || root.IsNull()) throw InputError(source, 1, "", "the spec is empty");
+  const Map top(root, source, "",
+                {"hand", "variables", "objective", "normalise", "constraints", "algorithm",
+                 "sampling", "sensitivity", "propose_springs", "sizing"});
+  s.hand_file = top.string("hand", "");
+  read_variables(top, source, hand, s);
+  read_objective(top, source, hand, s);
+  s.normalise = top.boolean("normalise", true);
+  read_constraints(top, source, hand, s);
+  read_algorithm(top, source, hand, s);
+  read_sampling_sensitivity_sizing(top, source, hand, s);
   return s;
 }
 

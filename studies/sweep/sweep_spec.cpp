@@ -20,16 +20,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The design's own Sobol' stream, distinct from the grasp sampler's streams (0x67xx), so a
-// design seed equal to the grasp seed does not correlate parameter values with postures.
+// The design's own Sobol' stream, distinct from the grasp sampler's streams
+// (0x67xx), so a design seed equal to the grasp seed does not correlate
+// parameter values with postures.
 constexpr uint64_t kDesignStream = 0x5357u;
 
 int line_of(const YAML::Node& n) {
   return n.Mark().line + 1;
 }
 
-// A hand path written in a spec is relative to the spec's folder, so a spec and its hand move
-// together.
+// A hand path written in a spec is relative to the spec's folder, so a spec and
+// its hand move together.
 std::string relative_to_spec(const std::string& written, const std::string& spec_path) {
   const fs::path p(written);
   return p.is_absolute() ? p.string()
@@ -40,8 +41,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& file) {
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    // The likely cause in a sweep spec: `[` `]` of a key path are flow-sequence brackets inside
-    // a `{ … }` mapping unless the path is quoted.
+    // The likely cause in a sweep spec: `[` `]` of a key path are flow-sequence
+    // brackets inside a `{ … }` mapping unless the path is quoted.
     std::string line;
     size_t at = 0;
     for (int l = 0; l < e.mark.line && at != std::string::npos; ++l) {
@@ -60,7 +61,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& file) {
   }
 }
 
-// Rejects keys outside `allowed` and keys written twice: the one strict reader (io::YamlMap).
+// Rejects keys outside `allowed` and keys written twice: the one strict reader
+// (io::YamlMap).
 void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
                 const std::vector<std::string>& allowed) {
   const io::YamlMap checked(map, file, prefix, allowed);
@@ -76,14 +78,102 @@ uint64_t count(const YAML::Node& n, const std::string& file, const std::string& 
 }
 
 // The unit a key path's number is written in, from its last key: "mm" for
-// `fingers[thumb].mount.position_mm[1]`, "nmm_per_rad" for `….spring.rate_nmm_per_rad`, "deg"
-// for `palm.frames[thumb].abduction_max_deg` (the file's convention: the unit ends the key).
+// `fingers[thumb].mount.position_mm[1]`, "nmm_per_rad" for
+// `….spring.rate_nmm_per_rad`, "deg" for `palm.frames[thumb].abduction_max_deg`
+// (the file's convention: the unit ends the key).
 std::string key_unit(const std::string& path) {
   std::string last = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
   last = last.substr(0, last.find('['));
   const size_t per = last.find("_per_");
   const size_t cut = last.rfind('_', per == std::string::npos ? std::string::npos : per - 1);
   return cut == std::string::npos ? last : last.substr(cut + 1);
+}
+
+// One entry of `parameters`: a path (or a shift of several paths of one unit,
+// named by its column), its range and, for a grid, its levels. Every path and
+// column is claimed once in `paths`; `grid_points` accumulates the grid's size.
+SweepParameter read_parameter(const YAML::Node& p, const std::string& key, bool sobol,
+                              const std::string& file, const model::Hand& hand,
+                              std::set<std::string>& paths, uint64_t& grid_points) {
+  if (!p.IsMap())
+    throw InputError(file, line_of(p), key, "expected a mapping {path, min, max, steps}");
+  const bool is_shift = static_cast<bool>(p["shift"]);
+  std::vector<std::string> allowed =
+      is_shift ? std::vector<std::string>{"name", "shift"} : std::vector<std::string>{"path"};
+  for (const char* k : {"min", "max"}) allowed.push_back(k);
+  if (!sobol) allowed.push_back("steps");
+  check_keys(p, file, key, allowed);
+  SweepParameter sp;
+  sp.line = line_of(p);
+  for (const char* k : {is_shift ? "name" : "path", "min", "max"})
+    if (!p[k])
+      throw InputError(file, sp.line, key + "." + k,
+                       is_shift && std::string(k) == "name"
+                           ? "missing: a shift needs a name for its column, "
+                             "ending in its unit"
+                           : "missing");
+  auto claim = [&](const std::string& path, const YAML::Node& at, const std::string& k) {
+    if (!paths.insert(path).second)
+      throw InputError(file, line_of(at), k, "'" + path + "' is swept twice");
+  };
+  if (is_shift) {
+    const YAML::Node list = p["shift"];
+    if (!list.IsSequence() || list.size() == 0)
+      throw InputError(file, line_of(list), key + ".shift",
+                       "expected a non-empty list of hand-file key paths");
+    if (!p["name"].IsScalar() || p["name"].Scalar().empty())
+      throw InputError(file, line_of(p["name"]), key + ".name", "expected a column name");
+    sp.path = p["name"].Scalar();
+    std::string unit;
+    for (size_t j = 0; j < list.size(); ++j) {
+      const std::string k = key + ".shift[" + std::to_string(j) + "]";
+      if (!list[j].IsScalar()) throw InputError(file, line_of(list[j]), k, "expected a key path");
+      const std::string path = list[j].Scalar();
+      model::get_hand_parameter(hand, path, file, line_of(list[j]));
+      // One offset in one unit: a millimetre and a degree cannot be shifted by
+      // the same value.
+      const std::string u = key_unit(path);
+      if (j == 0) unit = u;
+      if (u != unit)
+        throw InputError(file, line_of(list[j]), k,
+                         "'" + path + "' is in " + u + ", the shift's first path in " + unit +
+                             "; a shift moves numbers of one unit");
+      claim(path, list[j], k);
+      sp.shift.push_back(path);
+    }
+    const std::string tail = "_" + unit;
+    if (sp.path.size() <= tail.size() ||
+        sp.path.compare(sp.path.size() - tail.size(), tail.size(), tail) != 0)
+      throw InputError(file, line_of(p["name"]), key + ".name",
+                       "'" + sp.path + "' must end in " + tail +
+                           ", the unit of its paths (the column carries the unit)");
+    claim(sp.path, p["name"], key + ".name");
+  } else {
+    if (!p["path"].IsScalar())
+      throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
+    sp.path = p["path"].Scalar();
+    // Checked against the hand now, not at the first point: a typo must not
+    // cost a shard's run.
+    model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));
+    claim(sp.path, p["path"], key + ".path");
+  }
+  sp.min = number(p["min"], file, key + ".min");
+  sp.max = number(p["max"], file, key + ".max");
+  if (!(sp.min < sp.max))
+    throw InputError(file, line_of(p["max"]), key + ".max",
+                     "must be greater than min (fix a parameter in the hand file instead)");
+  if (!sobol) {
+    if (!p["steps"]) throw InputError(file, sp.line, key + ".steps", "missing (grid levels, ≥ 1)");
+    const uint64_t steps = count(p["steps"], file, key + ".steps", 1);
+    if (steps > 1000000)
+      throw InputError(file, line_of(p["steps"]), key + ".steps", "more than 10^6 levels");
+    sp.steps = static_cast<int>(steps);
+    if (grid_points > std::numeric_limits<uint32_t>::max() / steps)
+      throw InputError(file, line_of(p["steps"]), key + ".steps",
+                       "the grid would have more than 2^32 points");
+    grid_points *= steps;
+  }
+  return sp;
 }
 
 }  // namespace
@@ -135,7 +225,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file,
     s.points = count(root["points"], file, "points", 1);
     if (root["design_seed"]) s.design_seed = count(root["design_seed"], file, "design_seed", 0);
   } else {
-    // A grid's size is the product of its steps; a second source of truth would only disagree.
+    // A grid's size is the product of its steps; a second source of truth would
+    // only disagree.
     for (const char* k : {"points", "design_seed"})
       if (root[k])
         throw InputError(file, line_of(root[k]), k,
@@ -149,87 +240,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file,
         "expected a non-empty list of {path, min, max" + std::string(sobol ? "}" : ", steps}"));
   std::set<std::string> paths;  // every path set and every column name, once
   uint64_t grid_points = 1;
-  for (size_t i = 0; i < params.size(); ++i) {
-    const YAML::Node p = params[i];
-    const std::string key = "parameters[" + std::to_string(i) + "]";
-    if (!p.IsMap())
-      throw InputError(file, line_of(p), key, "expected a mapping {path, min, max, steps}");
-    const bool is_shift = static_cast<bool>(p["shift"]);
-    std::vector<std::string> allowed =
-        is_shift ? std::vector<std::string>{"name", "shift"} : std::vector<std::string>{"path"};
-    for (const char* k : {"min", "max"}) allowed.push_back(k);
-    if (!sobol) allowed.push_back("steps");
-    check_keys(p, file, key, allowed);
-    SweepParameter sp;
-    sp.line = line_of(p);
-    for (const char* k : {is_shift ? "name" : "path", "min", "max"})
-      if (!p[k])
-        throw InputError(file, sp.line, key + "." + k,
-                         is_shift && std::string(k) == "name"
-                             ? "missing: a shift needs a name for its column, ending in its unit"
-                             : "missing");
-    auto claim = [&](const std::string& path, const YAML::Node& at, const std::string& k) {
-      if (!paths.insert(path).second)
-        throw InputError(file, line_of(at), k, "'" + path + "' is swept twice");
-    };
-    if (is_shift) {
-      const YAML::Node list = p["shift"];
-      if (!list.IsSequence() || list.size() == 0)
-        throw InputError(file, line_of(list), key + ".shift",
-                         "expected a non-empty list of hand-file key paths");
-      if (!p["name"].IsScalar() || p["name"].Scalar().empty())
-        throw InputError(file, line_of(p["name"]), key + ".name", "expected a column name");
-      sp.path = p["name"].Scalar();
-      std::string unit;
-      for (size_t j = 0; j < list.size(); ++j) {
-        const std::string k = key + ".shift[" + std::to_string(j) + "]";
-        if (!list[j].IsScalar()) throw InputError(file, line_of(list[j]), k, "expected a key path");
-        const std::string path = list[j].Scalar();
-        model::get_hand_parameter(hand, path, file, line_of(list[j]));
-        // One offset in one unit: a millimetre and a degree cannot be shifted by the same value.
-        const std::string u = key_unit(path);
-        if (j == 0) unit = u;
-        if (u != unit)
-          throw InputError(file, line_of(list[j]), k,
-                           "'" + path + "' is in " + u + ", the shift's first path in " + unit +
-                               "; a shift moves numbers of one unit");
-        claim(path, list[j], k);
-        sp.shift.push_back(path);
-      }
-      const std::string tail = "_" + unit;
-      if (sp.path.size() <= tail.size() ||
-          sp.path.compare(sp.path.size() - tail.size(), tail.size(), tail) != 0)
-        throw InputError(file, line_of(p["name"]), key + ".name",
-                         "'" + sp.path + "' must end in " + tail +
-                             ", the unit of its paths (the column carries the unit)");
-      claim(sp.path, p["name"], key + ".name");
-    } else {
-      if (!p["path"].IsScalar())
-        throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
-      sp.path = p["path"].Scalar();
-      // Checked against the hand now, not at the first point: a typo must not cost a shard's run.
-      model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));
-      claim(sp.path, p["path"], key + ".path");
-    }
-    sp.min = number(p["min"], file, key + ".min");
-    sp.max = number(p["max"], file, key + ".max");
-    if (!(sp.min < sp.max))
-      throw InputError(file, line_of(p["max"]), key + ".max",
-                       "must be greater than min (fix a parameter in the hand file instead)");
-    if (!sobol) {
-      if (!p["steps"])
-        throw InputError(file, sp.line, key + ".steps", "missing (grid levels, ≥ 1)");
-      const uint64_t steps = count(p["steps"], file, key + ".steps", 1);
-      if (steps > 1000000)
-        throw InputError(file, line_of(p["steps"]), key + ".steps", "more than 10^6 levels");
-      sp.steps = static_cast<int>(steps);
-      if (grid_points > std::numeric_limits<uint32_t>::max() / steps)
-        throw InputError(file, line_of(p["steps"]), key + ".steps",
-                         "the grid would have more than 2^32 points");
-      grid_points *= steps;
-    }
-    s.parameters.push_back(sp);
-  }
+  for (size_t i = 0; i < params.size(); ++i)
+    s.parameters.push_back(read_parameter(params[i], "parameters[" + std::to_string(i) + "]", sobol,
+                                          file, hand, paths, grid_points));
   if (!sobol) s.points = grid_points;
 
   const YAML::Node metrics = root["metrics"];

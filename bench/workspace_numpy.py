@@ -139,32 +139,41 @@ def main():
     ap.add_argument("--replicates", type=int, default=4)
     ap.add_argument("--voxel-mm", type=float, default=2.0)
     ap.add_argument("--repeat", type=int, default=1, help="timed runs of each (best is reported)")
+    ap.add_argument("--threads", default="1,2",
+                    help="foldhand thread counts, comma-separated (NumPy runs on one)")
     a = ap.parse_args()
     hand_args = ["--hand", a.hand] if a.hand else []
     hand = json.loads(subprocess.run([a.foldhand, "hand", "show", "--json"] + hand_args,
                                      check=True, capture_output=True, text=True).stdout)
-    cmd = [a.foldhand, "workspace", "--state", a.state, "--samples", str(a.samples),
-           "--replicates", str(a.replicates), "--voxel-mm", str(a.voxel_mm), "--threads", "1",
-           "--sampler", "random", "--json"] + hand_args
-    t_np, t_fh = [], []
+    threads = [int(t) for t in a.threads.split(",")]
+
+    def cmd(t):
+        return [a.foldhand, "workspace", "--state", a.state, "--samples", str(a.samples),
+                "--replicates", str(a.replicates), "--voxel-mm", str(a.voxel_mm), "--threads",
+                str(t), "--sampler", "random", "--json"] + hand_args
+
+    t_np, t_fh = [], {t: [] for t in threads}
     for _ in range(a.repeat):
         t0 = time.perf_counter()
         res = numpy_workspace(hand, a.state, a.samples, a.replicates, a.voxel_mm * 1e-3)
         t_np.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-        t_fh.append(time.perf_counter() - t0)
+        for t in threads:
+            t0 = time.perf_counter()
+            out = subprocess.run(cmd(t), check=True, capture_output=True, text=True).stdout
+            t_fh[t].append(time.perf_counter() - t0)
     fh = json.loads(out)
     load = os.getloadavg()
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}; {a.state}, "
           f"{len(hand['fingers'])} fingers, {a.samples} samples each, {a.replicates} replicates, "
-          f"1 thread")
+          f"NumPy on 1 thread")
     print(f"numpy+scipy  {min(t_np):8.3f} s   hand hull {res['hull_m3'] * 1e6:.3f} "
           f"± {res['hull_se_m3'] * 1e6:.3f} cm3, voxel {res['voxel_m3'] * 1e6:.3f} cm3")
-    print(f"foldhand     {min(t_fh):8.3f} s   hand hull {fh['hull_volume_m3'] * 1e6:.3f} "
+    print(f"foldhand hand hull {fh['hull_volume_m3'] * 1e6:.3f} "
           f"± {fh['hull_volume_se_m3'] * 1e6:.3f} cm3, voxel {fh['voxel_volume_m3'] * 1e6:.3f} cm3 "
-          f"(process wall time, start-up included)")
-    print(f"ratio numpy/foldhand {min(t_np) / min(t_fh):.2f}")
+          f"(times: process wall, start-up included)")
+    for t in threads:
+        print(f"foldhand {t} thread{'s' if t > 1 else ' '} {min(t_fh[t]):8.3f} s   "
+              f"ratio numpy/foldhand {min(t_np) / min(t_fh[t]):.2f}")
 
 
 if __name__ == "__main__":

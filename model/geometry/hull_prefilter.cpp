@@ -61,6 +61,36 @@ std::vector<Plane> hull_planes(std::vector<Eigen::Vector3d> pts) {
   return planes;
 }
 
+// outside[i] = 1 unless point i is below every plane. AVX2 where the CPU has it (the same
+// products, sums and max without FMA contraction, so the same bits as the default clone): the
+// all-planes test is ≈ 15 % of a workspace run on SSE2.
+__attribute__((target_clones("avx2", "default"))) void mark_outside(
+    const double* xyz, size_t n, const double* nx, const double* ny, const double* nz,
+    const double* off, size_t np, unsigned char* outside) {
+  // Points in blocks of 64, planes outer, points inner: an element-wise max the compiler
+  // vectorises (a max reduction over planes it does not, without -ffast-math).
+  constexpr size_t kB = 64;
+  alignas(64) double x[kB], y[kB], z[kB], w[kB];
+  for (size_t b = 0; b < n; b += kB) {
+    const size_t m = std::min(kB, n - b);
+    for (size_t i = 0; i < kB; ++i) {
+      const size_t j = b + std::min(i, m - 1);  // pad with the last point
+      x[i] = xyz[3 * j];
+      y[i] = xyz[3 * j + 1];
+      z[i] = xyz[3 * j + 2];
+      w[i] = -INFINITY;
+    }
+    for (size_t f = 0; f < np; ++f) {
+      const double a = nx[f], c = ny[f], d = nz[f], o = off[f];
+      for (size_t i = 0; i < kB; ++i) {
+        const double v = a * x[i] + c * y[i] + d * z[i] + o;
+        w[i] = w[i] > v ? w[i] : v;
+      }
+    }
+    for (size_t i = 0; i < m; ++i) outside[b + i] = w[i] >= 0 ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points) {
@@ -109,12 +139,12 @@ std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>&
     off[f] = planes[f].offset + margin;
   }
   std::vector<Eigen::Vector3d> kept;
-  for (const Eigen::Vector3d& p : points) {
-    double worst = -INFINITY;
-    for (size_t f = 0; f < np; ++f)
-      worst = std::max(worst, nx[f] * p.x() + ny[f] * p.y() + nz[f] * p.z() + off[f]);
-    if (worst >= 0) kept.push_back(p);
-  }
+  kept.reserve(points.size() / 4);
+  std::vector<unsigned char> outside(points.size());
+  mark_outside(points.front().data(), points.size(), nx.data(), ny.data(), nz.data(), off.data(),
+               np, outside.data());
+  for (size_t i = 0; i < points.size(); ++i)
+    if (outside[i]) kept.push_back(points[i]);
   // P's vertices lie on its facets (worst ≈ +margin), so they are kept: P ⊂ hull(kept).
   return kept;
 }

@@ -5,22 +5,86 @@
 #include <iterator>
 
 namespace foldhand::model {
+namespace {
 
-std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, double h) {
-  constexpr int64_t kOffset = int64_t(1) << 20;
-  constexpr uint64_t kMask = (uint64_t(1) << 21) - 1;
+constexpr int64_t kOffset = int64_t(1) << 20;
+constexpr uint64_t kMask = (uint64_t(1) << 21) - 1;
+
+uint64_t pack(int64_t ix, int64_t iy, int64_t iz) {
+  return (static_cast<uint64_t>(ix + kOffset) & kMask) << 42 |
+         (static_cast<uint64_t>(iy + kOffset) & kMask) << 21 |
+         (static_cast<uint64_t>(iz + kOffset) & kMask);
+}
+
+// A bitmap over the cells' bounding grid replaces the sort when the grid is at most this many
+// cells (16 MB of bits) and at most 64 cells per point: O(N + cells) instead of O(N log N).
+constexpr uint64_t kMaxBitmapCells = uint64_t(1) << 27;
+
+}  // namespace
+
+std::vector<uint64_t> voxel_keys_by_sort(const std::vector<Eigen::Vector3d>& points, double h) {
   std::vector<uint64_t> keys;
   keys.reserve(points.size());
   const double inv = 1.0 / h;
   for (const auto& p : points) {
-    const auto ix = static_cast<int64_t>(std::floor(p.x() * inv)) + kOffset;
-    const auto iy = static_cast<int64_t>(std::floor(p.y() * inv)) + kOffset;
-    const auto iz = static_cast<int64_t>(std::floor(p.z() * inv)) + kOffset;
-    keys.push_back((static_cast<uint64_t>(ix) & kMask) << 42 |
-                   (static_cast<uint64_t>(iy) & kMask) << 21 | (static_cast<uint64_t>(iz) & kMask));
+    keys.push_back(pack(static_cast<int64_t>(std::floor(p.x() * inv)),
+                        static_cast<int64_t>(std::floor(p.y() * inv)),
+                        static_cast<int64_t>(std::floor(p.z() * inv))));
   }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, double h) {
+  if (points.empty()) return {};
+  const double inv = 1.0 / h;
+  // Pass 1: the bounding grid of the cells floor(x/h) (recomputed in pass 2 rather than stored:
+  // a floor is cheaper than touching 24 bytes a point).
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  bool finite = true;
+  for (const auto& p : points) {
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::floor(p[a] * inv);
+      finite = finite && std::fabs(c) < static_cast<double>(kOffset);
+      lo[a] = std::min(lo[a], c);
+      hi[a] = std::max(hi[a], c);
+    }
+  }
+  // Outside ±2^20 cells the 21-bit keys wrap (and NaN has no cell): the sort path keeps that
+  // behaviour exactly.
+  if (!finite) return voxel_keys_by_sort(points, h);
+  const auto x0 = static_cast<int64_t>(lo[0]), y0 = static_cast<int64_t>(lo[1]),
+             z0 = static_cast<int64_t>(lo[2]);
+  const auto nx = static_cast<uint64_t>(static_cast<int64_t>(hi[0]) - x0 + 1);
+  const auto ny = static_cast<uint64_t>(static_cast<int64_t>(hi[1]) - y0 + 1);
+  const auto nz = static_cast<uint64_t>(static_cast<int64_t>(hi[2]) - z0 + 1);
+  const double grid = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
+  if (grid > static_cast<double>(kMaxBitmapCells) ||
+      grid > 64.0 * static_cast<double>(points.size()))
+    return voxel_keys_by_sort(points, h);
+  // Linear index ((x·ny + y)·nz + z) orders cells as the keys do (x, then y, then z, offsets
+  // positive), so reading the bitmap in order gives the sorted, de-duplicated keys.
+  std::vector<uint64_t> bits((nx * ny * nz + 63) / 64, 0);
+  for (const auto& p : points) {
+    const auto ix = static_cast<int64_t>(std::floor(p.x() * inv)) - x0;
+    const auto iy = static_cast<int64_t>(std::floor(p.y() * inv)) - y0;
+    const auto iz = static_cast<int64_t>(std::floor(p.z() * inv)) - z0;
+    const uint64_t idx = (static_cast<uint64_t>(ix) * ny + static_cast<uint64_t>(iy)) * nz +
+                         static_cast<uint64_t>(iz);
+    bits[idx >> 6] |= uint64_t(1) << (idx & 63);
+  }
+  std::vector<uint64_t> keys;
+  for (size_t w = 0; w < bits.size(); ++w) {
+    uint64_t word = bits[w];
+    while (word != 0) {
+      const uint64_t idx = w * 64 + static_cast<uint64_t>(__builtin_ctzll(word));
+      word &= word - 1;
+      const uint64_t z = idx % nz, xy = idx / nz;
+      keys.push_back(pack(x0 + static_cast<int64_t>(xy / ny), y0 + static_cast<int64_t>(xy % ny),
+                          z0 + static_cast<int64_t>(z)));
+    }
+  }
   return keys;
 }
 

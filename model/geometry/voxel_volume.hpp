@@ -11,7 +11,12 @@ namespace foldhand::model {
 
 // Sorted, de-duplicated cell keys of the points for cell size h (m). Cells are indexed from the
 // origin, 21 bits per axis (±1 048 576 cells: ±1 km at 1 mm).
+// A bitmap over the points' bounding grid of cells de-duplicates them in O(N + cells) (issue 18);
+// far-apart or very sparse points fall back to the sort.
 std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, double h);
+
+// The same keys by sort + unique: the reference voxel_keys is tested against.
+std::vector<uint64_t> voxel_keys_by_sort(const std::vector<Eigen::Vector3d>& points, double h);
 
 // Union of sorted key sets.
 std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets);

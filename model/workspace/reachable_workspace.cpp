@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -21,9 +22,31 @@ namespace {
 
 // One unit of work: the samples of one replicate of one finger.
 struct Block {
-  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> points;  // kept only when needed (keep_points, flat hull)
   ConvexHull3 hull;
   std::vector<uint64_t> voxels;
+  Eigen::Vector3d min_m = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d max_m = Eigen::Vector3d::Constant(-INFINITY);
+};
+
+// Free sample buffers, shared by the threads of one call.
+class BufferPool {
+ public:
+  std::vector<Eigen::Vector3d> take() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return {};
+    std::vector<Eigen::Vector3d> v = std::move(free_.back());
+    free_.pop_back();
+    return v;
+  }
+  void give(std::vector<Eigen::Vector3d> v) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(v));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::vector<Eigen::Vector3d>> free_;
 };
 
 }  // namespace
@@ -51,6 +74,7 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
 
   // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set.
   std::vector<Block> blocks(static_cast<size_t>(n_fingers * R));
+  BufferPool buffers;
   parallel_for(n_fingers * R, threads, [&](int b) {
     const int f = b / R, r = b % R;
     PostureSampler ps{&chains[f], opt.state, interp.get(),
@@ -60,7 +84,10 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     const UnitCubeSampler sampler(opt.sampler, std::max(dims, 1), opt.seed,
                                   static_cast<uint64_t>(f) * 1024u + static_cast<uint64_t>(r));
     Block& blk = blocks[static_cast<size_t>(b)];
-    blk.points.resize(per_rep);
+    // Sample buffers reused across blocks (at most one per thread): a fresh 1.5 MB vector per
+    // block paid its page faults every time (≈ 12 % of a 2^18 run before issue 18).
+    std::vector<Eigen::Vector3d> points = buffers.take();
+    points.resize(per_rep);
     constexpr uint64_t kChunk = 4096;
     std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
     double q[kMaxPhalanges + 2];
@@ -69,13 +96,19 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
       sampler.fill(start, count, u.data());
       for (uint64_t i = 0; i < count; ++i) {
         ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
-        blk.points[start + i] = fingertip_position(chains[f], q);
+        points[start + i] = fingertip_position(chains[f], q);
       }
+    }
+    for (const auto& p : points) {
+      blk.min_m = blk.min_m.cwiseMin(p);
+      blk.max_m = blk.max_m.cwiseMax(p);
     }
     // Qhull on the samples not provably interior (model/geometry/hull_prefilter.hpp): the same
     // hull, a fraction of the points.
-    blk.hull = convex_hull_3d(hull_candidates(blk.points));
-    blk.voxels = voxel_keys(blk.points, opt.voxel_size_m);
+    blk.hull = convex_hull_3d(hull_candidates(points));
+    blk.voxels = voxel_keys(points, opt.voxel_size_m);
+    if (opt.keep_points || blk.hull.degenerate) blk.points = points;
+    buffers.give(std::move(points));
   });
 
   WorkspaceResult result;
@@ -96,12 +129,12 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
       vox.push_back(blk.voxels);
       fw.volume.hull_replicates_m3.push_back(blk.hull.volume_m3);
       fw.volume.voxel_replicates_m3.push_back(voxel_volume(blk.voxels.size(), opt.voxel_size_m));
-      for (const auto& p : blk.points) {
-        fw.min_m = fw.min_m.cwiseMin(p);
-        fw.max_m = fw.max_m.cwiseMax(p);
-      }
+      fw.min_m = fw.min_m.cwiseMin(blk.min_m);
+      fw.max_m = fw.max_m.cwiseMax(blk.max_m);
     }
     // A finger whose fingertip set is flat (fixed state: planar flexion) has no hull volume.
+    // (The replicates' vertices lie near the hull's surface: the interior filter drops few of them,
+    // and a different Qhull input would move the volume's last digit, so they go in as they are.)
     fw.volume.hull_m3 = verts.size() >= 4 ? convex_hull_3d(verts).volume_m3 : 0.0;
     fw.volume.voxel_m3 = voxel_volume(voxel_union(vox).size(), opt.voxel_size_m);
     fw.volume.hull_se_m3 = standard_error(fw.volume.hull_replicates_m3);
@@ -114,10 +147,10 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     }
   });
 
-  // Stage 3: the whole hand, per replicate and for all samples.
-  std::vector<Eigen::Vector3d> all_verts;
-  std::vector<std::vector<uint64_t>> all_vox;
-  for (int r = 0; r < R; ++r) {
+  // Stage 3: the whole hand, per replicate (in parallel, each in its own slot) and for all samples.
+  std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
+  std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
+  parallel_for(R, threads, [&](int r) {
     std::vector<Eigen::Vector3d> verts;
     std::vector<std::vector<uint64_t>> vox;
     for (int f = 0; f < n_fingers; ++f) {
@@ -126,12 +159,16 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
       verts.insert(verts.end(), src.begin(), src.end());
       vox.push_back(blk.voxels);
     }
-    const ConvexHull3 h = convex_hull_3d(verts);
+    rep_hulls[static_cast<size_t>(r)] = convex_hull_3d(verts);
+    all_vox[static_cast<size_t>(r)] = voxel_union(vox);
+  });
+  std::vector<Eigen::Vector3d> all_verts;
+  for (int r = 0; r < R; ++r) {
+    const ConvexHull3& h = rep_hulls[static_cast<size_t>(r)];
     result.hand.hull_replicates_m3.push_back(h.volume_m3);
-    const auto u = voxel_union(vox);
-    result.hand.voxel_replicates_m3.push_back(voxel_volume(u.size(), opt.voxel_size_m));
+    result.hand.voxel_replicates_m3.push_back(
+        voxel_volume(all_vox[static_cast<size_t>(r)].size(), opt.voxel_size_m));
     all_verts.insert(all_verts.end(), h.vertices.begin(), h.vertices.end());
-    all_vox.push_back(u);
   }
   result.hand.hull_m3 = convex_hull_3d(all_verts).volume_m3;
   result.hand.voxel_m3 = voxel_volume(voxel_union(all_vox).size(), opt.voxel_size_m);

@@ -12,6 +12,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"
+#include "model/io/utf8.hpp"
 #include "model/io/yaml_map.hpp"
 #include "model/sampling/unit_cube_sampler.hpp"
 
@@ -124,11 +125,14 @@ SweepParameter read_parameter(const YAML::Node& p, const std::string& key, bool 
     if (!p["name"].IsScalar() || p["name"].Scalar().empty())
       throw InputError(file, line_of(p["name"]), key + ".name", "expected a column name");
     sp.path = p["name"].Scalar();
+    // Paths and column names reach the CSV header and the JSON manifest: well-formed UTF-8.
+    io::require_utf8_text(sp.path, file, line_of(p["name"]), key + ".name");
     std::string unit;
     for (size_t j = 0; j < list.size(); ++j) {
       const std::string k = key + ".shift[" + std::to_string(j) + "]";
       if (!list[j].IsScalar()) throw InputError(file, line_of(list[j]), k, "expected a key path");
       const std::string path = list[j].Scalar();
+      io::require_utf8_text(path, file, line_of(list[j]), k);
       model::get_hand_parameter(hand, path, file, line_of(list[j]));
       // One offset in one unit: a millimetre and a degree cannot be shifted by
       // the same value.
@@ -152,6 +156,7 @@ SweepParameter read_parameter(const YAML::Node& p, const std::string& key, bool 
     if (!p["path"].IsScalar())
       throw InputError(file, line_of(p["path"]), key + ".path", "expected a hand-file key path");
     sp.path = p["path"].Scalar();
+    io::require_utf8_text(sp.path, file, line_of(p["path"]), key + ".path");
     // Checked against the hand now, not at the first point: a typo must not
     // cost a shard's run.
     model::get_hand_parameter(hand, sp.path, file, line_of(p["path"]));

@@ -97,6 +97,8 @@ TEST(SweepSpec, ErrorsNameLineAndKey) {
       {replace(kGrid, "palm.layer_offset_d_mm", "fingers[index].phalanges[0].length_mm"), 4,
        "parameters[1].path", "swept twice"},
       {replace(kGrid, "samples: 256", "samples: 2"), 8, "samples", "replicates"},
+      {replace(kGrid, "\"palm.layer_offset_d_mm\"", "\"palm.layer\xff\""), 4, "parameters[1].path",
+       "UTF-8"},
   };
   for (const auto& c : cases) {
     const InputError e = error_of(c.text);

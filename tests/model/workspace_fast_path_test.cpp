@@ -123,3 +123,31 @@ TEST(WorkspaceFastPath, VolumesEqualQhullAndSortedVoxelsOnAllSamplesOnVariantHan
       EXPECT_NEAR(r.hand.hull_m3, convex_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3) << what;
     }
 }
+
+TEST(ConvexHullFastPath, DegenerateAndCoplanarInputsStillGiveExactVolumes) {
+  // A lattice on the unit cube: many exactly coplanar and collinear points, where the unmerged
+  // (Q0) run has to give up and the merging run decides.
+  std::vector<Eigen::Vector3d> lattice;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j)
+      for (int k = 0; k <= 10; ++k) lattice.emplace_back(0.1 * i, 0.1 * j, 0.1 * k);
+  const ConvexHull3 cube = convex_hull_3d(lattice);
+  ASSERT_FALSE(cube.degenerate);
+  EXPECT_NEAR(cube.volume_m3, 1.0, 1e-12);
+  EXPECT_EQ(cube.vertices.size(), 8u);
+  // The lattice jittered by 1e-14: the unmerged run stops with a precision error there (checked
+  // with libqhull_r 8.0.2), so this is the merging run's answer.
+  std::mt19937 rng(13);
+  std::normal_distribution<double> jitter(0, 1e-14);
+  for (auto& p : lattice) p += Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
+  const ConvexHull3 rough = convex_hull_3d(lattice);
+  ASSERT_FALSE(rough.degenerate);
+  EXPECT_NEAR(rough.volume_m3, 1.0, 1e-12);
+  // Duplicated points and a flat set.
+  std::vector<Eigen::Vector3d> tet = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int r = 0; r < 3; ++r) tet.insert(tet.end(), tet.begin(), tet.begin() + 4);
+  EXPECT_NEAR(convex_hull_3d(tet).volume_m3, 1.0 / 6.0, 1e-15);
+  std::vector<Eigen::Vector3d> flat;
+  for (int i = 0; i < 50; ++i) flat.emplace_back(0.01 * i, 0.003 * i * i, 0.0);
+  EXPECT_TRUE(convex_hull_3d(flat).degenerate);
+}

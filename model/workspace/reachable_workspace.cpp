@@ -115,8 +115,12 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   result.options = opt;
   result.fingers.resize(static_cast<size_t>(n_fingers));
   // Stage 2: per finger, all N samples (hull of the replicates' hull vertices is the hull of all
-  // their points; voxel sets merge).
-  parallel_for(n_fingers, threads, [&](int f) {
+  // their points; voxel sets merge). Stage 3: the whole hand, per replicate, then for all samples.
+  // Stages 2 and 3 read only the blocks, so their n_fingers + R hulls share one parallel loop,
+  // each writing its own slot (two loops left a thread idle at the end of each).
+  std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
+  std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
+  auto finger_task = [&](int f) {
     FingerWorkspace& fw = result.fingers[static_cast<size_t>(f)];
     fw.name = chains[f].name;
     std::vector<Eigen::Vector3d> verts;
@@ -145,12 +149,8 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
         fw.points.insert(fw.points.end(), pts.begin(), pts.end());
       }
     }
-  });
-
-  // Stage 3: the whole hand, per replicate (in parallel, each in its own slot) and for all samples.
-  std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
-  std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
-  parallel_for(R, threads, [&](int r) {
+  };
+  auto replicate_task = [&](int r) {
     std::vector<Eigen::Vector3d> verts;
     std::vector<std::vector<uint64_t>> vox;
     for (int f = 0; f < n_fingers; ++f) {
@@ -161,6 +161,12 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     }
     rep_hulls[static_cast<size_t>(r)] = convex_hull_3d(verts);
     all_vox[static_cast<size_t>(r)] = voxel_union(vox);
+  };
+  parallel_for(n_fingers + R, threads, [&](int t) {
+    if (t < R)
+      replicate_task(t);
+    else
+      finger_task(t - R);
   });
   std::vector<Eigen::Vector3d> all_verts;
   for (int r = 0; r < R; ++r) {

@@ -81,6 +81,20 @@ void workspace(benchmark::State& state) {
                           static_cast<int64_t>(h.fingers.size()));
 }
 
+// The work bench/workspace_numpy.py times beside NumPy/SciPy (issue 18 aim 1): compliant, random
+// sampler, 4 replicates, samples per finger × threads; no fold table, no process start-up.
+void workspace_compliant(benchmark::State& state) {
+  const Hand h = default_hand();
+  WorkspaceOptions o;
+  o.state = HandState::kCompliant;
+  o.sampler = SamplerKind::kRandom;
+  o.samples = static_cast<uint64_t>(state.range(0));
+  o.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(reachable_workspace(h, o).hand.hull_m3);
+  state.SetItemsProcessed(state.iterations() * state.range(0) *
+                          static_cast<int64_t>(h.fingers.size()));
+}
+
 // One cold equilibrium (mid-travel start) at half the release: the dense SQP (the default) and
 // Ipopt at its pre-issue-18 tolerance, the same problem in one run.
 void palm_equilibrium(benchmark::State& state) {
@@ -132,6 +146,12 @@ BENCHMARK_CAPTURE(chain_analytic, index_tip_jacobian, "index");
 BENCHMARK(workspace)
     ->Args({1 << 18, 1})
     ->Args({1 << 18, 2})
+    ->Args({1 << 20, 2})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(workspace_compliant)
+    ->Args({1 << 18, 1})
+    ->Args({1 << 18, 2})
+    ->Args({1 << 20, 1})
     ->Args({1 << 20, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);

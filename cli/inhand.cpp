@@ -51,12 +51,16 @@ void run(const InHandCliOptions& o) {
   opt.steps = o.steps;
   opt.passive_fingers = !o.held_fingers;
   const ih::InHandObject obj{o.diameter_mm * 1e-3, o.mass_g * 1e-3};
-  ih::InHandResult r;
+  ih::InHandOutcome outcome;
   try {
-    r = ih::simulate_inhand(h, obj, opt);
-  } catch (const std::invalid_argument& e) {
+    outcome = ih::run_inhand(h, obj, opt);
+  } catch (const std::invalid_argument& e) {  // an object or option the model refuses
     throw InputError("", 0, "--diameter-mm", e.what());
   }
+  // No grasp of this sphere on this hand: exit 2 with the search's counts, criterion by
+  // criterion, and how each candidate tried in stage G lost the object; nothing is written.
+  if (!outcome.grasped()) throw InputError("", 0, "--diameter-mm", outcome.no_grasp.message());
+  const ih::InHandResult& r = *outcome.result;
   if (r.steps.empty())  // lost while lifting (stage G): the weight is beyond the grasp
     throw InputError("", 0, "--mass-g",
                      "the fingertip grasp cannot hold this object at the thumb force setpoint (" +

@@ -56,6 +56,7 @@
 //  of its centre from there.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -196,10 +197,45 @@ struct InHandResult {
   int snaps = 0;  // equilibria reached past a limit point of the path (overdamped relaxation)
 };
 
-// Thrown (std::invalid_argument) for a non-positive diameter, mass or step count, a hand with
-// fewer than three fingers, and when no grasp of the sphere exists or every candidate loses it
-// in stage G (the message counts what each search criterion rejected); callers turn it into an
-// input error.
+// What the grasp search (item 1) found, criterion by criterion: each count is a subset of the
+// one before it.
+struct GraspSearchCounts {
+  int placements = 0;    // candidate sphere placements (two per grid posture)
+  int touching = 0;      // touch the sphere with all three pads
+  int clear_palm = 0;    // clear the palm plane
+  int on_pads = 0;       // within pad_half_angle_deg of the pad normals
+  int servo_margin = 0;  // leave the thumb servo its margin
+  int balanced = 0;      // balanced within the friction cones: the candidates for stage G
+  double pad_half_angle_deg = 0;
+  double friction_mu = 0;
+  std::string summary() const;  // "864 candidate placements, 648 touch … (mu 0.80)"
+};
+
+// "No grasp": an outcome of the model on this hand and sphere, not an input error. Either no
+// placement passed every criterion of the search (tried 0), or every candidate tried lost the
+// object in stage G, each for the reason in `losses`.
+struct NoGrasp {
+  double diameter_m = 0;
+  GraspSearchCounts search;
+  int tried = 0;                    // candidates tried in stage G
+  std::vector<std::string> losses;  // how each of them lost the object
+  std::string message() const;      // one sentence with the counts and the losses
+};
+
+struct InHandOutcome {
+  std::optional<InHandResult> result;  // set when a grasp held through lift-off
+  NoGrasp no_grasp;                    // why not, when result is empty
+  bool grasped() const { return result.has_value(); }
+};
+
+// The simulation. Throws std::invalid_argument only for options and objects the model refuses
+// (a non-positive diameter, mass or step count, a hand with fewer than three fingers, …); no
+// grasp is the outcome's no_grasp.
+InHandOutcome run_inhand(const Hand& hand, const InHandObject& object,
+                         const InHandOptions& options = {});
+
+// run_inhand for callers that treat no grasp like a refused input: throws
+// std::invalid_argument(no_grasp.message()) then.
 InHandResult simulate_inhand(const Hand& hand, const InHandObject& object,
                              const InHandOptions& options = {});
 
@@ -229,7 +265,7 @@ struct InHandTableRow {
   double rotation_rad = 0;
   double translation_m = 0;  // ‖Δ centre‖ at the last step
   double max_residual_n = 0;
-  std::string note;
+  std::string note;               // without a grasp: NoGrasp::message()
   std::vector<InHandStep> steps;  // the simulated steps (empty without a grasp)
 };
 std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {});

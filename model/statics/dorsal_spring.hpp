@@ -7,6 +7,7 @@
 // after which it is two tangents and an arc: √(l_{n−1}² − r1²) + √(l_n² − r1²) + B·r1, B = A − A_c.
 // The two branches meet at γ_c with equal value and slope, which tests check.
 #include <cmath>
+#include <type_traits>
 
 #include "model/hand/hand.hpp"
 
@@ -36,15 +37,29 @@ T dorsal_spring_tension(const DorsalSpring& s, const T& gamma) {
   return stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
 }
 
+namespace detail {
+template <typename T>
+T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
+  using std::sin;
+  if (s.rate_n_per_m <= 0) return T(0);
+  const T len = dorsal_spring_length(s, gamma);
+  const T dl = gamma <= T(dorsal_contact_angle(s))
+                   ? T(s.anchor_proximal_m * s.anchor_distal_m) * sin(T(s.alpha0_rad) + gamma) / len
+                   : T(s.bearing_radius_m);
+  return -dorsal_spring_tension(s, gamma) * dl;
+}
+}  // namespace detail
+
 // Torque of the spring about the joint, positive in flexion: −dE/dγ = −T_n · dl/dγ.
 inline double dorsal_spring_torque(const DorsalSpring& s, double gamma) {
-  if (s.rate_n_per_m <= 0) return 0;
-  const double l1 = s.anchor_proximal_m, l2 = s.anchor_distal_m;
-  const double len = dorsal_spring_length(s, gamma);
-  const double dl = gamma <= dorsal_contact_angle(s)
-                        ? l1 * l2 * std::sin(s.alpha0_rad + gamma) / len
-                        : s.bearing_radius_m;
-  return -dorsal_spring_tension(s, gamma) * dl;
+  return detail::dorsal_spring_torque(s, gamma);
+}
+
+// The same for a non-arithmetic scalar (ceres::Jet: the in-hand equilibrium differentiates it).
+// One implementation for both; arithmetic arguments (int, float) go to the double overload.
+template <typename T>
+requires(!std::is_arithmetic_v<T>) T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
+  return detail::dorsal_spring_torque(s, gamma);
 }
 
 }  // namespace foldhand::model

@@ -1,0 +1,321 @@
+// Item 1: the grasp search (grasp_search.hpp).
+#include "model/inhand/grasp_search.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/grasp/grasp_feasibility.hpp"
+#include "model/palm/servo_map.hpp"
+#include "model/statics/dorsal_spring.hpp"
+
+namespace foldhand::model::inhand {
+namespace {
+
+constexpr double kNoExcursionLimit = 1e30;
+
+// Refinement of one grid start towards normal contact (Sec. III.C: "in the initial state … the
+// fingertips of all three fingers are in normal contact with the object"): least squares of
+//   (o − t_i − r n_i)/r                      normal contact of every pad, 3 rows a finger
+//   w (q − q_mid)/q_half                     mid-range joints and bases (Liégeois), 1 + 4 a finger
+//   (T r_j + τ_dorsal,j(θ_j))/τ_scale        the thumb on its free closing path, 4 rows
+// over o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0) and T. Joint limits are
+// parameter bounds. One residual block per finger (parameters o, β_i, θ_i) and one for the thumb's
+// path (θ_1, T): each block's Jets carry only its own parameters. Exact normal contact may not
+// exist; the pads are then put on the sphere afterwards (Eq. 10) and the candidate judged by the
+// criteria of grasp_candidates.
+struct PadRefineResidual {
+  const FingerModel* finger = nullptr;
+  double phi = 0, r = 0, w_mid = 0;
+
+  template <typename T>
+  bool operator()(const T* o_, const T* beta, const T* th, T* res) const {
+    const FingerChain& c = finger->chain;
+    const Vec3<T> o(o_[0], o_[1], o_[2]);
+    std::array<T, kMaxDofs> q{};
+    for (auto& v : q) v = T(0);
+    q[0] = T(phi);
+    // At first touch no force loads the compliant bases: they rest at their unloaded angle.
+    q[1] = T(std::clamp(finger->beta0, c.base_min, c.base_max));
+    for (int k = 0; k < c.n; ++k) q[2 + k] = th[k];
+    Vec3<T> t, n;
+    pad(c, q.data(), t, n);
+    const Vec3<T> e = (o - t - n * T(r)) / T(r);
+    for (int j = 0; j < 3; ++j) res[j] = e[j];
+    const double bh = 0.5 * (c.base_max - c.base_min);
+    res[3] = bh > 0 ? beta[0] - q[1] : T(0);  // β pinned (see above)
+    for (int k = 0; k < kMaxPhalanges; ++k) {
+      if (k >= c.n) {
+        res[4 + k] = th[k];
+        continue;
+      }
+      const double mid = 0.5 * (c.joint_max[k] + c.joint_min[k]);
+      const double half = 0.5 * (c.joint_max[k] - c.joint_min[k]);
+      res[4 + k] = half > 0 ? T(w_mid) * (th[k] - T(mid)) / T(half) : T(0);
+    }
+    return true;
+  }
+};
+
+struct ThumbPathResidual {
+  const FingerModel* thumb = nullptr;
+  double tau_scale = 1;
+
+  template <typename T>
+  bool operator()(const T* th, const T* tension, T* res) const {
+    for (int k = 0; k < kMaxPhalanges; ++k) {
+      if (k >= thumb->chain.n) {
+        res[k] = T(0);
+        continue;
+      }
+      const Phalanx& ph = thumb->finger->phalanges[static_cast<size_t>(k)];
+      res[k] = (tension[0] * T(ph.tendon_moment_arm_m) + dorsal_spring_torque(ph.dorsal, th[k])) /
+               T(tau_scale / 100.0);  // near-hard: the thumb stays on its path
+    }
+    return true;
+  }
+};
+
+// The refinement (PadRefineResidual, ThumbPathResidual) of one grid start `c` with pads t, n.
+void refine(const Fingers& fingers, const std::array<double, kF>& phi, const ContactParams& P,
+            const InHandOptions& opt, GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
+            std::array<Eigen::Vector3d, kF>& n) {
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kF; ++i) o += (t[i] + P.r * n[i]) / kF;
+  std::array<double, kF> beta = c.beta;
+  std::array<std::array<double, kMaxPhalanges>, kF> theta{};
+  for (int i = 0; i < kF; ++i)
+    for (int k = 0; k < fingers[i].chain.n; ++k) theta[i][k] = c.theta[i][k];
+  double tension = c.tension;
+  double tau_scale = 1e-6;
+  for (int k = 0; k < fingers[0].chain.n; ++k)
+    tau_scale =
+        std::max(tau_scale, std::abs(dorsal_spring_torque(fingers[0].finger->phalanges[k].dorsal,
+                                                          fingers[0].chain.joint_max[k])));
+  ceres::Problem problem;
+  for (int i = 0; i < kF; ++i) {
+    auto* fn = new PadRefineResidual;
+    fn->finger = &fingers[i];
+    fn->phi = phi[i];
+    fn->r = P.r;
+    fn->w_mid = opt.grasp_mid_range_weight;
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PadRefineResidual, 4 + kMaxPhalanges, 3, 1, kMaxPhalanges>(
+            fn),
+        nullptr, o.data(), &beta[i], theta[i].data());
+    const FingerChain& ch = fingers[i].chain;
+    problem.SetParameterLowerBound(&beta[i], 0, ch.base_min);
+    problem.SetParameterUpperBound(&beta[i], 0, ch.base_max);
+    for (int k = 0; k < ch.n; ++k) {
+      problem.SetParameterLowerBound(theta[i].data(), k, ch.joint_min[k]);
+      problem.SetParameterUpperBound(theta[i].data(), k, ch.joint_max[k]);
+    }
+  }
+  auto* path = new ThumbPathResidual;
+  path->thumb = &fingers[0];
+  path->tau_scale = tau_scale;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<ThumbPathResidual, kMaxPhalanges, kMaxPhalanges, 1>(path),
+      nullptr, theta[0].data(), &tension);
+  problem.SetParameterLowerBound(&tension, 0, 0.0);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  for (int i = 0; i < kF; ++i) {
+    c.beta[i] = beta[i];
+    for (int k = 0; k < fingers[i].chain.n; ++k) c.theta[i][k] = theta[i][k];
+    const auto q = joint_vector(fingers[i].chain, phi[i], c.beta[i], c.theta[i]);
+    pad(fingers[i].chain, q.data(), t[i], n[i]);
+  }
+  c.tension = tension;
+}
+
+}  // namespace
+
+int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   double r, Eigen::Vector3d out[2]) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 1e-18)) return 0;
+  const Eigen::Vector3d cc =
+      a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n2);
+  const double rho2 = (cc - a).squaredNorm();
+  if (rho2 > r * r) return 0;
+  const double h = std::sqrt(r * r - rho2);
+  const Eigen::Vector3d nh = n / std::sqrt(n2);
+  out[0] = cc + h * nh;
+  out[1] = cc - h * nh;
+  return 2;
+}
+
+// The grid, the refinement of each start and the criteria, counted one by one for the report.
+// (≈ 170 lines: one pass over the grid with its criteria in order, kept together so each count
+// stands beside its test.)
+GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
+                          const std::array<double, kF>& phi, const ContactParams& P,
+                          const InHandOptions& opt) {
+  const int si = hand.servo_index(fingers[0].finger->servo);
+  double max_excursion = kNoExcursionLimit;
+  if (si >= 0 && hand.servos[static_cast<size_t>(si)].travel_rad > 0)
+    max_excursion = pulley_tendon_m(
+        hand.servos[static_cast<size_t>(si)].travel_rad - opt.thumb_command_margin_deg * kDeg,
+        fingers[0].finger->tendon_pulley_radius_m);
+  const double cos_pad = std::cos(opt.pad_half_angle_deg * kDeg);
+  const double f_set = std::max(1e-3, hand.control.thumb_force_setpoint_n);
+
+  // Thumb grid: points of its free closing path, evenly spaced in tendon tension between the
+  // tension that starts to lift the first joint off its stop and the one that closes them all.
+  const FingerModel& th = fingers[0];
+  double t_lo = kNoExcursionLimit, t_hi = 0;
+  bool springs = false;
+  for (int k = 0; k < th.chain.n; ++k) {
+    const Phalanx& ph = th.finger->phalanges[static_cast<size_t>(k)];
+    if (!(ph.tendon_moment_arm_m > 0)) continue;
+    springs = springs || ph.dorsal.rate_n_per_m > 0;
+    t_lo = std::min(t_lo, std::max(0.0, -dorsal_spring_torque(ph.dorsal, th.chain.joint_min[k])) /
+                              ph.tendon_moment_arm_m);
+    t_hi = std::max(
+        t_hi, -dorsal_spring_torque(ph.dorsal, th.chain.joint_max[k]) / ph.tendon_moment_arm_m);
+  }
+  std::vector<std::array<double, kMaxPhalanges>> thumb_postures;
+  std::vector<double> thumb_tension;
+  const int nt = std::max(2, opt.grasp_grid_thumb);
+  for (int j = 1; j <= nt; ++j) {
+    const double s = double(j) / (nt + 1);
+    if (springs && t_hi > t_lo) {
+      const double T = t_lo + s * (t_hi - t_lo);
+      thumb_postures.push_back(free_path(th, T));
+      thumb_tension.push_back(T);
+    } else {  // no dorsal springs: any posture is free; spread them over the range
+      std::array<double, kMaxPhalanges> q{};
+      for (int k = 0; k < th.chain.n; ++k)
+        q[k] = th.chain.joint_min[k] + s * (th.chain.joint_max[k] - th.chain.joint_min[k]);
+      thumb_postures.push_back(q);
+      thumb_tension.push_back(0);
+    }
+  }
+  // Index and middle: the same fraction of every joint's range (their servos set the posture).
+  std::vector<double> fractions;
+  const int nf = std::max(1, opt.grasp_grid_fingers);
+  for (int j = 1; j <= nf; ++j) fractions.push_back(0.15 + 0.7 * (j - 1) / std::max(1, nf - 1));
+  auto norm2 = [](double v, double lo, double hi) {
+    const double half = 0.5 * (hi - lo);
+    if (!(half > 0)) return 0.0;
+    const double d = (v - 0.5 * (hi + lo)) / half;
+    return d * d;
+  };
+  int n_total = 0, n_reach = 0, n_palm = 0, n_pad = 0, n_servo = 0, n_balance = 0;
+  std::vector<GraspCandidate> out;
+  grasp::FeasibilityOptions fo;
+  fo.friction_mu = P.mu;
+  for (size_t it = 0; it < thumb_postures.size(); ++it)
+    for (double fi : fractions)
+      for (double fm : fractions) {
+        GraspCandidate c;
+        c.tension = thumb_tension[it];
+        c.theta[0] = thumb_postures[it];
+        // Every base starts at its unloaded angle: at first touch nothing loads it yet (a grid of
+        // base angles would start the grasp off equilibrium); the equilibrium then settles them.
+        for (int i = 0; i < kF; ++i) {
+          const FingerChain& ch = fingers[i].chain;
+          c.beta[i] = std::clamp(fingers[i].beta0, ch.base_min, ch.base_max);
+          if (i == 0) continue;
+          const double f = i == 1 ? fi : fm;
+          for (int k = 0; k < ch.n; ++k)
+            c.theta[i][k] = ch.joint_min[k] + f * (ch.joint_max[k] - ch.joint_min[k]);
+        }
+        std::array<Eigen::Vector3d, kF> t, n;
+        for (int i = 0; i < kF; ++i) {
+          const auto q = joint_vector(fingers[i].chain, phi[i], c.beta[i], c.theta[i]);
+          pad(fingers[i].chain, q.data(), t[i], n[i]);
+        }
+        if (opt.grasp_refine) refine(fingers, phi, P, opt, c, t, n);
+        if (springs && opt.thumb_on_free_path) {  // exactly on the path the solve follows
+          c.theta[0] = free_path(th, c.tension);
+          const auto q = joint_vector(th.chain, phi[0], c.beta[0], c.theta[0]);
+          pad(th.chain, q.data(), t[0], n[0]);
+        }
+        Eigen::Vector3d centres[2];
+        // Placed through the pads with radius r − δ_pre: the real sphere then presses every pad
+        // δ_pre into its skin (index and middle commanded that far past first touch).
+        const int nc = sphere_through(t[0], t[1], t[2], P.r - opt.grasp_preload_m, centres);
+        n_total += 2;
+        for (int s = 0; s < nc; ++s) {
+          const Eigen::Vector3d o = centres[s];
+          ++n_reach;
+          if (o.z() < P.r) continue;  // the sphere must clear the palm plane z = 0
+          ++n_palm;
+          std::array<Eigen::Vector3d, kF> u;
+          bool on_pad = true;
+          double facing = 0;
+          for (int i = 0; i < kF; ++i) {
+            u[i] = (o - t[i]).normalized();  // inward normal at the contact
+            const double cf = n[i].dot(u[i]);
+            on_pad = on_pad && cf >= cos_pad;
+            facing += (1 - cf) * (1 - cf);
+          }
+          if (!on_pad) continue;
+          ++n_pad;
+          double exc = 0;
+          for (int k = 0; k < th.chain.n; ++k)
+            exc += th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
+          if (exc > max_excursion) continue;
+          ++n_servo;
+          // Normal forces: the thumb at its setpoint, index and middle any pair on a small
+          // grid (from min_force_share to 3× the setpoint, plus the least-squares pair that
+          // best cancels the thumb); the grasp exists if for one of them friction closes the
+          // wrench within the cones (object rows; the compliant bases settle in the
+          // equilibrium of item 3: with β held at this start their rows would over-determine
+          // the tangential forces).
+          Eigen::Matrix<double, 3, 2> A;
+          A << u[1], u[2];
+          Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
+          std::vector<Eigen::Vector2d> pairs;
+          for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt.min_force_share * f_set);
+          pairs.push_back(fl);
+          const int ng = 6;
+          for (int a = 0; a < ng; ++a)
+            for (int b2 = 0; b2 < ng; ++b2) {
+              const double lo = opt.min_force_share, hi = 3.0;
+              pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
+                                 f_set * (lo + (hi - lo) * b2 / (ng - 1)));
+            }
+          grasp::Feasibility fz;
+          for (const Eigen::Vector2d& pr : pairs) {
+            std::vector<grasp::LoadedContact> lc(kF);
+            for (int i = 0; i < kF; ++i) {
+              lc[static_cast<size_t>(i)].position_m = t[i];
+              lc[static_cast<size_t>(i)].normal = u[i];
+              lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
+            }
+            fz = grasp::wrench_balance(lc, {}, o, fo);
+            if (fz.feasible) break;
+          }
+          if (!fz.feasible) continue;
+          ++n_balance;
+          c.center = o;
+          c.score = opt.normal_contact_weight * facing;
+          for (int i = 0; i < kF; ++i) {
+            const FingerChain& ch = fingers[i].chain;
+            c.score += norm2(c.beta[i], ch.base_min, ch.base_max);
+            for (int k = 0; k < ch.n; ++k)
+              c.score += norm2(c.theta[i][k], ch.joint_min[k], ch.joint_max[k]);
+          }
+          out.push_back(c);
+        }
+      }
+  std::sort(out.begin(), out.end(),
+            [](const GraspCandidate& a, const GraspCandidate& b) { return a.score < b.score; });
+  GraspSearch search;
+  search.candidates = std::move(out);
+  search.counts = {n_total, n_reach, n_palm, n_pad, n_servo, n_balance, opt.pad_half_angle_deg,
+                   P.mu};
+  return search;
+}
+
+}  // namespace foldhand::model::inhand

@@ -1,0 +1,196 @@
+// The in-hand simulator's parts (model/inhand/): the state view's layout, the contact law
+// against its closed forms, the templated dorsal-spring torque against the statics' double one
+// and a finite difference, and the no-grasp outcome's counts and reasons.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
+#include "model/inhand/contact_law.hpp"
+#include "model/inhand/inhand_simulation.hpp"
+#include "model/inhand/state_view.hpp"
+#include "model/statics/dorsal_spring.hpp"
+
+namespace ih = foldhand::model::inhand;
+
+// Every unknown has one slot and every slot one unknown: the named accessors tile the vector.
+TEST(InHandParts, StateViewNamesEverySlotOnce) {
+  ih::StateVector x{};
+  const ih::StateView<double> v(x.data());
+  std::set<const double*> seen;
+  auto add = [&](const double& r) {
+    EXPECT_TRUE(seen.insert(&r).second) << "slot " << (&r - x.data()) << " named twice";
+  };
+  for (int j = 0; j < 3; ++j) add(v.center(j));
+  for (int j = 0; j < 3; ++j) add(v.rotation()[j]);
+  for (int i = 0; i < ih::kF; ++i) {
+    add(v.base(i));
+    for (int k = 0; k < foldhand::model::kMaxPhalanges; ++k) {
+      add(v.joint(i, k));
+      EXPECT_EQ(&v.joint(i, k), v.joints(i) + k);
+    }
+    add(v.tension(i));
+  }
+  EXPECT_EQ(seen.size(), x.size());
+  // The residual rows follow the same layout (one row per unknown).
+  const ih::ResidualView<double> r(x.data());
+  EXPECT_EQ(&r.base_torque(1), &v.base(1));
+  EXPECT_EQ(&r.joint_torque(2, 3), &v.joint(2, 3));
+  EXPECT_EQ(&r.tendon(0), &v.tension(0));
+  // A Jet view reads the same slots.
+  using J = ceres::Jet<double, 2>;
+  std::array<J, ih::kEqVars> xj{};
+  xj[static_cast<size_t>(&v.tension(2) - x.data())] = J(7.0);
+  EXPECT_EQ(ih::StateView<const J>(xj.data()).tension(2).a, 7.0);
+}
+
+// Normal force: the softplus k_n w ln(1 + e^{δ/w}), k_n w ln 2 at δ = 0 and k_n δ deep in; the
+// tangential spring k_t s_t inside the cone, capped at μ F_n far past it; the point on the sphere.
+TEST(InHandParts, ContactLawMatchesItsClosedForms) {
+  ih::ContactParams P;
+  P.r = 0.03;
+  P.k_n = 2000;
+  P.k_t = 1000;
+  P.mu = 0.8;
+  const Eigen::Vector3d o(0, 0, 0.1);
+  const double w[3] = {0, 0, 0};
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const double kw = P.k_n * ih::kContactWidth;
+  // At δ = 0, anchor at the pad: no shear.
+  const Eigen::Vector3d t0 = o + Eigen::Vector3d(P.r, 0, 0);
+  auto c = ih::eval_contact(P, o, w, I, t0 - o, t0);
+  EXPECT_NEAR(c.f_n, kw * std::log(2.0), 1e-12);
+  EXPECT_NEAR(c.f_t.norm(), 0, 1e-15);
+  EXPECT_NEAR((c.point - o).norm(), P.r, 1e-15);
+  // 1 mm deep (δ/w = 200): k_n δ.
+  const Eigen::Vector3d t1 = o + Eigen::Vector3d(P.r - 1e-3, 0, 0);
+  c = ih::eval_contact(P, o, w, I, Eigen::Vector3d(P.r, 0, 0), t1);
+  EXPECT_NEAR(c.f_n, P.k_n * 1e-3, 1e-12);
+  EXPECT_NEAR((c.force + c.outward * c.f_n).norm(), 0, 1e-12);  // pushes the object away
+  // Anchor 0.01 mm away along y: shear k_t s (ratio 0.0125 of the cone: the smooth cap is exact
+  // to ~1e-16), along +y from the anchor to the pad.
+  const Eigen::Vector3d a_small = Eigen::Vector3d(P.r, -1e-5, 0).normalized() * P.r;
+  c = ih::eval_contact(P, o, w, I, a_small, t1);
+  const Eigen::Vector3d s = t1 - (o + a_small);
+  const Eigen::Vector3d s_t = s - c.outward * s.dot(c.outward);
+  EXPECT_NEAR((c.f_t - P.k_t * s_t).norm(), 0, 1e-12);
+  EXPECT_FALSE(c.saturated);
+  // Anchor 10 mm away: past the cone by a ratio q = k_t|s_t|/(μ F_n) ≈ 6, sliding; the smooth
+  // cap q/(1 + q⁸)^(1/8) is within q⁻⁸/8 of the sharp one, μ F_n.
+  const Eigen::Vector3d a_far = Eigen::Vector3d(P.r, -1e-2, 0).normalized() * P.r;
+  c = ih::eval_contact(P, o, w, I, a_far, t1);
+  const Eigen::Vector3d s_far = t1 - (o + a_far);
+  const double q = P.k_t * (s_far - c.outward * s_far.dot(c.outward)).norm() / (P.mu * c.f_n);
+  ASSERT_GT(q, 3);
+  EXPECT_LE(c.f_t.norm(), P.mu * c.f_n);
+  EXPECT_NEAR(c.f_t.norm(), P.mu * c.f_n, P.mu * c.f_n * std::pow(q, -8) / 8 * 1.01);
+  EXPECT_TRUE(c.saturated);
+  // Stop plates: zero inside the range, k·overshoot against it outside.
+  EXPECT_EQ(ih::stop_torque(2.0, -0.1, 0.1, 0.05), 0.0);
+  EXPECT_DOUBLE_EQ(ih::stop_torque(2.0, -0.1, 0.1, 0.3), -0.4);
+  EXPECT_DOUBLE_EQ(ih::stop_torque(2.0, -0.1, 0.1, -0.2), 0.2);
+}
+
+// One dorsal-spring torque for double and Jet: the Jet's value is the double API's (to an ulp:
+// a Jet divides by multiplying with the reciprocal) and its derivative the central difference
+// of it, on both branches of Eq. 3.
+TEST(InHandParts, TemplatedDorsalTorqueIsTheStaticsOne) {
+  const foldhand::model::Hand h = foldhand::model::default_hand();
+  using J = ceres::Jet<double, 1>;
+  int checked = 0;
+  for (const auto& f : h.fingers)
+    for (const auto& ph : f.phalanges) {
+      const auto& s = ph.dorsal;
+      const double gc = foldhand::model::dorsal_contact_angle(s);
+      for (double g : {-0.2, 0.1, 0.5, gc - 0.05, gc + 0.05, 1.2, 1.5}) {
+        const double d = foldhand::model::dorsal_spring_torque(s, g);
+        const J j = foldhand::model::dorsal_spring_torque(s, J(g, 0));
+        EXPECT_NEAR(j.a, d, 4e-16 * std::abs(d));
+        const double hstep = 1e-7;
+        const double fd = (foldhand::model::dorsal_spring_torque(s, g + hstep) -
+                           foldhand::model::dorsal_spring_torque(s, g - hstep)) /
+                          (2 * hstep);
+        EXPECT_NEAR(j.v[0], fd, 1e-6 * (1 + std::abs(fd)));
+        ++checked;
+      }
+    }
+  EXPECT_GT(checked, 0);
+}
+
+// No grasp is an outcome with its counts, not an exception: on the built-in hand (no tripod:
+// its thumb never faces index and middle, model/inhand/README.md) the counts fall along the
+// criteria to 0 balanced, nothing is tried, and simulate_inhand's exception carries the same
+// sentence (the second route).
+TEST(InHandParts, NoGraspIsAnOutcomeWithItsCounts) {
+  const foldhand::model::Hand h = foldhand::model::default_hand();
+  const ih::InHandOptions opt;
+  const ih::InHandOutcome o = ih::run_inhand(h, {0.065, 0.011}, opt);
+  ASSERT_FALSE(o.grasped());
+  const ih::GraspSearchCounts& c = o.no_grasp.search;
+  EXPECT_EQ(c.placements,
+            2 * opt.grasp_grid_thumb * opt.grasp_grid_fingers * opt.grasp_grid_fingers);
+  const int chain[] = {c.placements, c.touching,     c.clear_palm,
+                       c.on_pads,    c.servo_margin, c.balanced};
+  for (int i = 1; i < 6; ++i) EXPECT_LE(chain[i], chain[i - 1]) << i;
+  EXPECT_EQ(c.balanced, 0);
+  EXPECT_EQ(o.no_grasp.tried, 0);
+  EXPECT_TRUE(o.no_grasp.losses.empty());
+  EXPECT_EQ(c.friction_mu, h.contact.friction_mu);
+  // The sentence states each count beside its criterion.
+  const std::string m = o.no_grasp.message();
+  EXPECT_EQ(m.rfind("no tripod fingertip grasp of a 65", 0), 0u) << m;
+  const std::regex counts(
+      "([0-9]+) candidate placements, ([0-9]+) touch the sphere with all three pads, ([0-9]+) "
+      "clear the palm, ([0-9]+) touch within ([0-9]+) deg of the pad normals, ([0-9]+) leave the "
+      "thumb servo its margin, ([0-9]+) are balanced within the friction cones");
+  std::smatch mc;
+  ASSERT_TRUE(std::regex_search(m, mc, counts)) << m;
+  const int stated[] = {std::stoi(mc[1]), std::stoi(mc[2]), std::stoi(mc[3]),
+                        std::stoi(mc[4]), std::stoi(mc[6]), std::stoi(mc[7])};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(stated[i], chain[i]) << i << ": " << m;
+  EXPECT_EQ(std::stoi(mc[5]), static_cast<int>(opt.pad_half_angle_deg));
+  try {
+    ih::simulate_inhand(h, {0.065, 0.011}, opt);
+    ADD_FAILURE() << "simulate_inhand found a grasp run_inhand did not";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(m, e.what());
+  }
+  // Bad input is still refused as such.
+  EXPECT_THROW(ih::run_inhand(h, {0.0, 0.011}, opt), std::invalid_argument);
+}
+
+// Candidates that exist but are lost in stage G: one reason per candidate tried (here every one
+// gives up on a tiny solve budget); a Table III row without a grasp notes the outcome's message.
+TEST(InHandParts, StageGLossesAreListedPerCandidate) {
+  const foldhand::model::Hand h = foldhand::model::load_hand_file(
+      std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/tripod_thumb.yaml");
+  ih::InHandOptions opt;
+  opt.solve_budget = 100;  // 50 solves for stage G
+  const ih::InHandOutcome o = ih::run_inhand(h, {0.065, 0.011}, opt);
+  ASSERT_FALSE(o.grasped());
+  EXPECT_GT(o.no_grasp.search.balanced, 0);
+  EXPECT_GE(o.no_grasp.tried, 1);
+  ASSERT_EQ(o.no_grasp.losses.size(), static_cast<size_t>(o.no_grasp.tried));
+  EXPECT_NE(o.no_grasp.losses.back().find("gave up after 50 equilibrium solves in stage G"),
+            std::string::npos)
+      << o.no_grasp.losses.back();
+  const std::string m = o.no_grasp.message();
+  EXPECT_NE(m.find("the " + std::to_string(o.no_grasp.tried) + " nearest mid-range tried"),
+            std::string::npos)
+      << m;
+  const foldhand::model::Hand d = foldhand::model::default_hand();
+  const auto objects = ih::table3_objects();
+  const auto rows = ih::inhand_table3(d, opt);
+  ASSERT_EQ(rows.size(), objects.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const ih::InHandOutcome no = ih::run_inhand(d, objects[i].object, opt);
+    ASSERT_FALSE(no.grasped()) << rows[i].name;
+    EXPECT_EQ(rows[i].note, no.no_grasp.message());
+    EXPECT_FALSE(rows[i].simulated);
+  }
+}

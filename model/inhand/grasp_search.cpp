@@ -153,9 +153,85 @@ int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eig
   return 2;
 }
 
+namespace {
+
+// Thumb grid: points of its free closing path, evenly spaced in tendon tension between the
+// tension that starts to lift the first joint off its stop and the one that closes them all.
+struct ThumbGrid {
+  std::vector<std::array<double, kMaxPhalanges>> postures;
+  std::vector<double> tensions;
+  bool springs = false;  // any dorsal spring: the postures lie on the free closing path
+};
+
+ThumbGrid thumb_grid(const FingerModel& th, const InHandOptions& opt) {
+  ThumbGrid g;
+  double t_lo = kNoExcursionLimit, t_hi = 0;
+  for (int k = 0; k < th.chain.n; ++k) {
+    const Phalanx& ph = th.finger->phalanges[static_cast<size_t>(k)];
+    if (!(ph.tendon_moment_arm_m > 0)) continue;
+    g.springs = g.springs || ph.dorsal.rate_n_per_m > 0;
+    t_lo = std::min(t_lo, std::max(0.0, -dorsal_spring_torque(ph.dorsal, th.chain.joint_min[k])) /
+                              ph.tendon_moment_arm_m);
+    t_hi = std::max(
+        t_hi, -dorsal_spring_torque(ph.dorsal, th.chain.joint_max[k]) / ph.tendon_moment_arm_m);
+  }
+  const int nt = std::max(2, opt.grasp_grid_thumb);
+  for (int j = 1; j <= nt; ++j) {
+    const double s = double(j) / (nt + 1);
+    if (g.springs && t_hi > t_lo) {
+      const double T = t_lo + s * (t_hi - t_lo);
+      g.postures.push_back(free_path(th, T));
+      g.tensions.push_back(T);
+    } else {  // no dorsal springs: any posture is free; spread them over the range
+      std::array<double, kMaxPhalanges> q{};
+      for (int k = 0; k < th.chain.n; ++k)
+        q[k] = th.chain.joint_min[k] + s * (th.chain.joint_max[k] - th.chain.joint_min[k]);
+      g.postures.push_back(q);
+      g.tensions.push_back(0);
+    }
+  }
+  return g;
+}
+
+// Normal forces: the thumb at its setpoint, index and middle any pair on a small grid (from
+// min_force_share to 3× the setpoint, plus the least-squares pair that best cancels the thumb);
+// the grasp exists if for one of them friction closes the wrench within the cones (object rows;
+// the compliant bases settle in the equilibrium of item 3: with β held at this start their rows
+// would over-determine the tangential forces).
+bool balanced_within_cones(const std::array<Eigen::Vector3d, kF>& t,
+                           const std::array<Eigen::Vector3d, kF>& u, const Eigen::Vector3d& o,
+                           double f_set, const InHandOptions& opt,
+                           const grasp::FeasibilityOptions& fo) {
+  Eigen::Matrix<double, 3, 2> A;
+  A << u[1], u[2];
+  Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
+  std::vector<Eigen::Vector2d> pairs;
+  for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt.min_force_share * f_set);
+  pairs.push_back(fl);
+  const int ng = 6;
+  for (int a = 0; a < ng; ++a)
+    for (int b2 = 0; b2 < ng; ++b2) {
+      const double lo = opt.min_force_share, hi = 3.0;
+      pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
+                         f_set * (lo + (hi - lo) * b2 / (ng - 1)));
+    }
+  grasp::Feasibility fz;
+  for (const Eigen::Vector2d& pr : pairs) {
+    std::vector<grasp::LoadedContact> lc(kF);
+    for (int i = 0; i < kF; ++i) {
+      lc[static_cast<size_t>(i)].position_m = t[i];
+      lc[static_cast<size_t>(i)].normal = u[i];
+      lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
+    }
+    fz = grasp::wrench_balance(lc, {}, o, fo);
+    if (fz.feasible) break;
+  }
+  return fz.feasible;
+}
+
+}  // namespace
+
 // The grid, the refinement of each start and the criteria, counted one by one for the report.
-// (≈ 170 lines: one pass over the grid with its criteria in order, kept together so each count
-// stands beside its test.)
 GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
                           const std::array<double, kF>& phi, const ContactParams& P,
                           const InHandOptions& opt) {
@@ -168,37 +244,11 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
   const double cos_pad = std::cos(opt.pad_half_angle_deg * kDeg);
   const double f_set = std::max(1e-3, hand.control.thumb_force_setpoint_n);
 
-  // Thumb grid: points of its free closing path, evenly spaced in tendon tension between the
-  // tension that starts to lift the first joint off its stop and the one that closes them all.
   const FingerModel& th = fingers[0];
-  double t_lo = kNoExcursionLimit, t_hi = 0;
-  bool springs = false;
-  for (int k = 0; k < th.chain.n; ++k) {
-    const Phalanx& ph = th.finger->phalanges[static_cast<size_t>(k)];
-    if (!(ph.tendon_moment_arm_m > 0)) continue;
-    springs = springs || ph.dorsal.rate_n_per_m > 0;
-    t_lo = std::min(t_lo, std::max(0.0, -dorsal_spring_torque(ph.dorsal, th.chain.joint_min[k])) /
-                              ph.tendon_moment_arm_m);
-    t_hi = std::max(
-        t_hi, -dorsal_spring_torque(ph.dorsal, th.chain.joint_max[k]) / ph.tendon_moment_arm_m);
-  }
-  std::vector<std::array<double, kMaxPhalanges>> thumb_postures;
-  std::vector<double> thumb_tension;
-  const int nt = std::max(2, opt.grasp_grid_thumb);
-  for (int j = 1; j <= nt; ++j) {
-    const double s = double(j) / (nt + 1);
-    if (springs && t_hi > t_lo) {
-      const double T = t_lo + s * (t_hi - t_lo);
-      thumb_postures.push_back(free_path(th, T));
-      thumb_tension.push_back(T);
-    } else {  // no dorsal springs: any posture is free; spread them over the range
-      std::array<double, kMaxPhalanges> q{};
-      for (int k = 0; k < th.chain.n; ++k)
-        q[k] = th.chain.joint_min[k] + s * (th.chain.joint_max[k] - th.chain.joint_min[k]);
-      thumb_postures.push_back(q);
-      thumb_tension.push_back(0);
-    }
-  }
+  const ThumbGrid grid = thumb_grid(th, opt);
+  const bool springs = grid.springs;
+  const std::vector<std::array<double, kMaxPhalanges>>& thumb_postures = grid.postures;
+  const std::vector<double>& thumb_tension = grid.tensions;
   // Index and middle: the same fraction of every joint's range (their servos set the posture).
   std::vector<double> fractions;
   const int nf = std::max(1, opt.grasp_grid_fingers);
@@ -266,37 +316,7 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
             exc += th.finger->phalanges[static_cast<size_t>(k)].tendon_moment_arm_m * c.theta[0][k];
           if (exc > max_excursion) continue;
           ++n_servo;
-          // Normal forces: the thumb at its setpoint, index and middle any pair on a small
-          // grid (from min_force_share to 3× the setpoint, plus the least-squares pair that
-          // best cancels the thumb); the grasp exists if for one of them friction closes the
-          // wrench within the cones (object rows; the compliant bases settle in the
-          // equilibrium of item 3: with β held at this start their rows would over-determine
-          // the tangential forces).
-          Eigen::Matrix<double, 3, 2> A;
-          A << u[1], u[2];
-          Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
-          std::vector<Eigen::Vector2d> pairs;
-          for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt.min_force_share * f_set);
-          pairs.push_back(fl);
-          const int ng = 6;
-          for (int a = 0; a < ng; ++a)
-            for (int b2 = 0; b2 < ng; ++b2) {
-              const double lo = opt.min_force_share, hi = 3.0;
-              pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
-                                 f_set * (lo + (hi - lo) * b2 / (ng - 1)));
-            }
-          grasp::Feasibility fz;
-          for (const Eigen::Vector2d& pr : pairs) {
-            std::vector<grasp::LoadedContact> lc(kF);
-            for (int i = 0; i < kF; ++i) {
-              lc[static_cast<size_t>(i)].position_m = t[i];
-              lc[static_cast<size_t>(i)].normal = u[i];
-              lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
-            }
-            fz = grasp::wrench_balance(lc, {}, o, fo);
-            if (fz.feasible) break;
-          }
-          if (!fz.feasible) continue;
+          if (!balanced_within_cones(t, u, o, f_set, opt, fo)) continue;
           ++n_balance;
           c.center = o;
           c.score = opt.normal_contact_weight * facing;

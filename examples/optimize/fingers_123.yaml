@@ -29,6 +29,8 @@ algorithm:
   local_evaluations: 30
   seed: 1
 sampling:
-  samples: 16384
+  # 65536, not 16384: at 16384 postures an evaluation sees ~22 grasps of (1,2,3) and the search
+  # fits its point set (optimize/README.md, "Out of sample"); at 65536 its gain holds out of sample.
+  samples: 65536
   seed: 1
   replicates: 4

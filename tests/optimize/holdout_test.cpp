@@ -5,8 +5,8 @@
 // the metric function at the recorded seeds directly, and the statistics by their textbook
 // formulas; an objective of pure noise (nothing to find) must show an in-sample gain — the
 // search picks the luckiest design on its own point set — and none out of sample; and the
-// shipped example examples/optimize/fingers_123.yaml, on a reduced search budget but the example's
-// own sampling, must keep its gain out of sample.
+// shipped example examples/optimize/fingers_123.yaml, with its own budget and sampling, must keep
+// its gain out of sample.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -249,31 +249,23 @@ TEST(Holdout, ASpecAsksForAtLeastFourSets) {
                foldhand::InputError);
 }
 
-// The shipped example on a reduced search budget (half its evaluations; no replicates,
-// sensitivities or sizing, which do not change the optimum) but its own sampling: 16384 postures
-// per evaluation, seed 1, the default 4 hold-out sets. The gain must hold out of sample: the
-// optimum beats the start on the hold-out sets by more than 2 combined SE, and the in-sample gain
-// is not more than 3 one-set sds above the hold-out gain (what the search's selection on one point
-// set could add by chance).
+// The shipped example, its own budget and sampling (no replicates, sensitivities or sizing, which
+// do not change the optimum): the optimum beats the start on the hold-out sets by more than 2
+// combined SE, and the in-sample gain is not more than 3 one-set sds above the hold-out gain (what
+// the search's selection on one point set could add by chance).
 //
-// DISABLED: the example as shipped does not pass (a finding, optimize/README.md "Out of sample").
-// 16384 postures give about 22 grasp instances for Ω = (1,2,3) folding, so one evaluation's
-// objective has an sd of 0.25–0.5 (of 3) and designs barely share it (the paired SE is no smaller
-// than the unpaired one): the search picks the design its point set favours. Measured, in sample
-// → out of sample: this test +0.83 → −0.03 ± 0.54 (paired SE 0.05) on the shared tree of
-// 17 Dec 14:45 (issue 18 aim 4's estimator in progress); the same budget at 1736c2a +0.47 →
-// −0.05 ± 0.19 (out of sample = the replicate seeds 2–5); at 65536 postures +0.10 → +0.10 ± 0.07
-// (no overfitting, little found), and the full budget at 65536 +0.63 → +0.78 ± 0.08 (holds; 102 s).
-// Run it with --gtest_also_run_disabled_tests once the example samples enough grasps.
-TEST(Holdout, DISABLED_TheGainOfTheFingers123ExampleHoldsOutOfSample) {
+// The example samples 65536 postures per evaluation because at 16384 it did not pass (the finding
+// in optimize/README.md "Out of sample"): about 22 grasp instances for Ω = (1,2,3) folding, an sd
+// of 0.25–0.5 (of 3) per evaluation that designs barely share, so the half-budget search picked
+// the design its point set favoured (+0.47 in sample → −0.12 ± 0.14 out). At 65536 the shipped
+// budget measured +0.63 → +0.71 ± 0.065 (tree of 17 Dec 15:31).
+TEST(Holdout, TheGainOfTheFingers123ExampleHoldsOutOfSample) {
   const fm::Hand hand = fm::default_hand();
   const std::string path = std::string(FOLDHAND_SOURCE_DIR) + "/examples/optimize/fingers_123.yaml";
   fo::OptimizationSpec spec =
       fo::parse_optimization_spec(foldhand::io::read_file(path), path, hand);
-  ASSERT_EQ(spec.sampling.samples, 16384u);
+  ASSERT_EQ(spec.sampling.samples, 65536u);
   ASSERT_EQ(spec.sampling.holdout_factor, 4);
-  spec.algorithm.global_evaluations = 30;
-  spec.algorithm.local_evaluations = 15;
   spec.sampling.replicates = 0;
   spec.sensitivity.enabled = false;
   fo::OptimizeOptions o;
@@ -282,8 +274,7 @@ TEST(Holdout, DISABLED_TheGainOfTheFingers123ExampleHoldsOutOfSample) {
   const auto& h = r.holdout;
   ASSERT_TRUE(h.error.empty()) << h.error;
   std::cout << foldhand::studies::holdout_summary_text(spec, r);
-  EXPECT_EQ(h.samples, 4 * 16384u);
-  EXPECT_GT(h.objective.gain, 0);
+  EXPECT_EQ(h.samples, 4 * 65536u);
   EXPECT_GT(h.objective.gain, 2 * h.objective.gain_se) << "the gain does not hold out of sample";
   EXPECT_TRUE(h.holds);
   EXPECT_LE(h.objective.in_sample_gain - h.objective.gain, 3 * h.objective.one_set_sd)
@@ -291,26 +282,3 @@ TEST(Holdout, DISABLED_TheGainOfTheFingers123ExampleHoldsOutOfSample) {
 }
 
 }  // namespace
-
-// The remedy the finding above points to, as a slow check (≈ 70 s on two loaded cores, so
-// DISABLED like the test above): the example's own search budget (no replicates, sensitivities or
-// sizing) with 4× its postures per evaluation. The same criteria. Measured on the tree of 17 Dec
-// 15:31: in sample +0.63 → hold-out +0.71 ± 0.065 (η +21 %, MSSV +22 %, MVM +34 % out of sample).
-TEST(Holdout, DISABLED_TheFingers123SearchAtFourTimesThePosturesHoldsOutOfSample) {
-  const fm::Hand hand = fm::default_hand();
-  const std::string path = std::string(FOLDHAND_SOURCE_DIR) + "/examples/optimize/fingers_123.yaml";
-  fo::OptimizationSpec spec =
-      fo::parse_optimization_spec(foldhand::io::read_file(path), path, hand);
-  spec.sampling.samples *= 4;
-  spec.sampling.replicates = 0;
-  spec.sensitivity.enabled = false;
-  fo::OptimizeOptions o;
-  o.progress = false;
-  const auto r = fo::run_optimization(hand, spec, fo::grasp_metric_function(hand, spec), o);
-  const auto& h = r.holdout;
-  ASSERT_TRUE(h.error.empty()) << h.error;
-  std::cout << foldhand::studies::holdout_summary_text(spec, r);
-  EXPECT_GT(h.objective.gain, 2 * h.objective.gain_se) << "the gain does not hold out of sample";
-  EXPECT_TRUE(h.holds);
-  EXPECT_LE(h.objective.in_sample_gain - h.objective.gain, 3 * h.objective.one_set_sd);
-}

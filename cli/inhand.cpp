@@ -20,6 +20,7 @@ namespace {
 using namespace foldhand;
 namespace ih = foldhand::model::inhand;
 constexpr double kRadToDeg = 180.0 / M_PI;
+const char* const names[ih::kInHandFingers] = {"thumb", "index", "middle"};
 
 struct InHandCliOptions {
   double diameter_mm = 0;
@@ -34,6 +35,75 @@ struct InHandCliOptions {
 
 nlohmann::ordered_json vec_json(const Eigen::Vector3d& v, double scale) {
   return nlohmann::ordered_json::array({v.x() * scale, v.y() * scale, v.z() * scale});
+}
+
+// The --json document: the run's figures, the model's parameters and every recorded step.
+nlohmann::ordered_json result_json(const InHandCliOptions& o, const cli::HandInput& in,
+                                   const ih::InHandOptions& opt, const ih::InHandResult& r) {
+  const model::Hand& h = in.hand;
+  nlohmann::ordered_json j;
+  j["version"] = kVersion;
+  j["hand_file"] = in.source;
+  j["hand_sha256"] = in.sha256;
+  j["diameter_mm"] = o.diameter_mm;
+  j["mass_g"] = o.mass_g;
+  j["steps_requested"] = o.steps;
+  j["completed"] = r.completed;
+  if (!r.completed) j["lost_reason"] = r.lost_reason;
+  j["snaps"] = r.snaps;
+  j["rotation_deg"] = r.rotation_rad * kRadToDeg;
+  j["translation_mm"] = r.translation_norm_m * 1e3;
+  j["translation_vector_mm"] = vec_json(r.translation_m, 1e3);
+  j["thumb_force_setpoint_n"] = h.control.thumb_force_setpoint_n;
+  j["friction_mu"] = h.contact.friction_mu;
+  j["model"] = {{"skin_normal_stiffness_n_per_m", opt.skin_normal_stiffness_n_per_m},
+                {"skin_shear_ratio", opt.skin_shear_ratio},
+                {"base_stop_stiffness_nm_per_rad", opt.base_stop_stiffness_nm_per_rad},
+                {"sensor_sensitivity_us_per_n", opt.sensor_sensitivity_us_per_n},
+                {"passive_fingers", opt.passive_fingers},
+                {"substeps", opt.substeps},
+                {"pd_periods", opt.pd_periods},
+                {"grasp_periods", opt.grasp_periods},
+                {"gravity_direction", vec_json(opt.gravity_direction, 1.0)},
+                {"residual_tolerance_n", opt.residual_tolerance_n}};
+  j["grasp_center_mm"] = vec_json(r.grasp.center_m, 1e3);
+  j["max_residual_n"] = r.max_residual_n;
+  j["solves"] = r.solves;
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  for (const auto& s : r.steps) {
+    nlohmann::ordered_json js;
+    js["step"] = s.step;
+    js["palm_fraction"] = s.palm_fraction;
+    js["palm_servo_deg"] = s.palm_servo_rad * kRadToDeg;
+    js["thumb_frame_deg"] = s.thumb_frame_rad * kRadToDeg;
+    js["index_frame_deg"] = s.index_frame_rad * kRadToDeg;
+    js["rotation_deg"] = s.rotation_rad * kRadToDeg;
+    js["translation_mm"] = s.translation_norm_m * 1e3;
+    js["translation_vector_mm"] = vec_json(s.translation_m, 1e3);
+    for (int i = 0; i < ih::kInHandFingers; ++i) {
+      const auto& f = s.fingers[i];
+      js["contact_forces_n"][names[i]] = vec_json(f.force_n, 1.0);
+      js["normal_force_n"][names[i]] = f.normal_force_n;
+      js["tangential_force_n"][names[i]] = f.tangential_force_n;
+      js["sliding"][names[i]] = f.sliding;
+      js["base_angle_deg"][names[i]] = f.base_angle_rad * kRadToDeg;
+      auto& ja = js["joint_angles_deg"][names[i]];
+      ja = nlohmann::ordered_json::array();
+      for (int k = 0; k < static_cast<int>(h.fingers[static_cast<size_t>(i)].phalanges.size()); ++k)
+        ja.push_back(f.joint_angles_rad[static_cast<size_t>(k)] * kRadToDeg);
+      js["tendon_tension_n"][names[i]] = f.tendon_tension_n;
+      js["contact_point_mm"][names[i]] = vec_json(f.contact_point_m, 1e3);
+    }
+    js["thumb_command"] = s.thumb_command_rad * kRadToDeg;
+    js["thumb_command_unit"] = "deg";
+    js["thumb_sensed_force_n"] = s.thumb_sensed_force_n;
+    js["force_held"] = s.force_held;
+    js["residual_n"] = s.residual_n;
+    js["max_cone_ratio"] = s.max_cone_ratio;
+    steps.push_back(js);
+  }
+  j["steps"] = steps;
+  return j;
 }
 
 void run(const InHandCliOptions& o) {
@@ -65,77 +135,13 @@ void run(const InHandCliOptions& o) {
     throw InputError("", 0, "--mass-g",
                      "the fingertip grasp cannot hold this object at the thumb force setpoint (" +
                          r.lost_reason + ")");
-  const char* names[ih::kInHandFingers] = {"thumb", "index", "middle"};
   // The plot first: if gnuplot fails, the command fails before any output is written.
   if (!o.plot.empty())
     ih::plot_inhand({{ih::inhand_series_label(obj, r.steps, r.completed), r.steps}}, o.plot,
                     "In-hand rotation, " + h.name);
 
   if (o.json) {
-    nlohmann::ordered_json j;
-    j["version"] = kVersion;
-    j["hand_file"] = in.source;
-    j["hand_sha256"] = in.sha256;
-    j["diameter_mm"] = o.diameter_mm;
-    j["mass_g"] = o.mass_g;
-    j["steps_requested"] = o.steps;
-    j["completed"] = r.completed;
-    if (!r.completed) j["lost_reason"] = r.lost_reason;
-    j["snaps"] = r.snaps;
-    j["rotation_deg"] = r.rotation_rad * kRadToDeg;
-    j["translation_mm"] = r.translation_norm_m * 1e3;
-    j["translation_vector_mm"] = vec_json(r.translation_m, 1e3);
-    j["thumb_force_setpoint_n"] = h.control.thumb_force_setpoint_n;
-    j["friction_mu"] = h.contact.friction_mu;
-    j["model"] = {{"skin_normal_stiffness_n_per_m", opt.skin_normal_stiffness_n_per_m},
-                  {"skin_shear_ratio", opt.skin_shear_ratio},
-                  {"base_stop_stiffness_nm_per_rad", opt.base_stop_stiffness_nm_per_rad},
-                  {"sensor_sensitivity_us_per_n", opt.sensor_sensitivity_us_per_n},
-                  {"passive_fingers", opt.passive_fingers},
-                  {"substeps", opt.substeps},
-                  {"pd_periods", opt.pd_periods},
-                  {"grasp_periods", opt.grasp_periods},
-                  {"gravity_direction", vec_json(opt.gravity_direction, 1.0)},
-                  {"residual_tolerance_n", opt.residual_tolerance_n}};
-    j["grasp_center_mm"] = vec_json(r.grasp.center_m, 1e3);
-    j["max_residual_n"] = r.max_residual_n;
-    j["solves"] = r.solves;
-    nlohmann::ordered_json steps = nlohmann::ordered_json::array();
-    for (const auto& s : r.steps) {
-      nlohmann::ordered_json js;
-      js["step"] = s.step;
-      js["palm_fraction"] = s.palm_fraction;
-      js["palm_servo_deg"] = s.palm_servo_rad * kRadToDeg;
-      js["thumb_frame_deg"] = s.thumb_frame_rad * kRadToDeg;
-      js["index_frame_deg"] = s.index_frame_rad * kRadToDeg;
-      js["rotation_deg"] = s.rotation_rad * kRadToDeg;
-      js["translation_mm"] = s.translation_norm_m * 1e3;
-      js["translation_vector_mm"] = vec_json(s.translation_m, 1e3);
-      for (int i = 0; i < ih::kInHandFingers; ++i) {
-        const auto& f = s.fingers[i];
-        js["contact_forces_n"][names[i]] = vec_json(f.force_n, 1.0);
-        js["normal_force_n"][names[i]] = f.normal_force_n;
-        js["tangential_force_n"][names[i]] = f.tangential_force_n;
-        js["sliding"][names[i]] = f.sliding;
-        js["base_angle_deg"][names[i]] = f.base_angle_rad * kRadToDeg;
-        auto& ja = js["joint_angles_deg"][names[i]];
-        ja = nlohmann::ordered_json::array();
-        for (int k = 0; k < static_cast<int>(h.fingers[static_cast<size_t>(i)].phalanges.size());
-             ++k)
-          ja.push_back(f.joint_angles_rad[static_cast<size_t>(k)] * kRadToDeg);
-        js["tendon_tension_n"][names[i]] = f.tendon_tension_n;
-        js["contact_point_mm"][names[i]] = vec_json(f.contact_point_m, 1e3);
-      }
-      js["thumb_command"] = s.thumb_command_rad * kRadToDeg;
-      js["thumb_command_unit"] = "deg";
-      js["thumb_sensed_force_n"] = s.thumb_sensed_force_n;
-      js["force_held"] = s.force_held;
-      js["residual_n"] = s.residual_n;
-      js["max_cone_ratio"] = s.max_cone_ratio;
-      steps.push_back(js);
-    }
-    j["steps"] = steps;
-    cli::emit(j.dump(2) + "\n", o.out);
+    cli::emit(result_json(o, in, opt, r).dump(2) + "\n", o.out);
     return;
   }
 

@@ -278,6 +278,11 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
     const std::string path = "inputs[" + std::to_string(i) + "]";
     set.input_files.push_back(r.str(inputs[i], path, "file"));
     set.input_sha256.push_back(r.str(inputs[i], path, "sha256"));
+    // Schema 1 hands these to every sensor's provenance, which schema 2 checks: check them here,
+    // or the file would be read but not re-read once written as schema 2 (fuzz_calibration_json).
+    const std::string& h = set.input_sha256.back();
+    if (v1 && (h.size() != 64 || h.find_first_not_of("0123456789abcdef") != std::string::npos))
+      r.fail(path + ".sha256", "expected 64 lower-case hex digits");
   }
   set.has_fit = root.contains("fit");
   if (root.contains("fit")) {

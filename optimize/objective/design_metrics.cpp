@@ -60,11 +60,20 @@ std::string metric_label(const MetricSpec& m) {
 MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const std::string& file,
                         const std::string& key, std::initializer_list<const char*> extra_keys) {
   const int line = node.Mark().line + 1;
+  // A key or value that must be a word: a mapping or list there (`[0, 2metric:, 3]`, `? [a]`)
+  // made as<std::string> throw YAML::TypedBadConversion (found by fuzz/fuzz_sweep_spec).
+  const auto text_of = [&](const YAML::Node& n, const std::string& at) {
+    if (n.IsMap() || n.IsSequence())
+      throw InputError(file, n.Mark().line + 1, at,
+                       "expected a name or a number, got a list or "
+                       "mapping");
+    return n.as<std::string>();
+  };
   if (!node.IsMap())
     throw InputError(file, line, key, "expected a mapping {metric: …, config: [...], palm: …}");
   MetricSpec m;
   if (!node["metric"]) throw InputError(file, line, key + ".metric", "missing");
-  const auto name = node["metric"].as<std::string>();
+  const auto name = text_of(node["metric"], key + ".metric");
   static const std::map<std::string, Metric> kNames = {
       {"eta", Metric::kEta},
       {"eta_voxel", Metric::kEtaVoxel},
@@ -83,7 +92,7 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
   m.metric = it->second;
   const bool inhand = is_inhand_metric(m.metric);
   for (const auto& kv : node) {
-    const auto k = kv.first.as<std::string>();
+    const auto k = text_of(kv.first, key);
     const bool extra =
         std::any_of(extra_keys.begin(), extra_keys.end(), [&](const char* e) { return k == e; });
     const bool known =
@@ -123,7 +132,8 @@ MetricSpec parse_metric(const YAML::Node& node, const model::Hand& hand, const s
                      "expected a list of finger names or numbers, e.g. [thumb, index, middle] "
                      "or [1, 2, 3]");
   std::string text;
-  for (size_t i = 0; i < cfg.size(); ++i) text += (i ? "," : "") + cfg[i].as<std::string>();
+  for (size_t i = 0; i < cfg.size(); ++i)
+    text += (i ? "," : "") + text_of(cfg[i], key + ".config[" + std::to_string(i) + "]");
   try {
     m.config.fingers = model::grasp::parse_finger_list(text, hand);
   } catch (const std::exception& e) {

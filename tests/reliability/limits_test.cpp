@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,9 @@
 #include <thread>
 
 #include "calibrate/log_reader.hpp"
+#include "model/hand/default_hand.hpp"
 #include "tests/support/cli_run.hpp"
+#include "tests/support/variant_hands.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -177,4 +180,55 @@ TEST(Limits, LargeLogReadInMemoryBoundedByItsData) {
               grown_mb, bound_mb);
   EXPECT_LT(grown_mb, bound_mb);
   fs::remove_all(dir);
+}
+
+// The largest hand a file may describe: 8 fingers of 4 phalanges (the default hand's five, each
+// given a fourth phalanx, and three more). Every command that sizes itself by the hand must take
+// it; the workspace's JSON names all eight fingers with finite volumes, and the hand's hull holds
+// each finger's (a hull of a union contains the hull of each part).
+TEST(Limits, EightFingersOfFourPhalanges) {
+  using namespace foldhand;
+  model::Hand h = model::default_hand();
+  h.name = "limits: eight fingers of four phalanges";
+  const char* src[] = {"ring", "little", "middle"};
+  for (int k = 0; k < 3; ++k) {
+    model::Finger f = h.fingers[static_cast<size_t>(h.finger_index(src[k]))];
+    model::Servo s = h.servos[static_cast<size_t>(h.servo_index(f.servo))];
+    f.name = "extra" + std::to_string(k + 1);
+    f.mount.position_m.x() -= 0.006 * (k + 1);
+    f.mount.position_m.y() -= 0.003 * (k + 1);
+    for (auto& ph : f.phalanges) ph.length_m *= 0.85;
+    f.servo = f.name + "_servo";
+    s.name = f.servo;
+    s.channel = static_cast<int>(h.servos.size());
+    h.servos.push_back(s);
+    model::Sensor n = h.sensors[0];
+    f.sensor = f.name + "_tip";
+    n.name = f.sensor;
+    n.finger = f.name;
+    h.sensors.push_back(n);
+    h.fingers.push_back(f);
+  }
+  for (auto& f : h.fingers)
+    while (f.phalanges.size() < 4) {
+      auto ph = f.phalanges.back();
+      ph.length_m *= 0.8;
+      f.phalanges.push_back(ph);
+    }
+  const std::string file = foldhand::testing::write_variant(h, "eight_by_four");
+  const auto v = foldhand::testing::run_cli("hand validate " + file);
+  ASSERT_EQ(v.status, 0) << v.out;
+  const auto w =
+      foldhand::testing::run_cli("workspace --hand " + file + " --samples 4096 --json", false);
+  ASSERT_EQ(w.status, 0) << w.out;
+  const auto j = nlohmann::json::parse(w.out);
+  ASSERT_EQ(j["fingers"].size(), 8u);
+  const double hand_hull = j["hull_volume_m3"].get<double>();
+  EXPECT_TRUE(std::isfinite(hand_hull));
+  for (const auto& f : j["fingers"]) {
+    const double v_f = f["hull_volume_m3"].get<double>();
+    EXPECT_TRUE(std::isfinite(v_f) && v_f >= 0) << f["name"];
+    EXPECT_LE(v_f, hand_hull * (1 + 1e-9)) << f["name"];
+  }
+  EXPECT_EQ(j["fingers"][7]["name"], "extra3");
 }

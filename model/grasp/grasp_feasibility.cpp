@@ -16,6 +16,42 @@ void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3
   e2 = n.cross(e1);
 }
 
+// The balance A t = w in the tangential forces t = (t_1 in its contact's basis, t_2, …): rows are
+// the object's force, its torque / L, and each base joint's torque / L; w collects the base
+// torques minus the normal forces' contributions. Written once for wrench_balance and for its
+// certified bound (wrench_dual_bound), which must be about the same problem. The tangent bases are
+// returned when e1/e2 are given. A and w must be zero on entry.
+template <class MatA, class VecW>
+void assemble_balance(const std::vector<LoadedContact>& contacts,
+                      const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                      double inv_l, MatA& A, VecW& w, Eigen::Vector3d* e1_out,
+                      Eigen::Vector3d* e2_out) {
+  for (int b = 0; b < static_cast<int>(bases.size()); ++b) w(6 + b) = bases[b].torque_nm * inv_l;
+  for (int k = 0; k < static_cast<int>(contacts.size()); ++k) {
+    const auto& c = contacts[static_cast<size_t>(k)];
+    Eigen::Vector3d e1, e2;
+    tangent_basis(c.normal, e1, e2);
+    if (e1_out) e1_out[k] = e1;
+    if (e2_out) e2_out[k] = e2;
+    const Eigen::Vector3d r = c.position_m - center;
+    const Eigen::Vector3d fn = c.normal_force_n * c.normal;
+    w.template segment<3>(0) -= fn;
+    w.template segment<3>(3) -= r.cross(fn) * inv_l;
+    for (int d = 0; d < 2; ++d) {
+      const Eigen::Vector3d e = d == 0 ? e1 : e2;
+      A.template block<3, 1>(0, 2 * k + d) = e;
+      A.template block<3, 1>(3, 2 * k + d) = r.cross(e) * inv_l;
+    }
+    if (c.finger >= 0) {
+      const auto& bj = bases[static_cast<size_t>(c.finger)];
+      const Eigen::Vector3d rb = c.position_m - bj.point_m;
+      w(6 + c.finger) -= bj.axis.dot(rb.cross(fn)) * inv_l;
+      for (int d = 0; d < 2; ++d)
+        A(6 + c.finger, 2 * k + d) = bj.axis.dot(rb.cross(d == 0 ? e1 : e2)) * inv_l;
+    }
+  }
+}
+
 }  // namespace
 
 // Proof that this bounds wrench_balance's residual from below (so rejecting on it removes only
@@ -115,30 +151,11 @@ double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
   // A and w exactly as wrench_balance builds them (the bound is about the same problem).
   Mat A = Mat::Zero(rows, 2 * nc);
   VecR w = VecR::Zero(rows);
-  for (int b = 0; b < static_cast<int>(bases.size()); ++b) w(6 + b) = bases[b].torque_nm * inv_l;
+  assemble_balance(contacts, bases, center, inv_l, A, w, nullptr, nullptr);
   std::array<double, kMaxCols / 2> cap{};
-  for (int k = 0; k < nc; ++k) {
-    const auto& c = contacts[static_cast<size_t>(k)];
-    Eigen::Vector3d e1, e2;
-    tangent_basis(c.normal, e1, e2);
-    cap[static_cast<size_t>(k)] = opt.friction_mu * std::max(0.0, c.normal_force_n);
-    const Eigen::Vector3d r = c.position_m - center;
-    const Eigen::Vector3d fn = c.normal_force_n * c.normal;
-    w.segment<3>(0) -= fn;
-    w.segment<3>(3) -= r.cross(fn) * inv_l;
-    for (int d = 0; d < 2; ++d) {
-      const Eigen::Vector3d e = d == 0 ? e1 : e2;
-      A.block<3, 1>(0, 2 * k + d) = e;
-      A.block<3, 1>(3, 2 * k + d) = r.cross(e) * inv_l;
-    }
-    if (c.finger >= 0) {
-      const auto& bj = bases[static_cast<size_t>(c.finger)];
-      const Eigen::Vector3d rb = c.position_m - bj.point_m;
-      w(6 + c.finger) -= bj.axis.dot(rb.cross(fn)) * inv_l;
-      for (int d = 0; d < 2; ++d)
-        A(6 + c.finger, 2 * k + d) = bj.axis.dot(rb.cross(d == 0 ? e1 : e2)) * inv_l;
-    }
-  }
+  for (int k = 0; k < nc; ++k)
+    cap[static_cast<size_t>(k)] =
+        opt.friction_mu * std::max(0.0, contacts[static_cast<size_t>(k)].normal_force_n);
   const double target = opt.tolerance * total;
   double best = 0;
   VecC g(2 * nc);
@@ -208,28 +225,8 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
   // contributions.
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, 2 * nc);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rows);
-  for (int b = 0; b < static_cast<int>(bases.size()); ++b) w(6 + b) = bases[b].torque_nm * inv_l;
   std::vector<Eigen::Vector3d> e1(nc), e2(nc);
-  for (int k = 0; k < nc; ++k) {
-    const auto& c = contacts[k];
-    tangent_basis(c.normal, e1[k], e2[k]);
-    const Eigen::Vector3d r = c.position_m - center;
-    const Eigen::Vector3d fn = c.normal_force_n * c.normal;
-    w.segment<3>(0) -= fn;
-    w.segment<3>(3) -= r.cross(fn) * inv_l;
-    for (int d = 0; d < 2; ++d) {
-      const Eigen::Vector3d e = d == 0 ? e1[k] : e2[k];
-      A.block<3, 1>(0, 2 * k + d) = e;
-      A.block<3, 1>(3, 2 * k + d) = r.cross(e) * inv_l;
-    }
-    if (c.finger >= 0) {
-      const auto& bj = bases[static_cast<size_t>(c.finger)];
-      const Eigen::Vector3d rb = c.position_m - bj.point_m;
-      w(6 + c.finger) -= bj.axis.dot(rb.cross(fn)) * inv_l;
-      for (int d = 0; d < 2; ++d)
-        A(6 + c.finger, 2 * k + d) = bj.axis.dot(rb.cross(d == 0 ? e1[k] : e2[k])) * inv_l;
-    }
-  }
+  assemble_balance(contacts, bases, center, inv_l, A, w, e1.data(), e2.data());
   const double target = opt.tolerance * out.total_normal_n;
   auto project = [&](Eigen::VectorXd& v) {
     for (int k = 0; k < nc; ++k) {

@@ -167,6 +167,11 @@ SweepParameter read_parameter(const YAML::Node& p, const std::string& key, bool 
   if (!(sp.min < sp.max))
     throw InputError(file, line_of(p["max"]), key + ".max",
                      "must be greater than min (fix a parameter in the hand file instead)");
+  // The design points are min + (max − min)·u: a range wider than the largest double (found by
+  // fuzzing: min −1e308, max 1e308) would make every point NaN.
+  if (!std::isfinite(sp.max - sp.min))
+    throw InputError(file, line_of(p["max"]), key + ".max",
+                     "max − min must be a finite number (the range overflows a double)");
   if (!sobol) {
     if (!p["steps"]) throw InputError(file, sp.line, key + ".steps", "missing (grid levels, ≥ 1)");
     const uint64_t steps = count(p["steps"], file, key + ".steps", 1);

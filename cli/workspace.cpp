@@ -32,13 +32,19 @@ void run(const WorkspaceCli& o) {
   w.threads = o.threads;
   w.voxel_size_m = o.voxel_mm * 1e-3;
   w.keep_points = !o.ply.empty() || !o.plot.empty();
+  const auto t0 = std::chrono::steady_clock::now();
   if (w.sampler == model::SamplerKind::kSobol) {
     const uint64_t per = w.samples / static_cast<uint64_t>(w.replicates);
     if (per & (per - 1))
       std::cerr << "foldhand workspace: note: " << per
                 << " samples per replicate is not a power of 2; Sobol' balance is best at 2^m\n";
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  // One line per finished block of samples (finger × replicate), so a run of 10^7 samples shows
+  // that it is moving; the hulls and voxel unions after the last block take a fraction of it.
+  w.progress = [&](int done, int total) {
+    std::fprintf(stderr, "foldhand workspace: %d/%d sample blocks done (%.0f s)\n", done, total,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  };
   const model::WorkspaceResult r = model::reachable_workspace(in.hand, w);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "foldhand workspace: %s, %llu samples per finger, %.2f s\n", o.state.c_str(),

@@ -75,6 +75,8 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set.
   std::vector<Block> blocks(static_cast<size_t>(n_fingers * R));
   BufferPool buffers;
+  std::mutex progress_mutex;
+  int blocks_done = 0;
   parallel_for(n_fingers * R, threads, [&](int b) {
     const int f = b / R, r = b % R;
     PostureSampler ps{&chains[f], opt.state, interp.get(),
@@ -109,10 +111,15 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     blk.voxels = voxel_keys(points, opt.voxel_size_m);
     if (opt.keep_points || blk.hull.degenerate) blk.points = points;
     buffers.give(std::move(points));
+    if (opt.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      opt.progress(++blocks_done, n_fingers * R);
+    }
   });
 
   WorkspaceResult result;
   result.options = opt;
+  result.options.progress = nullptr;  // the caller's callback, not a result
   result.fingers.resize(static_cast<size_t>(n_fingers));
   // Stage 2: per finger, all N samples (hull of the replicates' hull vertices is the hull of all
   // their points; voxel sets merge). Stage 3: the whole hand, per replicate, then for all samples.

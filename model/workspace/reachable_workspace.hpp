@@ -6,6 +6,7 @@
 // independent replicates (independent scrambles / streams) of N/R samples each.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct WorkspaceOptions {
   int palm_table_rows = 65;
   int threads = 0;           // 0: all hardware threads
   bool keep_points = false;  // keep the samples (for PLY export and plots)
+  // Called as each (finger, replicate) block of samples is done — from the worker threads, one
+  // call at a time — with the blocks done and their total: long runs show progress on stderr.
+  std::function<void(int done, int total)> progress;
 };
 
 struct VolumeEstimate {

@@ -232,3 +232,27 @@ TEST(Limits, EightFingersOfFourPhalanges) {
   }
   EXPECT_EQ(j["fingers"][7]["name"], "extra3");
 }
+
+// A long workspace run shows progress on stderr: one line per (finger, replicate) block, counted
+// up to the hand's own fingers × replicates (5 × 4 on the built-in hand, 3 × 2 on three fingers).
+TEST(Limits, WorkspaceShowsProgressPerSampleBlock) {
+  const std::string three = foldhand::testing::write_variant(
+      foldhand::testing::variant_three_fingers(), "progress_three_fingers");
+  for (const auto& [args, total] :
+       {std::pair{std::string("workspace --samples 4096 --replicates 4 --json"), 20},
+        std::pair{"workspace --samples 4096 --replicates 2 --json --hand " + three, 6}}) {
+    const auto r = foldhand::testing::run_cli(args, true);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.out;
+    size_t at = 0;
+    for (int k = 1; k <= total; ++k) {
+      const std::string line =
+          std::to_string(k) + "/" + std::to_string(total) + " sample blocks done";
+      const size_t found = r.out.find(line, at);
+      ASSERT_NE(found, std::string::npos) << args << ": no '" << line << "' in order\n" << r.out;
+      at = found;
+    }
+    EXPECT_EQ(r.out.find(std::to_string(total + 1) + "/" + std::to_string(total)),
+              std::string::npos)
+        << r.out;
+  }
+}

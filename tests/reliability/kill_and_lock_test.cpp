@@ -37,22 +37,10 @@ fs::path scratch(const std::string& tag) {
   return foldhand::testing::scratch_dir("rel_" + tag);
 }
 
-// Starts the CLI with `args` in folder `cwd` (when given), output discarded.
+using foldhand::testing::spawn_cli;
+// The CLI with `args` in folder `cwd` (when given), output discarded.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& cwd = {}) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(FOLDHAND_CLI));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(FOLDHAND_CLI, argv.data());
-    _exit(127);
-  }
-  return pid;
+  return spawn_cli(args, cwd);
 }
 
 int wait_exit(pid_t pid) {

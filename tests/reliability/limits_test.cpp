@@ -29,22 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Starts the CLI with `args`, stdout to `out`, stderr to `err`.
+// The CLI with `args`, stdout to `out`, stderr to `err`.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(FOLDHAND_CLI));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(FOLDHAND_CLI, argv.data());
-    _exit(127);
-  }
-  return pid;
+  return foldhand::testing::spawn_cli(args, {}, out, err);
 }
 
 // SIGINT to `pid`; waits up to `limit` for it to end. Returns the wait status, or -1 if it was

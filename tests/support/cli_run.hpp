@@ -1,6 +1,7 @@
 #pragma once
 // Running the built `foldhand` (FOLDHAND_CLI, defined for every test executable) from a test, and
 // reading a file whole: shared by the CLI tests of every area.
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace foldhand::testing {
 
@@ -29,6 +31,28 @@ inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// Starts the CLI with `args` (no shell) in folder `cwd` when given, stdout to `out` and stderr to
+// `err` (discarded by default), and returns at once: for the tests that signal or kill a run.
+inline pid_t spawn_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {},
+                       const std::filesystem::path& out = "/dev/null",
+                       const std::filesystem::path& err = "/dev/null") {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(FOLDHAND_CLI));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FOLDHAND_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 // A fresh, empty folder of the system's temporary directory, unique to this test process.

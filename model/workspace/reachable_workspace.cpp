@@ -9,6 +9,7 @@
 
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/hull_prefilter.hpp"
+#include "model/geometry/planar_hull.hpp"
 #include "model/geometry/voxel_volume.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/palm/palm_equilibrium.hpp"
@@ -57,6 +58,8 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   if (opt.samples < static_cast<uint64_t>(opt.replicates) * 4)
     throw std::invalid_argument("workspace: need at least 4 samples per replicate");
   if (!(opt.voxel_size_m > 0)) throw std::invalid_argument("workspace: voxel size must be > 0");
+  if (opt.stream_block < 1024)
+    throw std::invalid_argument("workspace: stream_block must be ≥ 1024 samples");
   const int threads = resolve_threads(opt.threads);
   const int n_fingers = static_cast<int>(hand.fingers.size());
   const int R = opt.replicates;
@@ -89,27 +92,52 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     // Sample buffers reused across blocks (at most one per thread): a fresh 1.5 MB vector per
     // block paid its page faults every time (≈ 12 % of a 2^18 run before issue 18).
     std::vector<Eigen::Vector3d> points = buffers.take();
-    points.resize(per_rep);
     constexpr uint64_t kChunk = 4096;
     std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
     double q[kMaxPhalanges + 2];
-    for (uint64_t start = 0; start < per_rep; start += kChunk) {
-      const uint64_t count = std::min(kChunk, per_rep - start);
-      sampler.fill(start, count, u.data());
-      for (uint64_t i = 0; i < count; ++i) {
-        ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
-        points[start + i] = fingertip_position(chains[f], q);
+    // A block longer than `stream_block` is drawn and reduced piece by piece, so memory does not
+    // grow with the sample count (issue 19, limits): the hull of the pieces' hull vertices (a
+    // flat piece: its 2-D hull's points) is the hull of all the samples, and voxel sets merge.
+    const uint64_t piece = std::min(per_rep, opt.stream_block);
+    std::vector<Eigen::Vector3d> carry;  // extreme points of the pieces drawn so far
+    for (uint64_t p0 = 0; p0 < per_rep; p0 += piece) {
+      const uint64_t n = std::min(piece, per_rep - p0);
+      points.resize(n);
+      for (uint64_t start = 0; start < n; start += kChunk) {
+        const uint64_t count = std::min(kChunk, n - start);
+        sampler.fill(p0 + start, count, u.data());
+        for (uint64_t i = 0; i < count; ++i) {
+          ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
+          points[start + i] = fingertip_position(chains[f], q);
+        }
+      }
+      for (const auto& p : points) {
+        blk.min_m = blk.min_m.cwiseMin(p);
+        blk.max_m = blk.max_m.cwiseMax(p);
+      }
+      if (n == per_rep) {
+        // The whole block at once. Qhull on the samples not provably interior
+        // (model/geometry/hull_prefilter.hpp): the same hull, a fraction of the points.
+        blk.hull = convex_hull_3d(hull_candidates(points));
+        blk.voxels = voxel_keys(points, opt.voxel_size_m);
+        if (opt.keep_points || blk.hull.degenerate) blk.points = points;
+        break;
+      }
+      blk.voxels = voxel_union({std::move(blk.voxels), voxel_keys(points, opt.voxel_size_m)});
+      ConvexHull3 h = convex_hull_3d(hull_candidates(points));
+      const std::vector<Eigen::Vector3d> ext =
+          h.degenerate ? planar_hull_points(points) : std::move(h.vertices);
+      carry.insert(carry.end(), ext.begin(), ext.end());
+      if (opt.keep_points) blk.points.insert(blk.points.end(), points.begin(), points.end());
+      if (carry.size() > piece) {  // keep the carried extremes bounded too
+        ConvexHull3 c = convex_hull_3d(carry);
+        carry = c.degenerate ? planar_hull_points(carry) : std::move(c.vertices);
+      }
+      if (p0 + n == per_rep) {
+        blk.hull = convex_hull_3d(carry);
+        if (blk.hull.degenerate && !opt.keep_points) blk.points = std::move(carry);
       }
     }
-    for (const auto& p : points) {
-      blk.min_m = blk.min_m.cwiseMin(p);
-      blk.max_m = blk.max_m.cwiseMax(p);
-    }
-    // Qhull on the samples not provably interior (model/geometry/hull_prefilter.hpp): the same
-    // hull, a fraction of the points.
-    blk.hull = convex_hull_3d(hull_candidates(points));
-    blk.voxels = voxel_keys(points, opt.voxel_size_m);
-    if (opt.keep_points || blk.hull.degenerate) blk.points = points;
     buffers.give(std::move(points));
     if (opt.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);

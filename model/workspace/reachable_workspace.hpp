@@ -27,6 +27,10 @@ struct WorkspaceOptions {
   int palm_table_rows = 65;
   int threads = 0;           // 0: all hardware threads
   bool keep_points = false;  // keep the samples (for PLY export and plots)
+  // Samples held in memory at once per (finger, replicate) block: a longer block is drawn and
+  // reduced in pieces of this many (the same hull and voxel set to rounding), so memory stays
+  // about 24 B × stream_block per thread whatever the sample count (issue 19, limits).
+  uint64_t stream_block = 1u << 20;
   // Called as each (finger, replicate) block of samples is done — from the worker threads, one
   // call at a time — with the blocks done and their total: long runs show progress on stderr.
   std::function<void(int done, int total)> progress;

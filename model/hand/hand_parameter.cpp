@@ -8,6 +8,7 @@
 #include "model/hand/hand_parameter.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "model/hand/hand_schema.hpp"
@@ -151,8 +152,12 @@ Target locate(Hand& hand, const std::vector<Step>& steps, const std::string& pat
                                                    : t.field->strings(t.rec)->size();
     long found = -1;
     if (is_index(s.index)) {
-      const size_t k = std::stoul(s.index);
-      if (k < n) found = static_cast<long>(k);
+      // from_chars, not stoul: an index too large for size_t is simply not an element (a
+      // 21-digit index threw std::out_of_range through the sweep and optimisation specs; fuzzing).
+      size_t k = 0;
+      const auto [end, ec] = std::from_chars(s.index.data(), s.index.data() + s.index.size(), k);
+      if (ec == std::errc() && end == s.index.data() + s.index.size() && k < n)
+        found = static_cast<long>(k);
     } else if (t.at == Target::At::kList && t.field->record->named()) {
       const Field& name = *t.field->record->field("name");
       for (size_t k = 0; k < n && found < 0; ++k)

@@ -2,6 +2,7 @@
 #include "studies/optimization/optimization_report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -35,10 +36,10 @@ int base_spring_finger(const model::Hand& h, const std::string& path) {
   const std::string id = path.substr(head.size(), path.size() - head.size() - tail.size());
   const int by_name = h.finger_index(id);
   if (by_name >= 0) return by_name;
-  if (!id.empty() && std::all_of(id.begin(), id.end(), ::isdigit)) {
-    const int i = std::stoi(id);
-    if (i < static_cast<int>(h.fingers.size())) return i;
-  }
+  size_t i = 0;  // from_chars: an index past size_t is no finger, not an exception
+  const auto [end, ec] = std::from_chars(id.data(), id.data() + id.size(), i);
+  if (!id.empty() && ec == std::errc() && end == id.data() + id.size() && i < h.fingers.size())
+    return static_cast<int>(i);
   return -1;
 }
 

@@ -37,21 +37,6 @@ LossKind loss_from_name(const std::string& s) {
 
 namespace {
 
-// r = F_model(G; θ) − F for one sample.
-template <int N>
-struct SampleResidual {
-  ModelKind kind;
-  double g_us, force_n, g_ref;
-  int branch;
-  template <typename T>
-  bool operator()(const T* theta, T* r) const {
-    T p[N];
-    internal_to_natural(kind, theta, g_ref, p);
-    r[0] = model_force(kind, p, g_us, branch) - T(force_n);
-    return true;
-  }
-};
-
 // √ρ residual: sign(r)·√ρ(r²) with ρ as Ceres defines HuberLoss(a) / CauchyLoss(a), so that
 // Σ r̃² = Σ ρ(r²) — the robust objective itself, written as a sum of squares.
 template <typename T>
@@ -121,23 +106,6 @@ ceres::CostFunction* make_chunk_cost(ModelKind k, const FitData& d, const int* i
 
 constexpr int kChunk = 256;
 
-ceres::CostFunction* make_cost(ModelKind k, double g, double f, double g_ref, int branch) {
-  switch (parameter_count(k)) {
-    case 2:
-      return new ceres::AutoDiffCostFunction<SampleResidual<2>, 1, 2>(
-          new SampleResidual<2>{k, g, f, g_ref, branch});
-    case 3:
-      return new ceres::AutoDiffCostFunction<SampleResidual<3>, 1, 3>(
-          new SampleResidual<3>{k, g, f, g_ref, branch});
-    case 4:
-      return new ceres::AutoDiffCostFunction<SampleResidual<4>, 1, 4>(
-          new SampleResidual<4>{k, g, f, g_ref, branch});
-    default:
-      return new ceres::AutoDiffCostFunction<SampleResidual<5>, 1, 5>(
-          new SampleResidual<5>{k, g, f, g_ref, branch});
-  }
-}
-
 std::unique_ptr<ceres::LossFunction> make_loss(LossKind k, double scale) {
   switch (k) {
     case LossKind::kNone:
@@ -168,16 +136,21 @@ double predict(ModelKind k, const std::vector<double>& p, const FitData& d, int 
   return model_force<double>(k, p.data(), d.g_us[i], d.branch[i]);
 }
 
-// Closed-form least squares of F on columns `cols(i)` over idx.
+// Closed-form least squares of F on columns `cols(i)` over idx, by the normal equations
+// accumulated row by row: an N × ncol design matrix and its QR were the largest transient of a
+// long log's fit (88 bytes a sample for five columns; issue 19, limits). The columns are O(1)
+// (u = G/g_ref), and the result is only Ceres' starting point or a robust scale's centre.
 template <typename Row>
 Eigen::VectorXd lsq(const FitData& d, const std::vector<int>& idx, int ncol, Row row) {
-  Eigen::MatrixXd A(idx.size(), ncol);
-  Eigen::VectorXd b(idx.size());
-  for (size_t r = 0; r < idx.size(); ++r) {
-    row(idx[r], A.row(r));
-    b(r) = d.force_n[idx[r]];
+  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(ncol, ncol);
+  Eigen::VectorXd atb = Eigen::VectorXd::Zero(ncol);
+  Eigen::MatrixXd a(1, ncol);
+  for (int i : idx) {
+    row(i, a.row(0));
+    ata.noalias() += a.transpose() * a;
+    atb.noalias() += a.transpose() * d.force_n[i];
   }
-  return A.colPivHouseholderQr().solve(b);
+  return ata.colPivHouseholderQr().solve(atb);
 }
 
 std::vector<double> initial_guess(ModelKind k, const FitData& d, const std::vector<int>& idx,
@@ -224,6 +197,50 @@ std::vector<double> initial_guess(ModelKind k, const FitData& d, const std::vect
     }
   }
   return {};
+}
+
+// (JᵀJ)⁻¹ at θ, J the Jacobian of the raw residuals r = F_model − F over idx with each row
+// corrected for the robust loss as Ceres' Covariance does (ceres/internal/corrector.cc), and
+// DENSE_SVD's rank test: false when σ_min/σ_max < √1e-14 (λ = σ² for the eigenvalues of JᵀJ).
+// Accumulated chunk by chunk (p × p) instead of through ceres::Covariance, which holds the N × p
+// Jacobian four times over (CRS, dense, QR, thin U): ≈ 36 bytes a sample per parameter, the
+// largest part of a 10⁷-sample fit's 3.3 GB peak (issue 19, limits). tests/calibrate/test_fit.cpp
+// checks it against ceres::Covariance.
+bool theta_covariance(ModelKind kind, const FitData& d, const std::vector<int>& idx, double g_ref,
+                      const ceres::LossFunction* loss, const std::vector<double>& theta,
+                      Eigen::MatrixXd* cov) {
+  const int p = parameter_count(kind);
+  const int n = static_cast<int>(idx.size());
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(p, p);
+  std::vector<double> r(kChunk), jac(static_cast<size_t>(kChunk * p));
+  for (int a = 0; a < n; a += kChunk) {
+    const int count = std::min(kChunk, n - a);
+    const std::unique_ptr<ceres::CostFunction> cost(
+        make_chunk_cost(kind, d, idx.data() + a, count, g_ref, LossKind::kNone, 0));
+    const double* params[] = {theta.data()};
+    double* jacobians[] = {jac.data()};
+    if (!cost->Evaluate(params, r.data(), jacobians)) return false;
+    for (int i = 0; i < count; ++i) {
+      Eigen::Map<Eigen::RowVectorXd> row(jac.data() + static_cast<size_t>(i * p), p);
+      if (loss) {
+        // One residual's corrector: J ← √ρ′·(1 − α)·J, 1 − α = √(1 + 2sρ″/ρ′) when ρ″ > 0 and
+        // s > 0, else 1 (Huber's and Cauchy's ρ″ ≤ 0: the row is scaled by √ρ′).
+        const double sq = r[static_cast<size_t>(i)] * r[static_cast<size_t>(i)];
+        double rho3[3];
+        loss->Evaluate(sq, rho3);
+        double scale = std::sqrt(rho3[1]);
+        if (sq > 0 && rho3[2] > 0) scale *= std::sqrt(1 + 2 * sq * rho3[2] / rho3[1]);
+        row *= scale;
+      }
+      jtj.noalias() += row.transpose() * row;
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(jtj);
+  const Eigen::VectorXd& lam = es.eigenvalues();  // ascending
+  if (es.info() != Eigen::Success || !(lam(p - 1) > 0) || !(lam(0) >= 1e-14 * lam(p - 1)))
+    return false;
+  *cov = es.eigenvectors() * lam.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  return true;
 }
 
 }  // namespace
@@ -279,19 +296,13 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
   // Every block has the one parameter block of known size: Ceres' per-block checks only cost time.
   po.disable_all_safety_checks = true;
   ceres::Problem problem(po);
-  if (loss && with_covariance) {
-    // The reported fit uses Ceres' robust loss as such (it acts on a block's squared norm: one
-    // sample per block), so its covariance is Ceres' robustified one.
-    for (int i : idx)
-      problem.AddResidualBlock(make_cost(kind, d.g_us[i], d.force_n[i], g_ref, d.branch[i]),
-                               loss.get(), m.theta.data());
-  } else {
-    for (int a = 0; a < n; a += kChunk)
-      problem.AddResidualBlock(
-          make_chunk_cost(kind, d, idx.data() + a, std::min(kChunk, n - a), g_ref,
-                          loss ? loss_kind : LossKind::kNone, loss_scale),
-          nullptr, m.theta.data());
-  }
+  // Σρ(r²) through √ρ-transformed residuals in chunks of samples, with or without a loss: the
+  // same estimate as ceres::HuberLoss / CauchyLoss on one block a sample (tests/calibrate), in a
+  // fraction of the memory (a residual block per sample cost ≈ 200 bytes; issue 19, limits).
+  for (int a = 0; a < n; a += kChunk)
+    problem.AddResidualBlock(make_chunk_cost(kind, d, idx.data() + a, std::min(kChunk, n - a),
+                                             g_ref, loss ? loss_kind : LossKind::kNone, loss_scale),
+                             nullptr, m.theta.data());
   ceres::Solver::Options so;
   // p ≤ 5 columns: the normal equations are tiny and well conditioned in θ (u = G/g_ref is O(1)).
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
@@ -342,17 +353,11 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
   m.residual_variance = sum_rho / (n - p);
 
   if (with_covariance) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.num_threads = 1;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks{{m.theta.data(), m.theta.data()}};
-    if (!cov.Compute(blocks, &problem)) {
+    Eigen::MatrixXd ct;
+    if (!theta_covariance(kind, d, idx, g_ref, loss.get(), m.theta, &ct)) {
       m.failure = "covariance not computable (parameters not determined by the data)";
       return m;
     }
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ct(p, p);
-    cov.GetCovarianceBlock(m.theta.data(), m.theta.data(), ct.data());
     // Jacobian of θ → p by forward-mode autodiff.
     using J = ceres::Jet<double, kMaxParameters>;
     J th[kMaxParameters], pn[kMaxParameters];
@@ -360,7 +365,7 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
     internal_to_natural<J>(kind, th, g_ref, pn);
     Eigen::MatrixXd jac(p, p);
     for (int r = 0; r < p; ++r) jac.row(r) = pn[r].v.head(p).transpose();
-    m.covariance = jac * Eigen::MatrixXd(ct) * jac.transpose() * m.residual_variance;
+    m.covariance = jac * ct * jac.transpose() * m.residual_variance;
     for (int i = 0; i < p * p; ++i)
       if (!std::isfinite(m.covariance.data()[i])) {
         m.failure = "non-finite covariance";

@@ -1,7 +1,10 @@
 // Fits against the generator's known curve (calibrate/generator.hpp): recovery within stated
 // tolerances, robust vs plain least squares with 5 % spikes, model selection, covariance against
-// the spread of fits over independent seeds, preprocessing, alignment, determinism.
+// the spread of fits over independent seeds and against ceres::Covariance, preprocessing,
+// alignment, determinism.
 #include <gtest/gtest.h>
+
+#include <ceres/ceres.h>
 
 #include <cmath>
 #include <numeric>
@@ -302,10 +305,98 @@ TEST(Alignment, InterpolateOutsideIsNan) {
   EXPECT_TRUE(std::isnan(v[3]));
 }
 
-// Cross-validation refits minimise Σρ(r²) through √ρ-transformed residuals in chunks; the reported
-// fit uses ceres::HuberLoss / CauchyLoss per sample. Both must reach the same estimate (to the
-// refits' looser convergence tolerance).
-TEST(Fit, SqrtRhoRefitMatchesCeresLoss) {
+namespace {
+
+// The oracle of the next test: one residual block a sample, in the natural parameters, with
+// ceres::HuberLoss / CauchyLoss as such, solved by Ceres and its covariance by ceres::Covariance
+// (DENSE_SVD) — the route the reported fit took before issue 19 bounded its memory.
+template <int N>
+struct NaturalResidual {
+  ModelKind kind;
+  double g_us, force_n;
+  int branch;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = model_force(kind, p, g_us, branch) - T(force_n);
+    return true;
+  }
+};
+
+struct CeresOracle {
+  std::vector<double> params;
+  Eigen::MatrixXd covariance;  // of the parameters, not yet scaled by the residual variance
+};
+
+template <int N>
+CeresOracle ceres_per_sample_fit(ModelKind kind, const FitData& d, LossKind loss_kind, double scale,
+                                 std::vector<double> start) {
+  ceres::Problem problem;
+  for (size_t i = 0; i < d.size(); ++i) {
+    ceres::LossFunction* loss = nullptr;
+    if (loss_kind == LossKind::kHuber) loss = new ceres::HuberLoss(scale);
+    if (loss_kind == LossKind::kCauchy) loss = new ceres::CauchyLoss(scale);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<NaturalResidual<N>, 1, N>(
+            new NaturalResidual<N>{kind, d.g_us[i], d.force_n[i], d.branch[i]}),
+        loss, start.data());
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.function_tolerance = so.gradient_tolerance = so.parameter_tolerance = 1e-14;
+  so.max_num_iterations = 200;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{start.data(), start.data()}};
+  CeresOracle out;
+  if (!summary.IsSolutionUsable() || !cov.Compute(blocks, &problem)) return out;
+  Eigen::Matrix<double, N, N, Eigen::RowMajor> c;
+  cov.GetCovarianceBlock(start.data(), start.data(), c.data());
+  out.params = start;
+  out.covariance = c;
+  return out;
+}
+
+}  // namespace
+
+// The reported fit minimises Σρ(r²) through √ρ residuals in chunks and accumulates its covariance
+// chunk by chunk (bounded memory, issue 19). Second method: Ceres with its loss per sample and
+// ceres::Covariance, in the natural parameters (so the θ → p transform is checked too, the
+// covariance being invariant under reparametrisation to first order, exactly at the optimum).
+TEST(Fit, ChunkedFitAndCovarianceMatchCeresPerSample) {
+  GeneratorOptions g = clean_linear(51);
+  g.spike_fraction = 0.05;
+  const SensorSeries s = series_from(generate_record(g), 0);
+  const SensorFit base = fit_sensor(s, front_end(), {});
+  const double g_ref = base.calibration.conductance_us(4095);
+  for (LossKind k : {LossKind::kNone, LossKind::kHuber, LossKind::kCauchy}) {
+    for (ModelKind m : {ModelKind::kLinear, ModelKind::kPoly2}) {
+      const ModelFit a = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, true);
+      const ModelFit plain = fit_model(m, base.data, {}, g_ref, LossKind::kNone, 0, nullptr, true);
+      ASSERT_TRUE(a.ok && plain.ok);
+      // The oracle starts from the plain least-squares fit, not from the answer.
+      const CeresOracle o = m == ModelKind::kLinear
+                                ? ceres_per_sample_fit<2>(m, base.data, k, 0.2, plain.params)
+                                : ceres_per_sample_fit<3>(m, base.data, k, 0.2, plain.params);
+      ASSERT_EQ(o.params.size(), a.params.size());
+      const std::string what = loss_name(k) + " " + model_name(m);
+      for (size_t i = 0; i < a.params.size(); ++i)
+        EXPECT_NEAR(a.params[i], o.params[i], 1e-4 * std::sqrt(a.covariance(i, i)))
+            << what << " parameter " << i;
+      const Eigen::MatrixXd oc = o.covariance * a.residual_variance;
+      for (int i = 0; i < oc.rows(); ++i)
+        for (int j = 0; j < oc.cols(); ++j)
+          EXPECT_NEAR(a.covariance(i, j), oc(i, j), 1e-5 * std::sqrt(oc(i, i) * oc(j, j)))
+              << what << " covariance " << i << "," << j;
+    }
+  }
+}
+
+// Cross-validation refits stop at Ceres' default tolerances: the same estimate as the reported
+// fit to 5 % of a standard error.
+TEST(Fit, LooseRefitMatchesTheReportedFit) {
   GeneratorOptions g = clean_linear(51);
   g.spike_fraction = 0.05;
   const SensorSeries s = series_from(generate_record(g), 0);
@@ -317,7 +408,6 @@ TEST(Fit, SqrtRhoRefitMatchesCeresLoss) {
       const ModelFit b = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, false);
       ASSERT_TRUE(a.ok && b.ok);
       for (size_t i = 0; i < a.params.size(); ++i)
-        // Refits stop at Ceres' default tolerances: agreement to 5 % of a standard error.
         EXPECT_NEAR(a.params[i], b.params[i], 0.05 * std::sqrt(a.covariance(i, i)))
             << loss_name(k) << " " << model_name(m) << " parameter " << i;
     }

@@ -14,6 +14,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/io/text_format.hpp"
+#include "model/plot/pixel_thinning.hpp"
 
 namespace foldhand::calibrate {
 
@@ -124,18 +125,36 @@ void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
         "install gnuplot); omit --report to fit without plots");
   const SensorCalibration& c = run.set.sensors[k];
   const SensorSeries& s = run.series[k];
-  std::ostringstream load, unload, sat, res, curve;
+  // Every sample of a long log, thinned to one a pixel cell per series (the picture is the same;
+  // model/plot/pixel_thinning.hpp): 10⁷ samples took gnuplot 3.5 CPU-minutes drawn whole.
+  std::vector<size_t> li, ui, si, used;  // loading, unloading, saturated; loading or unloading
   for (size_t i = 0; i < s.size(); ++i) {
-    if (s.saturated[i]) {
-      sat << s.adc[i] << " " << s.force_n[i] << "\n";
-      continue;
+    if (s.saturated[i])
+      si.push_back(i);
+    else if (s.used[i]) {
+      (s.branch[i] > 0 ? li : ui).push_back(i);
+      used.push_back(i);
     }
-    if (!s.used[i]) continue;
-    (s.branch[i] > 0 ? load : unload)
-        << s.adc[i] << " " << s.force_n[i] << " " << s.cycle[i] << "\n";
-    const double pred = c.force_branch_n(s.adc[i], s.branch[i]);
-    res << s.force_n[i] << " " << (pred - s.force_n[i]) << " " << s.branch[i] << "\n";
   }
+  std::vector<size_t> top = used;
+  top.insert(top.end(), si.begin(), si.end());
+  std::vector<double> resid(s.size(), 0.0);
+  for (size_t i : used) resid[i] = c.force_branch_n(s.adc[i], s.branch[i]) - s.force_n[i];
+  // Grids a little finer than each panel's plot area (1100 × 450 pixels).
+  const model::plot::PixelGrid top_grid = model::plot::grid_over(s.adc, s.force_n, top, 1100, 450);
+  const model::plot::PixelGrid res_grid = model::plot::grid_over(s.force_n, resid, used, 1100, 450);
+  std::ostringstream load, unload, sat, res, curve;
+  for (size_t i : model::plot::thin_to_cells(s.adc, s.force_n, si, top_grid))
+    sat << s.adc[i] << " " << s.force_n[i] << "\n";
+  for (size_t i : model::plot::thin_to_cells(s.adc, s.force_n, li, top_grid))
+    load << s.adc[i] << " " << s.force_n[i] << " " << s.cycle[i] << "\n";
+  for (size_t i : model::plot::thin_to_cells(s.adc, s.force_n, ui, top_grid))
+    unload << s.adc[i] << " " << s.force_n[i] << " " << s.cycle[i] << "\n";
+  // The residual panel tells loading from unloading by colour, both in one file.
+  for (size_t i : model::plot::thin_to_cells(s.force_n, resid, li, res_grid))
+    res << s.force_n[i] << " " << resid[i] << " " << s.branch[i] << "\n";
+  for (size_t i : model::plot::thin_to_cells(s.force_n, resid, ui, res_grid))
+    res << s.force_n[i] << " " << resid[i] << " " << s.branch[i] << "\n";
   sat << "nan nan\n";
   for (int j = 0; j <= 200; ++j) {
     const double a = c.adc_min + (c.adc_max - c.adc_min) * j / 200.0;

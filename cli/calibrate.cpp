@@ -15,6 +15,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/output_lock.hpp"
 
 namespace {
 
@@ -126,6 +127,7 @@ void run_fit(const FitCli& o) {
   for (const auto& [sensor, a] : run.alignments)
     std::cerr << "  " << sensor << ": time offset " << a.offset_s << " s ± " << a.sigma_s << " s\n";
   if (!o.report.empty()) {
+    const io::OutputLock lock(o.report, "--report");  // one writer; a killed one's leftovers go
     write_report(run, o.report);
     std::cerr << "  report: " << o.report << "/report.md\n";
   }

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "model/io/input_error.hpp"
 
@@ -43,6 +45,30 @@ void write_file_atomic(const std::string& path, std::string_view content) {
     ::unlink(tmpl.c_str());
     throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
   }
+}
+
+bool is_staging_name(const std::string& f) {
+  // mkstemp fills the six X's from [A-Za-z0-9].
+  constexpr size_t kTail = 10;  // ".tmp" + 6
+  if (f.size() < 1 + 1 + kTail || f[0] != '.') return false;
+  if (f.compare(f.size() - kTail, 4, ".tmp") != 0) return false;
+  for (size_t i = f.size() - 6; i < f.size(); ++i)
+    if (!std::isalnum(static_cast<unsigned char>(f[i]))) return false;
+  return true;
+}
+
+int remove_staging_leftovers(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec))
+    if (it->is_regular_file(ec) && is_staging_name(it->path().filename().string()))
+      stale.push_back(it->path());
+  int removed = 0;
+  for (const auto& p : stale) removed += fs::remove(p, ec) ? 1 : 0;
+  return removed;
 }
 
 std::string read_file(const std::string& path) {

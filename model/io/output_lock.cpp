@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 
 namespace foldhand::io {
@@ -41,6 +42,12 @@ OutputLock::OutputLock(const std::string& dir, const std::string& option) : path
                            "); wait for it to finish or choose another folder");
     throw InputError(dir, 0, option, "cannot lock " + path_ + ": " + std::strerror(err));
   }
+  // The folder is ours now: a killed run's staging temporaries (.NAME.tmpXXXXXX, beside files it
+  // was renaming into place) would otherwise stay in it, and in the study's DIR.partial, for good.
+  fs::path d(dir);
+  while (d.has_relative_path() && d.filename().empty()) d = d.parent_path();  // "out/" → "out"
+  remove_staging_leftovers(d.string());
+  remove_staging_leftovers(d.string() + ".partial");
   // Our pid, for the message another run prints; a failure to write it changes nothing.
   const std::string pid = std::to_string(::getpid());
   if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {

@@ -4,7 +4,9 @@
 // OutputLock takes an exclusive flock(2) on a hidden sibling file `.<name>.lock` for its
 // lifetime; a second run is refused at once with an InputError naming the folder and the pid
 // that holds it. The kernel drops the lock when its process dies, so a killed run never leaves a
-// stale lock behind (the file itself stays, empty of meaning).
+// stale lock behind (the file itself stays, empty of meaning). Once it holds the lock it removes
+// the staging temporaries a killed writer left in the folder and in its DIR.partial
+// (io::remove_staging_leftovers): no live writer can own them.
 #include <string>
 
 namespace foldhand::io {

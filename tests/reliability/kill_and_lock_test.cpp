@@ -298,6 +298,42 @@ TEST(KillAndResume, CalibrateFitReport) {
   fs::remove_all(d);
 }
 
+// A run killed between write_file_atomic's temporary and its rename leaves `.NAME.tmpXXXXXX`
+// behind (the kill tests met it about once in four runs: the resumed folder had one file too
+// many). The next run that takes the folder removes exactly those, in DIR and DIR.partial, and
+// nothing else; a sweep run into such a folder ends with the same files as a clean one.
+TEST(OutputLock, TakingAFolderRemovesAKilledWritersStagingFiles) {
+  const fs::path d = scratch("staging");
+  const std::vector<fs::path> stale = {d / "out" / ".results.csv.tmpAb12Cd",
+                                       d / "out" / "points" / ".3.json.tmpZZ99zz",
+                                       d / "out.partial" / "cache" / ".report.md.tmp123456"};
+  const std::vector<fs::path> kept = {d / "out" / ".keep", d / "out" / "a.tmp",
+                                      d / "out" / "results.csv", d / "out" / ".x.tmpABC",
+                                      d / "out" / ".y.tmpAB-123"};
+  for (const auto& p : stale) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << "torn";
+  }
+  for (const auto& p : kept) std::ofstream(p) << "mine";
+  { const foldhand::io::OutputLock lock((d / "out").string() + "/"); }
+  for (const auto& p : stale) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const auto& p : kept) EXPECT_TRUE(fs::exists(p)) << p;
+
+  std::ofstream(d / "sweep.yaml") << kSweep;
+  const std::vector<std::string> a = {
+      "study", "sweep", (d / "sweep.yaml").string(), "--out", "out", "--threads", "1"};
+  fs::create_directories(d / "dirty" / "out" / "points");
+  std::ofstream(d / "dirty" / "out" / "points" / ".2.json.tmpq1w2e3") << "{\"ind";
+  fs::create_directories(d / "clean");
+  int status = -1;
+  run_timed(a, &status, d / "dirty");
+  ASSERT_EQ(status, 0);
+  run_timed(a, &status, d / "clean");
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(outputs(d / "dirty" / "out"), outputs(d / "clean" / "out"));
+  fs::remove_all(d);
+}
+
 // Two runs into one folder: while one holds it, every writer command is refused at once with
 // exit 2 and the lock named; released (the holder gone), the next run proceeds.
 TEST(OutputLock, ASecondRunIntoTheSameFolderIsRefused) {

@@ -13,6 +13,7 @@
 
 #include "calibrate/preprocess.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 
 namespace foldhand::calibrate {
 
@@ -512,6 +513,10 @@ SensorFit fit_sensor(const SensorSeries& s, const model::SensorFrontEnd& fe,
   for (ModelKind kind : kinds) {
     ModelFit m = fit_model(kind, d, {}, g_ref, opt.loss, scale, nullptr, true);
     if (m.ok) cross_validate(m, d, fold, k, g_ref, opt.loss, scale);
+    if (opt.progress)
+      opt.progress(s.sensor + ": model " + std::to_string(out.candidates.size() + 1) + "/" +
+                   std::to_string(kinds.size()) + " " + model_name(kind) +
+                   (m.ok ? ", CV RMSE " + io::fmt("%.4g", m.cv_rmse) + " N" : ": " + m.failure));
     out.candidates.push_back(std::move(m));
   }
   const ModelFit* best = nullptr;

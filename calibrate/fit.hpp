@@ -15,6 +15,7 @@
 //    within one standard error of the best (the one-standard-error rule).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct FitOptions {
   int cv_folds = 5;
   std::string fold_method = "auto";  // auto | cycle | shuffle
   std::uint64_t seed = 1;
+  // Called with one line as each candidate model is fitted and cross-validated: a 10⁷-sample log
+  // takes about ten seconds a model, so long fits show they are moving (issue 19, limits).
+  std::function<void(const std::string&)> progress;
 };
 
 // The samples a fit sees: conductance (µS), force (N), branch, cycle.

@@ -184,7 +184,9 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
     if (req.progress)
       req.progress("sensor " + s.sensor + ": " + std::to_string(s.size()) + " samples, " +
                    std::to_string(s.cycles) + " cycles; fitting");
-    SensorFit fit = fit_sensor(s, fe, req.fit);
+    FitOptions fo = req.fit;
+    if (!fo.progress) fo.progress = req.progress;
+    SensorFit fit = fit_sensor(s, fe, fo);
     // One method for the run when all sensors agree; otherwise say so (each sensor's report
     // section names its own).
     if (set.sensors.empty())

@@ -413,3 +413,19 @@ TEST(Fit, LooseRefitMatchesTheReportedFit) {
     }
   }
 }
+
+// Long fits show progress: one line per candidate model as it is fitted and cross-validated,
+// naming the sensor and the model, in the order the candidates are tried.
+TEST(Fit, ProgressNamesEachCandidateModel) {
+  const SensorSeries s = series_from(generate_record(clean_linear(5)), 0);
+  std::vector<std::string> lines;
+  FitOptions opt;
+  opt.progress = [&](const std::string& m) { lines.push_back(m); };
+  const SensorFit f = fit_sensor(s, front_end(), opt);
+  ASSERT_EQ(lines.size(), all_models().size());
+  for (size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i].rfind("test_tip: model " + std::to_string(i + 1) + "/", 0), 0u) << lines[i];
+    EXPECT_NE(lines[i].find(model_name(all_models()[i])), std::string::npos) << lines[i];
+  }
+  EXPECT_EQ(f.candidates.size(), lines.size());
+}

@@ -110,19 +110,21 @@ void plot_metric(const std::string& png, const std::string& label, size_t m,
   io::render_png(png, gp, data, 1000, static_cast<int>(380 * nrow + 60));
 }
 
-}  // namespace
+// The shards' points in index order, with what the outputs need from the first manifest.
+struct MergedSweep {
+  Manifest m0;
+  std::vector<std::string> dirs;
+  uint64_t total = 0;
+  std::vector<Column> cols;
+  std::vector<std::string> labels;
+  std::vector<PointRecord> all;
+  uint64_t n_ok = 0;
+  double compute_s = 0;
+  std::vector<std::optional<size_t>> best;  // per metric: the index in `all` of its best point
+};
 
-std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  if (dirs.empty()) throw InputError("", 0, "DIR", "no sweep folders to merge");
-  // The same folder twice would duplicate every point; say so rather than list them all.
-  std::map<std::string, std::string> canon;
-  for (const auto& d : dirs) {
-    std::error_code ec;
-    const std::string c = fs::weakly_canonical(d, ec).string();
-    if (!canon.emplace(c, d).second)
-      throw InputError(d, 0, "", "given twice (same folder as " + canon[c] + ")");
-  }
-
+// Every manifest names the same spec, hand and version as the first.
+std::vector<Manifest> read_matching_manifests(const std::vector<std::string>& dirs) {
   std::vector<Manifest> manifests;
   for (const auto& d : dirs) manifests.push_back(read_manifest(d));
   const Manifest& m0 = manifests.front();
@@ -139,14 +141,23 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
       refuse("hand_sha256", m.hand_sha256.substr(0, 12), m0.hand_sha256.substr(0, 12));
     if (m.version != m0.version) refuse("version", m.version, m0.version);
   }
+  return manifests;
+}
 
+// Every point of the sweep exactly once across the folders; duplicates, foreign files and gaps
+// reported together, by index.
+MergedSweep collect_points(const std::vector<std::string>& dirs) {
+  MergedSweep ms;
+  ms.dirs = dirs;
+  ms.m0 = read_matching_manifests(dirs).front();
+  const Manifest& m0 = ms.m0;
   const Json& spec = m0.spec;
-  const uint64_t total = spec.at("points").get<uint64_t>();
-  std::vector<Column> cols;
+  const uint64_t total = ms.total = spec.at("points").get<uint64_t>();
+  std::vector<Column>& cols = ms.cols;
   for (const auto& p : spec.at("parameters"))
     cols.push_back({p.at("path").get<std::string>(), p.at("min").get<double>(),
                     p.at("max").get<double>(), p.value("steps", 0)});
-  std::vector<std::string> labels;
+  std::vector<std::string>& labels = ms.labels;
   for (const auto& mt : spec.at("metrics")) labels.push_back(mt.at("label").get<std::string>());
 
   // Collect every point once; report duplicates, foreign files and gaps together, by index.
@@ -198,67 +209,57 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
                              index_ranges(missing) +
                              " (a shard not finished or not given? rerun it: it resumes)");
 
-  std::vector<PointRecord> all;
-  all.reserve(total);
-  for (auto& p : points) all.push_back(std::move(*p));
-
-  // ---- results.csv: everything that is a pure function of (spec, hand): no timings, no paths.
-  std::string csv = "index";
-  for (const auto& c : cols) csv += "," + csv_field(c.path);
-  for (const auto& l : labels) csv += "," + csv_field(l);
-  csv += ",status,reason\n";
-  uint64_t n_ok = 0;
-  double compute_s = 0;
-  for (const auto& p : all) {
-    csv += std::to_string(p.index);
-    for (double v : p.values) csv += "," + number_text(v);
-    for (const auto& v : p.metrics) csv += "," + (v ? number_text(*v) : std::string());
-    csv += std::string(",") + (p.ok ? "ok" : "failed") + "," + csv_field(p.reason) + "\n";
-    n_ok += p.ok;
-    compute_s += p.seconds;
+  ms.all.reserve(total);
+  for (auto& p : points) ms.all.push_back(std::move(*p));
+  for (const auto& p : ms.all) {
+    ms.n_ok += p.ok;
+    ms.compute_s += p.seconds;
   }
-  io::make_directories(out_dir);
-  io::write_file_atomic(out_dir + "/results.csv", csv);
-  // The hand the sweep varied, for reproduction (its sha256 is the recorded hand_sha256).
-  if (fs::weakly_canonical(dirs[0]) != fs::weakly_canonical(out_dir))
-    io::write_file_atomic(out_dir + "/hand.yaml", io::read_file(dirs[0] + "/hand.yaml"));
 
   // ---- best point per metric (all metrics are "larger is better": η, MSSV, MVM, instances)
-  std::vector<std::optional<size_t>> best(labels.size());
+  const std::vector<PointRecord>& all = ms.all;
+  std::vector<std::optional<size_t>>& best = ms.best;
+  best.resize(labels.size());
   for (size_t m = 0; m < labels.size(); ++m)
     for (size_t i = 0; i < all.size(); ++i)
       if (all[i].ok && all[i].metrics[m] &&
           (!best[m] || *all[i].metrics[m] > *all[*best[m]].metrics[m]))
         best[m] = i;
 
-  // ---- plots
-  io::make_directories(out_dir + "/plots");
-  std::vector<std::string> pngs(labels.size());
-  std::string plot_error;
-  for (size_t m = 0; m < labels.size(); ++m) {
-    const std::string rel = "plots/" + slug(labels[m]) + ".png";
-    try {
-      plot_metric(out_dir + "/" + rel, labels[m], m, cols, all);
-      if (fs::exists(out_dir + "/" + rel)) pngs[m] = rel;
-    } catch (const std::exception& e) {
-      plot_error = e.what();  // a missing gnuplot must not lose the table
-    }
-  }
-  if (!plot_error.empty()) std::cerr << "foldhand study merge: warning: " << plot_error << "\n";
+  return ms;
+}
 
-  // ---- results.json
+// results.csv: everything that is a pure function of (spec, hand): no timings, no paths.
+std::string results_csv(const MergedSweep& ms) {
+  std::string csv = "index";
+  for (const auto& c : ms.cols) csv += "," + csv_field(c.path);
+  for (const auto& l : ms.labels) csv += "," + csv_field(l);
+  csv += ",status,reason\n";
+  for (const auto& p : ms.all) {
+    csv += std::to_string(p.index);
+    for (double v : p.values) csv += "," + number_text(v);
+    for (const auto& v : p.metrics) csv += "," + (v ? number_text(*v) : std::string());
+    csv += std::string(",") + (p.ok ? "ok" : "failed") + "," + csv_field(p.reason) + "\n";
+  }
+  return csv;
+}
+
+Json results_json(const MergedSweep& ms) {
+  const Manifest& m0 = ms.m0;
+  const auto& [cols, labels, all, best] = std::tie(ms.cols, ms.labels, ms.all, ms.best);
+  const uint64_t total = ms.total, n_ok = ms.n_ok;
   Json r;
   r["version"] = m0.version;
   r["spec_file"] = m0.spec_file;
   r["spec_sha256"] = m0.spec_sha256;
   r["hand_file"] = m0.hand_file;
   r["hand_sha256"] = m0.hand_sha256;
-  r["spec"] = spec;
-  r["merged_from"] = dirs;
+  r["spec"] = m0.spec;
+  r["merged_from"] = ms.dirs;
   r["points_total"] = total;
   r["points_ok"] = n_ok;
   r["points_failed"] = total - n_ok;
-  r["compute_seconds"] = compute_s;
+  r["compute_seconds"] = ms.compute_s;
   Json best_j = Json::object();
   for (size_t m = 0; m < labels.size(); ++m)
     if (best[m]) {
@@ -282,9 +283,18 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
     pts.push_back(j);
   }
   r["points"] = pts;
-  io::write_file_atomic(out_dir + "/results.json", r.dump(2) + "\n");
+  return r;
+}
 
-  // ---- report
+// report.md / report.html; `pngs[m]` the plot of metric m relative to the folder ("" if none).
+ReportDocument sweep_report(const MergedSweep& ms, const std::vector<std::string>& pngs,
+                            const std::string& plot_error) {
+  const Manifest& m0 = ms.m0;
+  const Json& spec = m0.spec;
+  const auto& [cols, labels, all, best] = std::tie(ms.cols, ms.labels, ms.all, ms.best);
+  const uint64_t total = ms.total, n_ok = ms.n_ok;
+  const double compute_s = ms.compute_s;
+  const std::vector<std::string>& dirs = ms.dirs;
   const std::string design = spec.at("design").get<std::string>();
   ReportDocument doc;
   doc.heading(1, "Design sweep: " + (m0.spec_file.empty() ? std::string("sweep") : m0.spec_file));
@@ -381,6 +391,46 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
              {"postures per analysis", std::to_string(spec.at("samples").get<uint64_t>())},
              {"merged from", std::to_string(dirs.size()) + " folder(s)"},
              {"compute time (sum over points)", format("%.1f s", compute_s)}});
+  return doc;
+}
+
+}  // namespace
+
+std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("", 0, "DIR", "no sweep folders to merge");
+  // The same folder twice would duplicate every point; say so rather than list them all.
+  std::map<std::string, std::string> canon;
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    const std::string c = fs::weakly_canonical(d, ec).string();
+    if (!canon.emplace(c, d).second)
+      throw InputError(d, 0, "", "given twice (same folder as " + canon[c] + ")");
+  }
+
+  const MergedSweep ms = collect_points(dirs);
+  io::make_directories(out_dir);
+  io::write_file_atomic(out_dir + "/results.csv", results_csv(ms));
+  // The hand the sweep varied, for reproduction (its sha256 is the recorded hand_sha256).
+  if (fs::weakly_canonical(dirs[0]) != fs::weakly_canonical(out_dir))
+    io::write_file_atomic(out_dir + "/hand.yaml", io::read_file(dirs[0] + "/hand.yaml"));
+
+  // One plot per metric.
+  io::make_directories(out_dir + "/plots");
+  std::vector<std::string> pngs(ms.labels.size());
+  std::string plot_error;
+  for (size_t m = 0; m < ms.labels.size(); ++m) {
+    const std::string rel = "plots/" + slug(ms.labels[m]) + ".png";
+    try {
+      plot_metric(out_dir + "/" + rel, ms.labels[m], m, ms.cols, ms.all);
+      if (fs::exists(out_dir + "/" + rel)) pngs[m] = rel;
+    } catch (const std::exception& e) {
+      plot_error = e.what();  // a missing gnuplot must not lose the table
+    }
+  }
+  if (!plot_error.empty()) std::cerr << "foldhand study merge: warning: " << plot_error << "\n";
+
+  io::write_file_atomic(out_dir + "/results.json", results_json(ms).dump(2) + "\n");
+  const ReportDocument doc = sweep_report(ms, pngs, plot_error);
   const std::string md = out_dir + "/report.md";
   io::write_file_atomic(md, doc.markdown());
   io::write_file_atomic(out_dir + "/report.html", doc.html("Design sweep"));

@@ -54,12 +54,12 @@ std::string dated(const SensorCalibration& s) {
 }  // namespace
 
 MergeResult merge_calibrations(const std::vector<MergeInput>& inputs, const MergeOptions& opt) {
-  if (inputs.empty()) throw InputError("", 0, "CALIB", "no calibration files to merge");
+  if (inputs.empty()) throw InputError("", 0, "inputs", "no calibration files to merge");
   for (const auto& p : opt.prefer) {
     bool found = false;
     for (const auto& in : inputs) found = found || in.source == p;
     if (!found)
-      throw InputError("", 0, "--prefer",
+      throw InputError("", 0, "prefer",
                        "'" + p + "' is not one of the files being merged (give it as listed)");
   }
   // Sensors in order of first appearance, with every copy.
@@ -90,7 +90,7 @@ MergeResult merge_calibrations(const std::vector<MergeInput>& inputs, const Merg
           const auto d = parse_date_days(c.cal->date);
           if (!d)
             throw InputError(inputs[c.input].source, 0, "sensors[" + name + "].provenance.date",
-                             "--prefer newest needs every copy of '" + name +
+                             "preferring the newest copy needs every copy of '" + name +
                                  "' dated; this one is undated (copies: " + where + ")");
           if (*d > best) {
             best = *d;
@@ -101,9 +101,8 @@ MergeResult merge_calibrations(const std::vector<MergeInput>& inputs, const Merg
         }
         if (n_best > 1)
           throw InputError("", 0, name,
-                           "--prefer newest: several different copies of '" + name +
-                               "' share the latest date (" + where +
-                               "); name the file with --prefer");
+                           "preferring the newest copy: several different copies of '" + name +
+                               "' share the latest date (" + where + "); name the file to prefer");
         decided = true;
       }
       for (const auto& p : opt.prefer) {
@@ -118,7 +117,7 @@ MergeResult merge_calibrations(const std::vector<MergeInput>& inputs, const Merg
       if (!decided)
         throw InputError("", 0, name,
                          "sensor '" + name + "' is calibrated in several files (" + where +
-                             "); say which wins with --prefer FILE or --prefer newest");
+                             "); say which copy wins: a file to prefer, or the newest");
       res.notes.push_back("'" + name + "' taken from " + inputs[win.input].source + " (" +
                           dated(*win.cal) + "; copies in " + where + ")");
     }

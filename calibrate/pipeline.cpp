@@ -69,7 +69,7 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
   set.loss = loss_name(req.fit.loss);
   set.loss_scale_n = req.fit.loss_scale_n;
   if (!req.date.empty() && !valid_date(req.date))
-    throw InputError("", 0, "--date",
+    throw InputError("", 0, "date",
                      "expected the day the logs were taken as YYYY-MM-DD, got '" + req.date + "'");
   const std::vector<std::string> names = sensor_names(hand);
   const int full = common_full_code(hand);
@@ -105,18 +105,18 @@ CalibrationRun run_calibration(const FitRequest& req, const model::Hand& hand) {
   for (const auto& path : req.logs) jobs.push_back({req.sensor, path, "", ""});
   const bool two_stream = !req.tester_log.empty() || !req.controller_log.empty();
   if (two_stream && (req.tester_log.empty() || req.controller_log.empty()))
-    throw InputError("", 0, req.tester_log.empty() ? "--tester-log" : "--controller-log",
-                     "two-stream logs need both --tester-log and --controller-log");
+    throw InputError("", 0, req.tester_log.empty() ? "tester_log" : "controller_log",
+                     "two-stream logs need both a tester log and a controller log");
   if (two_stream) jobs.push_back({req.sensor, "", req.tester_log, req.controller_log});
   for (const auto& sl : req.sensor_logs) {
     if (sl.sensor.empty())
-      throw InputError("", 0, "--log", "expected SENSOR=FILE with a non-empty sensor name");
+      throw InputError("", 0, "sensor_logs", "expected SENSOR=FILE with a non-empty sensor name");
     jobs.push_back(sl);
   }
   if (jobs.empty())
-    throw InputError("", 0, "LOG",
-                     "no input: give LOG files, --log SENSOR=FILE, --pair SENSOR=TESTER,CONTROLLER "
-                     "or --tester-log/--controller-log");
+    throw InputError("", 0, "logs",
+                     "no input: no single-file log, sensor log, two-stream pair or tester and "
+                     "controller logs to fit");
 
   for (const auto& job : jobs) {
     if (!job.log.empty()) {

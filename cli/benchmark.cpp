@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/flag_errors.hpp"
 #include "cli/hand_input.hpp"
 #include "model/grasp/grasp_configuration.hpp"
 #include "model/io/input_error.hpp"
@@ -43,7 +44,12 @@ void run(const BenchmarkCli& o) {
   opt.progress = [](const std::string& cell) {
     std::cerr << "foldhand benchmark grasp: " << cell << " ..." << std::endl;
   };
-  const bm::GraspBenchmarkResult r = bm::run_grasp_benchmark(in.hand, opt);
+  const bm::GraspBenchmarkResult r =
+      cli::with_flag_names({{"repeats", "--repeats"},
+                            {"palm_release_fraction", "--palm-release"},
+                            {"configs", "--configs"},
+                            {"objects", "--objects"}},
+                           [&] { return bm::run_grasp_benchmark(in.hand, opt); });
   nlohmann::ordered_json prov;
   prov["version"] = kVersion;
   prov["hand_file"] = in.source;

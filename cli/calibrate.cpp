@@ -12,6 +12,7 @@
 #include "calibrate/pipeline.hpp"
 #include "calibrate/report.hpp"
 #include "cli/command.hpp"
+#include "cli/flag_errors.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/input_error.hpp"
@@ -116,7 +117,17 @@ void run_fit(const FitCli& o) {
   for (const auto& l : o.sensor_logs) std::cerr << " " << l;
   for (const auto& l : o.pairs) std::cerr << " " << l;
   std::cerr << " (model " << o.model << ", loss " << o.loss << ")\n";
-  const CalibrationRun run = run_calibration(req, hand);
+  if (o.logs.empty() && o.sensor_logs.empty() && o.pairs.empty() && o.tester.empty() &&
+      o.controller.empty())
+    throw InputError("", 0, "LOG",
+                     "no input: give LOG files, --log SENSOR=FILE, --pair SENSOR=TESTER,CONTROLLER "
+                     "or --tester-log/--controller-log");
+  const CalibrationRun run = cli::with_flag_names({{"date", "--date"},
+                                                   {"tester_log", "--tester-log"},
+                                                   {"controller_log", "--controller-log"},
+                                                   {"sensor_logs", "--log"},
+                                                   {"logs", "LOG"}},
+                                                  [&] { return run_calibration(req, hand); });
   const std::string text = calibration_to_json(run.set);
   cli::emit(text, o.out);
   for (const auto& s : run.set.sensors)

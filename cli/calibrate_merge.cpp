@@ -5,6 +5,7 @@
 
 #include "calibrate/merge.hpp"
 #include "cli/command.hpp"
+#include "cli/flag_errors.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
@@ -43,7 +44,9 @@ void run_merge(const MergeCli& o) {
     options += " --hand " + o.hand_file;
   }
   opt.options_text = options;
-  const calibrate::MergeResult r = calibrate::merge_calibrations(inputs, opt);
+  const calibrate::MergeResult r =
+      cli::with_flag_names({{"inputs", "CALIB"}, {"prefer", "--prefer"}},
+                           [&] { return calibrate::merge_calibrations(inputs, opt); });
   io::write_file_atomic(o.out, calibrate::calibration_to_json(r.set));
   std::cerr << "foldhand calibrate merge: wrote " << o.out << " (" << r.set.sensors.size()
             << " sensors:";

@@ -6,6 +6,7 @@
 #include "calibrate/coverage.hpp"
 #include "calibrate/dates.hpp"
 #include "cli/command.hpp"
+#include "cli/flag_errors.hpp"
 #include "firmware_params/header_generator.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
@@ -70,7 +71,9 @@ void run(const Options& o) {
                            "); fix the palm or generate with --no-palm");
     }
   }
-  const firmware::GeneratedHeader h = firmware::generate_hand_params_header(in, o.header);
+  const firmware::GeneratedHeader h =
+      cli::with_flag_names({{"table_points", "--table-points"}, {"palm_rows", "--palm-rows"}},
+                           [&] { return firmware::generate_hand_params_header(in, o.header); });
   io::write_file_atomic(o.out_file, h.text);
   if (o.json)
     std::cout << h.summary_json(o.out_file);

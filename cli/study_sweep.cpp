@@ -1,6 +1,7 @@
 // `foldhand study sweep SPEC --out DIR [--shard K/N]`: a design sweep over hand parameters
 // (studies/sweep/sweep_run.hpp). Registered by path under `study` (cli/command.hpp).
 #include "cli/command.hpp"
+#include "cli/flag_errors.hpp"
 #include "cli/hand_input.hpp"
 #include "model/io/output_lock.hpp"
 #include "studies/sweep/sweep_run.hpp"
@@ -38,7 +39,8 @@ cli::Command reg("study sweep", 1, [](CLI::App& parent) {
               "Check the spec and print this shard's design points (CSV); evaluate and write "
               "nothing");
   c->callback([o] {
-    const studies::sweep::Shard shard = studies::sweep::parse_shard(o->shard);
+    const studies::sweep::Shard shard = cli::with_flag_names(
+        {{"shard", "--shard"}}, [&] { return studies::sweep::parse_shard(o->shard); });
     const std::string hand_path =
         o->hand.empty() ? studies::sweep::read_spec_hand_path(o->spec) : o->hand;
     cli::HandInput hand = cli::load_hand_input(hand_path);

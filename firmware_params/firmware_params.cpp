@@ -79,10 +79,10 @@ std::vector<std::string> names_of(const V& items, F name) {
 
 void check_options(const HeaderOptions& opt) {
   if (opt.table_points != 17 && opt.table_points != 33)
-    throw InputError("", 0, "--table-points",
+    throw InputError("", 0, "table_points",
                      "expected 17 or 33, got " + std::to_string(opt.table_points));
   if (opt.palm_rows < 2 || opt.palm_rows > 256)
-    throw InputError("", 0, "--palm-rows", "expected 2…256 rows");
+    throw InputError("", 0, "palm_rows", "expected 2…256 rows");
 }
 
 void check_counts(const model::Hand& hand, const std::string& hsrc) {
@@ -322,7 +322,7 @@ PalmFoldTable palm_fold_table(const FirmwareInputs& in, const std::vector<ServoP
       p.angle_mdeg.push_back(to_int32(a * kRadToMdeg, hsrc, "palm", "frame angle"));
     }
     if (r > 0 && (p.pulse_us[r] - p.pulse_us[r - 1]) * so.direction >= 0)
-      throw InputError("", 0, "--palm-rows",
+      throw InputError("", 0, "palm_rows",
                        "palm rows " + std::to_string(r - 1) + " and " + std::to_string(r) +
                            " round to pulses that are not strictly monotone; use fewer rows");
   }

@@ -588,9 +588,9 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
                                          const GraspBenchmarkOptions& options) {
   using model::grasp::PalmMode;
   const auto t_start = Clock::now();
-  if (options.repeats < 1) throw InputError("", 0, "--repeats", "at least 1 repeat");
+  if (options.repeats < 1) throw InputError("", 0, "repeats", "at least 1 repeat");
   if (!(options.palm_release_fraction >= 0 && options.palm_release_fraction <= 1))
-    throw InputError("", 0, "--palm-release", "expected a fraction of the travel in [0, 1]");
+    throw InputError("", 0, "palm_release_fraction", "expected a fraction of the travel in [0, 1]");
   if (options.objects.empty()) throw InputError("", 0, "objects", "no objects to grasp");
   GraspBenchmarkResult res;
   res.hand_name = hand.name;
@@ -628,7 +628,7 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
       col.label = "(";
       for (size_t k = 0; k < sorted.size(); ++k) {
         if (sorted[k] < 0 || sorted[k] >= static_cast<int>(hand.fingers.size()))
-          throw InputError("", 0, "--configs", "finger number out of range");
+          throw InputError("", 0, "configs", "finger number out of range");
         col.label += (k ? "," : "") + std::to_string(sorted[k] + 1);
         col.names.push_back(hand.fingers[static_cast<size_t>(sorted[k])].name);
       }

@@ -72,10 +72,10 @@ Shard parse_shard(const std::string& text) {
     s.n = std::stoi(text.substr(slash + 1), &b);
     if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
   } catch (const std::exception&) {
-    throw InputError("", 0, "--shard", "expected K/N (e.g. 2/4), got '" + text + "'");
+    throw InputError("", 0, "shard", "expected K/N (e.g. 2/4), got '" + text + "'");
   }
   if (s.n < 1 || s.k < 1 || s.k > s.n)
-    throw InputError("", 0, "--shard", "expected 1 ≤ K ≤ N in K/N, got '" + text + "'");
+    throw InputError("", 0, "shard", "expected 1 ≤ K ≤ N in K/N, got '" + text + "'");
   return s;
 }
 

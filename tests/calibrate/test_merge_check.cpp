@@ -141,7 +141,7 @@ TEST(Merge, DuplicatesNeedToBeToldWhichWins) {
       },
       "thumb_tip",
       "calibrated in several files (a.json (dated 2024-05-01), b.json (dated "
-      "2024-05-03)); say which wins");
+      "2024-05-03)); say which copy wins");
   MergeOptions pa;
   pa.prefer = {"a.json"};
   EXPECT_DOUBLE_EQ(merge_calibrations({a, b}, pa).set.sensors[0].parameters[0], 0.15);
@@ -153,7 +153,8 @@ TEST(Merge, DuplicatesNeedToBeToldWhichWins) {
   const MergeResult n = merge_calibrations({a, b}, newest);
   EXPECT_EQ(n.set.sensors[0].date, "2024-05-03");
   EXPECT_EQ(n.notes.size(), 1u);
-  // newest needs dates; a --prefer naming no input is refused.
+  // newest needs dates; a preferred file naming no input is refused (the library names its own
+  // key, `prefer`; the CLI says --prefer: tests/cli/flag_errors_test.cpp).
   const auto u = input("u.json", {sensor("thumb_tip", "", 0.17)});
   expect_input_error(
       [&] {
@@ -162,7 +163,7 @@ TEST(Merge, DuplicatesNeedToBeToldWhichWins) {
       "sensors[thumb_tip].provenance.date", "undated");
   MergeOptions stray;
   stray.prefer = {"c.json"};
-  expect_input_error([&] { merge_calibrations({a, b}, stray); }, "--prefer", "not one of");
+  expect_input_error([&] { merge_calibrations({a, b}, stray); }, "prefer", "not one of");
   // The same calibration twice is no conflict.
   EXPECT_EQ(merge_calibrations({a, a}, {}).set.sensors.size(), 1u);
 }

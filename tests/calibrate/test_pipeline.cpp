@@ -47,13 +47,13 @@ std::string generated_log(const fs::path& dir) {
 }  // namespace
 
 TEST(PipelineErrors, NoInput) {
-  expect_error({}, "LOG", "no input");
+  expect_error({}, "logs", "no input");
 }
 
 TEST(PipelineErrors, TwoStreamNeedsBoth) {
   FitRequest r;
   r.tester_log = "t.csv";
-  expect_error(r, "--controller-log", "need both");
+  expect_error(r, "controller_log", "need both");
 }
 
 TEST(PipelineErrors, SeveralAdcColumnsNeedSensor) {

@@ -98,6 +98,10 @@ Servo servo(const std::string& name, const std::string& model, int channel, doub
 
 }  // namespace
 
+// One long function on purpose (≈ 140 lines, over the ~120 the tree keeps to): it is the paper's
+// hand written out as data, palm, fingers, sensors and servos in the paper's order, each value
+// beside its source (section, figure, or MODEL-NOTES estimate). Split into pieces, the values
+// would be read apart from the lines that say where they come from.
 Hand default_hand() {
   Hand h;
   h.name = "Folding Hand (paper default)";

@@ -390,26 +390,13 @@ TEST(Fit, ChunkedFitAndCovarianceMatchCeresPerSample) {
         for (int j = 0; j < oc.cols(); ++j)
           EXPECT_NEAR(a.covariance(i, j), oc(i, j), 1e-5 * std::sqrt(oc(i, i) * oc(j, j)))
               << what << " covariance " << i << "," << j;
-    }
-  }
-}
-
-// Cross-validation refits stop at Ceres' default tolerances: the same estimate as the reported
-// fit to 5 % of a standard error.
-TEST(Fit, LooseRefitMatchesTheReportedFit) {
-  GeneratorOptions g = clean_linear(51);
-  g.spike_fraction = 0.05;
-  const SensorSeries s = series_from(generate_record(g), 0);
-  const SensorFit base = fit_sensor(s, front_end(), {});
-  const double g_ref = base.calibration.conductance_us(4095);
-  for (LossKind k : {LossKind::kHuber, LossKind::kCauchy}) {
-    for (ModelKind m : {ModelKind::kLinear, ModelKind::kPoly2}) {
-      const ModelFit a = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, true);
-      const ModelFit b = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, false);
-      ASSERT_TRUE(a.ok && b.ok);
+      // Cross-validation refits stop at Ceres' default tolerances: the same estimate to 5 % of
+      // a standard error.
+      const ModelFit loose = fit_model(m, base.data, {}, g_ref, k, 0.2, nullptr, false);
+      ASSERT_TRUE(loose.ok);
       for (size_t i = 0; i < a.params.size(); ++i)
-        EXPECT_NEAR(a.params[i], b.params[i], 0.05 * std::sqrt(a.covariance(i, i)))
-            << loss_name(k) << " " << model_name(m) << " parameter " << i;
+        EXPECT_NEAR(a.params[i], loose.params[i], 0.05 * std::sqrt(a.covariance(i, i)))
+            << what << " refit parameter " << i;
     }
   }
 }

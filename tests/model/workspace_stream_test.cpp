@@ -4,9 +4,6 @@
 // exactly — on the default hand and variants, in every state (the fixed state's flat fingers go
 // through the planar hull); and a child process's peak RSS, which no longer grows with the count.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include "model/geometry/planar_hull.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/workspace/reachable_workspace.hpp"
+#include "tests/support/child_rss.hpp"
 #include "tests/support/variant_hands.hpp"
 
 using namespace foldhand::model;
@@ -110,33 +108,18 @@ TEST(WorkspaceStream, PlanarHullKeepsTheExtremesOfAFlatSet) {
 // voxel set and Qhull's working memory).
 TEST(WorkspaceStream, MemoryDoesNotGrowWithTheSampleCount) {
   const Hand hand = foldhand::testing::keep_fingers(default_hand(), {"index"});
-  int pipefd[2];
-  ASSERT_EQ(pipe(pipefd), 0);
-  const pid_t pid = fork();
-  if (pid == 0) {
+  const auto m = foldhand::testing::measure_in_child([&] {
     WorkspaceOptions o;
     o.state = HandState::kCompliant;
     o.samples = 1u << 22;
     o.replicates = 1;
     o.threads = 1;
     o.stream_block = 1u << 16;
-    rusage before{};
-    getrusage(RUSAGE_SELF, &before);
-    const WorkspaceResult r = reachable_workspace(hand, o);
-    rusage after{};
-    getrusage(RUSAGE_SELF, &after);
-    const double out[2] = {r.hand.hull_m3, static_cast<double>(after.ru_maxrss - before.ru_maxrss)};
-    [[maybe_unused]] const ssize_t n = write(pipefd[1], out, sizeof out);
-    _exit(0);
-  }
-  close(pipefd[1]);
-  double got[2] = {0, 0};
-  ASSERT_EQ(read(pipefd[0], got, sizeof got), static_cast<ssize_t>(sizeof got));
-  close(pipefd[0]);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  EXPECT_GT(got[0], 0.0);
-  const double grown_mb = got[1] / 1024.0;
+    return reachable_workspace(hand, o).hand.hull_m3;
+  });
+  ASSERT_TRUE(m.ok);
+  EXPECT_GT(m.value, 0.0);
+  const double grown_mb = m.rss_growth_mb;
   std::printf("2^22 samples in pieces of 2^16: peak RSS grew %.1f MB (whole block: 96 MB)\n",
               grown_mb);
   EXPECT_LT(grown_mb, 40.0);

@@ -21,6 +21,7 @@
 
 #include "calibrate/log_reader.hpp"
 #include "model/hand/default_hand.hpp"
+#include "tests/support/child_rss.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/variant_hands.hpp"
 
@@ -141,27 +142,12 @@ TEST(Limits, LargeLogReadInMemoryBoundedByItsData) {
     std::fclose(f);
   }
   const double file_mb = static_cast<double>(fs::file_size(log)) / (1 << 20);
-  int pipefd[2];
-  ASSERT_EQ(pipe(pipefd), 0);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    rusage before{};
-    getrusage(RUSAGE_SELF, &before);
-    const auto t = foldhand::calibrate::read_table(log.string());
-    rusage after{};
-    getrusage(RUSAGE_SELF, &after);
-    const long out[2] = {static_cast<long>(t.lines.size()), after.ru_maxrss - before.ru_maxrss};
-    [[maybe_unused]] const ssize_t n = write(pipefd[1], out, sizeof out);
-    _exit(0);
-  }
-  close(pipefd[1]);
-  long got[2] = {0, 0};
-  ASSERT_EQ(read(pipefd[0], got, sizeof got), static_cast<ssize_t>(sizeof got));
-  close(pipefd[0]);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  EXPECT_EQ(got[0], rows);
-  const double grown_mb = got[1] / 1024.0;
+  const auto m = foldhand::testing::measure_in_child([&] {
+    return static_cast<double>(foldhand::calibrate::read_table(log.string()).lines.size());
+  });
+  ASSERT_TRUE(m.ok);
+  EXPECT_EQ(m.value, rows);
+  const double grown_mb = m.rss_growth_mb;
   const double bound_mb = file_mb + 40.0 * rows / (1 << 20);
   std::printf("log of %.1f MB, %d rows: peak RSS grew %.1f MB (bound %.1f MB)\n", file_mb, rows,
               grown_mb, bound_mb);

@@ -292,7 +292,6 @@ ModelFit fit_model(ModelKind kind, const FitData& d, const std::vector<int>& idx
   const std::unique_ptr<ceres::LossFunction> loss = make_loss(loss_kind, loss_scale);
 
   ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = false;
   // Every block has the one parameter block of known size: Ceres' per-block checks only cost time.
   po.disable_all_safety_checks = true;

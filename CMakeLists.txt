@@ -90,9 +90,83 @@ function(foldhand_library name dir)
   target_link_libraries(${name} ${scope} ${ARGN})
 endfunction()
 
-foldhand_library(foldhand_model model
-  Eigen3::Eigen Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-  PkgConfig::IPOPT qhull_r_c Threads::Threads)
+# The model, as libraries by dependency (issue 17). A file belongs to its folder's library unless
+# a library names it (by path without extension, header and source alike): what a file needs
+# decides where it goes. tests/layering checks every #include under model/ against this table
+# (written to model_libraries.txt in the build tree) and links a program against the core alone.
+#   core     hand types and validation, typed get/set by path, kinematics and Jacobians, statics,
+#            palm geometry and its dense solver, grasp matrix and its metrics: Eigen and Ceres'
+#            header-only Jet (in the system include path; no Ceres library), nothing else
+#   solvers  what needs a solver, a hull or a sampler: Ceres' solver (in-hand), Ipopt (the palm's
+#            fallback), Qhull (hulls, ε), Boost's Sobol' (workspaces), the fold table
+#   io       files: the YAML and JSON readers and writers, atomic files, locks, sha256
+#   plot     gnuplot figures and the workspace's exports
+#   export   URDF and MJCF
+set(FOLDHAND_MODEL_LIBRARIES core solvers io plot export)
+set(FOLDHAND_MODEL_core_FOLDERS hand kinematics statics palm grasp util control)
+set(FOLDHAND_MODEL_core_FILES io/input_error io/number_text io/utf8)
+set(FOLDHAND_MODEL_core_DEPENDS Eigen3::Eigen)
+set(FOLDHAND_MODEL_solvers_FOLDERS solvers geometry sampling workspace inhand)
+set(FOLDHAND_MODEL_solvers_FILES hand/hand_extent palm/palm_equilibrium palm/palm_table
+  palm/palm_interpolator grasp/grasp_workspace grasp/convex_hull_6d grasp/grasp_wrench_space
+  grasp/grasp_instance_quality grasp/quality_aggregate)
+set(FOLDHAND_MODEL_solvers_DEPENDS foldhand_core Ceres::ceres PkgConfig::IPOPT qhull_r_c
+  Boost::headers Threads::Threads)
+set(FOLDHAND_MODEL_io_FOLDERS io)
+set(FOLDHAND_MODEL_io_FILES hand/hand_read hand/hand_write hand/hand_yaml grasp/contact_csv)
+set(FOLDHAND_MODEL_io_DEPENDS foldhand_core yaml-cpp nlohmann_json::nlohmann_json)
+set(FOLDHAND_MODEL_plot_FOLDERS plot)
+set(FOLDHAND_MODEL_plot_FILES io/gnuplot inhand/inhand_plot workspace/workspace_export)
+set(FOLDHAND_MODEL_plot_DEPENDS foldhand_core foldhand_solvers foldhand_io
+  nlohmann_json::nlohmann_json)
+set(FOLDHAND_MODEL_export_FOLDERS export)
+set(FOLDHAND_MODEL_export_FILES)
+set(FOLDHAND_MODEL_export_DEPENDS foldhand_core foldhand_solvers foldhand_io)
+
+file(GLOB_RECURSE model_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/model CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/model/*.hpp)
+set(model_manifest "")
+foreach(file ${model_files})
+  string(REGEX REPLACE "\\.[a-z]+$" "" stem ${file})
+  string(REGEX REPLACE "/.*$" "" folder ${file})
+  set(owner "")
+  foreach(lib ${FOLDHAND_MODEL_LIBRARIES})
+    if(stem IN_LIST FOLDHAND_MODEL_${lib}_FILES)
+      set(owner ${lib})
+    endif()
+  endforeach()
+  if(NOT owner)
+    foreach(lib ${FOLDHAND_MODEL_LIBRARIES})
+      if(folder IN_LIST FOLDHAND_MODEL_${lib}_FOLDERS)
+        set(owner ${lib})
+      endif()
+    endforeach()
+  endif()
+  if(NOT owner)
+    message(FATAL_ERROR "model/${file}: its folder belongs to no model library; add '${folder}' "
+                        "to one of the FOLDHAND_MODEL_<library>_FOLDERS lists in CMakeLists.txt")
+  endif()
+  string(APPEND model_manifest "file ${owner} model/${file}\n")
+  if(file MATCHES "\\.cpp$")
+    list(APPEND model_sources_${owner} ${CMAKE_CURRENT_SOURCE_DIR}/model/${file})
+  endif()
+endforeach()
+foreach(lib ${FOLDHAND_MODEL_LIBRARIES})
+  add_library(foldhand_${lib} STATIC ${model_sources_${lib}})
+  target_include_directories(foldhand_${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(foldhand_${lib} PUBLIC FOLDHAND_VERSION="${FOLDHAND_VERSION}")
+  target_link_libraries(foldhand_${lib} PUBLIC ${FOLDHAND_MODEL_${lib}_DEPENDS})
+  string(REPLACE ";" " " deps "${FOLDHAND_MODEL_${lib}_DEPENDS}")
+  string(APPEND model_manifest "library ${lib} ${deps}\n")
+endforeach()
+# Written only when it changes, so that a re-run of CMake does not make the layering test stale.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/model_libraries.txt.new "${model_manifest}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/model_libraries.txt.new
+  ${CMAKE_CURRENT_BINARY_DIR}/model_libraries.txt COPYONLY)
+# The whole model, for the stages above it (calibration, optimisation, firmware, studies, CLI).
+add_library(foldhand_model INTERFACE)
+target_link_libraries(foldhand_model INTERFACE foldhand_core foldhand_solvers foldhand_io
+  foldhand_plot foldhand_export)
 foldhand_library(foldhand_calibrate calibrate foldhand_model)
 foldhand_library(foldhand_firmware_params firmware_params foldhand_model foldhand_calibrate)
 # The header's C helpers: a checked-in C file embedded into the generator at build time.

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
+#include "model/grasp/grasp_instance_quality.hpp"
 #include "model/grasp/grasp_matrix.hpp"
-#include "model/grasp/grasp_quality.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "cli/command.hpp"
 #include "model/grasp/contact_csv.hpp"
-#include "model/grasp/grasp_quality.hpp"
+#include "model/grasp/grasp_instance_quality.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/sha256.hpp"

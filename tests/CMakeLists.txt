@@ -10,10 +10,18 @@ foreach(area ${areas})
     if(srcs)
       set(exe test_${area})
       add_executable(${exe} ${srcs})
-      target_link_libraries(${exe} PRIVATE foldhand_studies foldhand_firmware_params
-        foldhand_optimize foldhand_calibrate foldhand_model GTest::gtest GTest::gtest_main GTest::gmock)
+      if(area STREQUAL "layering")
+        # The layering test links the core library alone: it runs only if the core needs nothing
+        # else (tests/layering/layering_test.cpp).
+        target_link_libraries(${exe} PRIVATE foldhand_core GTest::gtest GTest::gtest_main)
+      else()
+        target_link_libraries(${exe} PRIVATE foldhand_studies foldhand_firmware_params
+          foldhand_optimize foldhand_calibrate foldhand_model GTest::gtest GTest::gtest_main
+          GTest::gmock)
+      endif()
       target_compile_definitions(${exe} PRIVATE
         FOLDHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        FOLDHAND_BINARY_DIR="${PROJECT_BINARY_DIR}"
         FOLDHAND_CLI="$<TARGET_FILE:foldhand>")
       add_dependencies(${exe} foldhand)
       gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

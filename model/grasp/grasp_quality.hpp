@@ -7,7 +7,9 @@
 //  - VM = √det(G Gᵀ) = Π σᵢ, the volume of the wrench ellipsoid (Roa & Suárez's Q_VEW). Zero with
 //    fewer than three non-collinear contacts.
 //  - isotropy = σ_min / σ_max (0 for an empty set).
-//  - Ferrari–Canny ε and force closure (model/grasp/grasp_wrench_space.hpp).
+//  - Ferrari–Canny ε and force closure: model/grasp/grasp_wrench_space.hpp, and all metrics of
+//    one instance together in model/grasp/grasp_instance_quality.hpp (they need the 6-D hull, so
+//    they live in the solvers library; this header is the core's: Eigen and Ceres' Jet only).
 //
 // Numerics (why the methods differ):
 //  - The σᵢ come from a 6×6 self-adjoint eigen-solve of G Gᵀ (accumulated in O(N) by grasp_gram)
@@ -36,7 +38,6 @@
 
 #include "model/grasp/contact.hpp"
 #include "model/grasp/grasp_matrix.hpp"
-#include "model/grasp/grasp_wrench_space.hpp"
 
 namespace foldhand::model::grasp {
 
@@ -124,33 +125,5 @@ struct GraspMatrixMetrics {
 };
 
 GraspMatrixMetrics grasp_matrix_metrics(const ContactSet& contacts, const Eigen::Vector3d& center);
-
-// Default Coulomb coefficient for the quality command and for callers without their own: 0.5, a
-// conservative value for a silicone-rubber skin (Smooth-Sil class, Shore A 60) on dry rigid
-// objects, whose measured μ is typically 0.5–1 and higher; a low μ makes ε pessimistic, not
-// optimistic.
-inline constexpr double kDefaultFrictionCoefficient = 0.5;
-
-struct GraspQualityOptions {
-  WrenchSpaceOptions wrench{kDefaultFrictionCoefficient, 8, 0.0};
-  bool compute_epsilon = true;  // ε needs a 6-D hull: ≈0.5–15 ms vs ≈2–3 µs for the rest
-};
-
-struct GraspQuality {
-  Eigen::Matrix<double, 6, 1> singular_values = Eigen::Matrix<double, 6, 1>::Zero();
-  double ssv = 0;
-  double vm = 0;
-  double isotropy = 0;
-  double epsilon = 0;          // 0 unless computed and force closure
-  bool force_closure = false;  // false when ε was not computed
-  bool epsilon_computed = false;
-  double torque_length_m = 0;  // L used by ε
-  HullStatus hull_status = HullStatus::kDegenerate;
-};
-
-// All metrics of one grasp instance. Throws std::invalid_argument for a zero normal, μ < 0 or
-// K < 3 (only when ε is computed: G ignores the normals).
-GraspQuality evaluate_grasp_quality(const ContactSet& contacts, const Eigen::Vector3d& center,
-                                    const GraspQualityOptions& options = {});
 
 }  // namespace foldhand::model::grasp

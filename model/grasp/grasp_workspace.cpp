@@ -12,7 +12,7 @@
 
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/voxel_volume.hpp"
-#include "model/grasp/grasp_quality.hpp"
+#include "model/grasp/grasp_instance_quality.hpp"
 #include "model/grasp/radix_voxel_keys.hpp"
 #include "model/io/input_error.hpp"
 #include "model/kinematics/forward_kinematics.hpp"

@@ -13,7 +13,7 @@
 #include <span>
 #include <vector>
 
-#include "model/grasp/grasp_quality.hpp"
+#include "model/grasp/grasp_instance_quality.hpp"
 
 namespace foldhand::model::grasp {
 

@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "model/hand/hand_schema.hpp"
-#include "model/hand/hand_yaml.hpp"
+#include "model/hand/hand_validate.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/number_text.hpp"

@@ -17,6 +17,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
 #include "model/io/yaml_map.hpp"
+#include "model/util/nearest_word.hpp"
 
 namespace foldhand::model {
 namespace {
@@ -164,8 +165,8 @@ void read_torsion(const MapView& m, TorsionSpring& s) {
   if (it == material.choices.end())
     r.fail(m.line_of_key("material"), child(path, "material"),
            "unknown wire material '" + io::utf8_printable(mat) + "'; did you mean '" +
-               io::nearest(mat, material.choices) +
-               "'? (one of: " + io::join_list(material.choices) + ")");
+               util::nearest(mat, material.choices) +
+               "'? (one of: " + util::join_list(material.choices) + ")");
   s.geometry = g;
   material.set_choice(&s, static_cast<int>(it - material.choices.begin()));
   s.rate_nm_per_rad = torsion_rate_nm_per_rad(*s.geometry);

@@ -8,19 +8,17 @@
 
 #include "model/hand/hand_internal.hpp"
 #include "model/hand/hand_schema.hpp"
-#include "model/hand/hand_yaml.hpp"
+#include "model/hand/hand_validate.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
-#include "model/io/yaml_map.hpp"
 #include "model/kinematics/finger_chain.hpp"
+#include "model/util/nearest_word.hpp"
 
 namespace foldhand::model {
 namespace {
 
 using detail::LineMap;
-using io::join_list;
-using io::nearest;
 using schema::Bound;
 using schema::Field;
 using schema::file_value;
@@ -32,6 +30,8 @@ using schema::kUs;
 using schema::Record;
 using schema::Unit;
 using schema::unit_suffix;
+using util::join_list;
+using util::nearest;
 
 // Integer keys and list sizes (documented beside the number bounds).
 constexpr int kMaxLayer = 64;       // |layer|

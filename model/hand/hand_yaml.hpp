@@ -9,6 +9,7 @@
 #include <string>
 
 #include "model/hand/hand.hpp"
+#include "model/hand/hand_validate.hpp"
 
 namespace foldhand::model {
 
@@ -26,11 +27,6 @@ std::string hand_to_yaml(const Hand& hand);
 
 // sha256_hex(hand_to_yaml(hand)): the hand's identity recorded in every output.
 std::string canonical_hand_sha256(const Hand& hand);
-
-// Consistency checks (positive dimensions, ordered limits, existing references, servo timing,
-// palm topology...). Throws InputError naming `source_name` and the dotted key of the offending
-// value (line 0: a Hand built in code has no line).
-void validate_hand(const Hand& hand, const std::string& source_name);
 
 // The same tree as hand_to_yaml as JSON (file units, comments dropped), plus "resolved" spring
 // rates and "hand_sha256". For `foldhand hand show --json`.

@@ -1,6 +1,8 @@
 // The strict YAML mapping reader (see yaml_map.hpp).
 #include "model/io/yaml_map.hpp"
 
+#include "model/util/nearest_word.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -36,39 +38,11 @@ std::string yaml_kind(const YAML::Node& n) {
   return "'" + utf8_printable(n.Scalar()) + "'";
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] =
-          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = SIZE_MAX;
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_d) best = c, best_d = d;
-  }
-  return best;
-}
-
-std::string join_list(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 std::string unknown_key_message(const std::string& key, const std::vector<std::string>& keys) {
-  const std::string near = nearest(key, keys);
+  const std::string near = model::util::nearest(key, keys);
   std::string msg = "unknown key '" + utf8_printable(key) + "'; did you mean '" + near + "'?";
-  if (edit_distance(key, near) > 3) msg += " (valid keys here: " + join_list(keys) + ")";
+  if (model::util::edit_distance(key, near) > 3)
+    msg += " (valid keys here: " + model::util::join_list(keys) + ")";
   return msg;
 }
 

@@ -27,11 +27,6 @@ int yaml_line(const YAML::Node& n);
 // scalar quoted ('…', escaped).
 std::string yaml_kind(const YAML::Node& n);
 
-// Levenshtein distance, the nearest candidate ("" when there is none), a comma-joined list.
-std::size_t edit_distance(const std::string& a, const std::string& b);
-std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
-std::string join_list(const std::vector<std::string>& v);
-
 // "unknown key 'x'; did you mean 'y'?" plus " (valid keys here: …)" when y is more than 3 edits
 // away.
 std::string unknown_key_message(const std::string& key, const std::vector<std::string>& keys);

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "model/grasp/convex_hull_6d.hpp"
-#include "model/grasp/grasp_quality.hpp"
+#include "model/grasp/grasp_instance_quality.hpp"
 #include "model/grasp/grasp_wrench_space.hpp"
 #include "tests/grasp_quality/test_support.hpp"
 

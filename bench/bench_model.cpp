@@ -70,7 +70,7 @@ void chain_analytic(benchmark::State& state, const char* finger) {
   state.SetItemsProcessed(state.iterations() * kN);
 }
 
-void workspace(benchmark::State& state) {
+void workspace_samples(benchmark::State& state) {
   const Hand h = default_hand();
   WorkspaceOptions o;
   o.state = HandState::kFolding;
@@ -143,7 +143,7 @@ BENCHMARK_CAPTURE(chain_analytic, thumb_tip_jacobian, "thumb");
 BENCHMARK_CAPTURE(chain_analytic, index_tip_jacobian, "index");
 // 2^20 ≈ 10^6 samples per finger (5 fingers) and a total of 10^6 samples (2^18 per finger ≈ 1.3 M),
 // on one and two threads; includes the palm fold table solve and every hull.
-BENCHMARK(workspace)
+BENCHMARK(workspace_samples)
     ->Args({1 << 18, 1})
     ->Args({1 << 18, 2})
     ->Args({1 << 20, 2})

@@ -7,7 +7,7 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 namespace {
 
@@ -60,4 +60,4 @@ ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
   return out;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 struct ConvexHull3 {
   double volume_m3 = 0;
@@ -16,4 +16,4 @@ struct ConvexHull3 {
 // `points` is read as a contiguous array of xyz triples.
 ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -10,7 +10,7 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 namespace {
 
 // Directions d and −d share one dot product: 13 + 12 axes, 50 extremes at most.
@@ -149,4 +149,4 @@ std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>&
   return kept;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 // The points of `points` not strictly inside the hull P of the extremes of every 8th point along
 // 50 directions (the 26 towards the unit cube's faces, edges and corners and 24 more between them),
@@ -18,4 +18,4 @@ namespace foldhand::model {
 // points.
 std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

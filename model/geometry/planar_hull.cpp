@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 std::vector<Eigen::Vector3d> planar_hull_points(const std::vector<Eigen::Vector3d>& points,
                                                 double rel_tol) {
@@ -60,4 +60,4 @@ std::vector<Eigen::Vector3d> planar_hull_points(const std::vector<Eigen::Vector3
   return out;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 // The vertices of the 2-D convex hull (Andrew's monotone chain; collinear points dropped) of
 // `points` in their least-squares plane, as the input points themselves. Returns `points`
@@ -17,4 +17,4 @@ namespace foldhand::model {
 std::vector<Eigen::Vector3d> planar_hull_points(const std::vector<Eigen::Vector3d>& points,
                                                 double rel_tol = 1e-9);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <iterator>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 namespace {
 
 constexpr int64_t kOffset = int64_t(1) << 20;
@@ -99,4 +99,4 @@ std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets
   return out;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline geometry {
 
 // Sorted, de-duplicated cell keys of the points for cell size h (m). Cells are indexed from the
 // origin, 21 bits per axis (±1 048 576 cells: ±1 km at 1 mm).
@@ -25,4 +25,4 @@ inline double voxel_volume(size_t cells, double h) {
   return static_cast<double>(cells) * h * h * h;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline geometry

@@ -9,7 +9,7 @@
 #include "model/hand/spring_rate.hpp"
 #include "model/util/angle.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 
 constexpr double kMm = 1e-3;
@@ -242,4 +242,4 @@ Hand default_hand() {
   return h;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

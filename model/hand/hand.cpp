@@ -1,6 +1,6 @@
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 template <typename Vec>
 int index_by_name(const Vec& v, const std::string& name) {
@@ -23,4 +23,4 @@ int Hand::sensor_index(const std::string& n) const {
   return index_by_name(sensors, n);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 // Spring wire materials with the moduli used to turn wire geometry into rates.
 enum class WireMaterial { kMusicWire, kStainless302 };
@@ -198,4 +198,4 @@ struct Hand {
   int sensor_index(const std::string& name) const;
 };
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -8,7 +8,7 @@
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_geometry.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 HandExtent hand_extent(const Hand& hand, bool include_thumb) {
   // The finger named thumb, like grasp::thumb_index (model/grasp/grasp_configuration.hpp).
@@ -52,4 +52,4 @@ HandExtent hand_extent(const Hand& hand, bool include_thumb) {
   return box;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -24,7 +24,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 struct HandExtent {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
@@ -36,4 +36,4 @@ struct HandExtent {
 
 HandExtent hand_extent(const Hand& hand, bool include_thumb = false);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -6,7 +6,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model::detail {
+namespace foldhand::model::inline hand::detail {
 
 // The YAML line of every dotted key the reader saw ("fingers[1].phalanges[0].length_mm" → 12).
 using LineMap = std::map<std::string, int>;
@@ -15,4 +15,4 @@ using LineMap = std::map<std::string, int>;
 // nearest recorded ancestor (a defaulted key reports its mapping).
 void validate_hand_lines(const Hand& hand, const std::string& source_name, const LineMap* lines);
 
-}  // namespace foldhand::model::detail
+}  // namespace foldhand::model::inline hand::detail

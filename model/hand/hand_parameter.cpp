@@ -17,7 +17,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/number_text.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 
 using schema::Field;
@@ -361,4 +361,4 @@ std::vector<std::string> list_hand_parameters(const Hand& hand) {
   return out;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

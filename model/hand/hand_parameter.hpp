@@ -20,7 +20,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 struct HandParameterValue {
   std::string path;
@@ -45,4 +45,4 @@ bool parameter_moves_palm(const std::string& path);
 // Every scalar path of the hand's canonical file (for `--help`-style listings and suggestions).
 std::vector<std::string> list_hand_parameters(const Hand& hand);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -19,7 +19,7 @@
 #include "model/io/yaml_map.hpp"
 #include "model/util/nearest_word.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 
 using detail::LineMap;
@@ -294,4 +294,4 @@ Hand load_hand_file(const std::string& path) {
   return parse_hand_yaml(io::read_file(path), path);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

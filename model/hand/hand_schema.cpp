@@ -10,7 +10,7 @@
 #include <map>
 #include <set>
 
-namespace foldhand::model::schema {
+namespace foldhand::model::inline hand::schema {
 
 std::string unit_suffix(const Unit& u) {
   return u.name[0] ? std::string(" ") + u.name : "";
@@ -196,4 +196,4 @@ std::string bounds_markdown() {
   return out;
 }
 
-}  // namespace foldhand::model::schema
+}  // namespace foldhand::model::inline hand::schema

@@ -16,7 +16,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model::schema {
+namespace foldhand::model::inline hand::schema {
 
 // The file value times `to_si` is the SI value. The factors are the ones default_hand()
 // multiplies by, so the default's values are reproduced exactly.
@@ -137,4 +137,4 @@ const Bound* bound_of(const std::string& path);
 // in schema order.
 std::string bounds_markdown();
 
-}  // namespace foldhand::model::schema
+}  // namespace foldhand::model::inline hand::schema

@@ -7,7 +7,7 @@
 #include "model/hand/hand_schema.hpp"
 #include "model/hand/spring_rate.hpp"
 
-namespace foldhand::model::schema {
+namespace foldhand::model::inline hand::schema {
 
 namespace {
 
@@ -458,4 +458,4 @@ const Record& base_record() {
   return records().base;
 }
 
-}  // namespace foldhand::model::schema
+}  // namespace foldhand::model::inline hand::schema

@@ -15,7 +15,7 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/util/nearest_word.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 
 using detail::LineMap;
@@ -466,4 +466,4 @@ void validate_hand(const Hand& hand, const std::string& source_name) {
   detail::validate_hand_lines(hand, source_name, nullptr);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -6,11 +6,11 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 // Consistency checks (positive dimensions, ordered limits, existing references, servo timing,
 // palm topology...). Throws InputError naming `source_name` and the dotted key of the offending
 // value (line 0: a Hand built in code has no line).
 void validate_hand(const Hand& hand, const std::string& source_name);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -13,7 +13,7 @@
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/sha256.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -211,4 +211,4 @@ std::string hand_to_json(const Hand& hand) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -11,7 +11,7 @@
 #include "model/hand/hand.hpp"
 #include "model/hand/hand_validate.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 // Parses a hand description from YAML text; `source_name` is used in error messages (a path, or
 // e.g. "<default>"). Runs validate_hand on the result. Throws InputError.
@@ -32,4 +32,4 @@ std::string canonical_hand_sha256(const Hand& hand);
 // rates and "hand_sha256". For `foldhand hand show --json`.
 std::string hand_to_json(const Hand& hand);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

@@ -9,7 +9,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline hand {
 
 struct WireProperties {
   double youngs_modulus_pa;
@@ -49,4 +49,4 @@ inline double extension_rate_n_per_m(double wire_diameter_m, double outer_diamet
   return g * d * d * d * d / (8.0 * mean_d * mean_d * mean_d * active_coils);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline hand

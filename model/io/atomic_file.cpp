@@ -15,7 +15,7 @@
 
 #include "model/io/input_error.hpp"
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 void write_file_atomic(const std::string& path, std::string_view content) {
   namespace fs = std::filesystem;
@@ -85,4 +85,4 @@ void make_directories(const std::string& path) {
   if (ec) throw std::runtime_error("cannot create directory '" + path + "': " + ec.message());
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io

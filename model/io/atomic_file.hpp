@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 // Writes `content` to `path` atomically (same-directory temporary + rename). Throws
 // std::runtime_error naming the path on failure.
@@ -24,4 +24,9 @@ std::string read_file(const std::string& path);
 // Creates a directory and its parents; throws naming the path on failure.
 void make_directories(const std::string& path);
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -6,7 +6,7 @@
 
 #include "model/io/atomic_file.hpp"
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 namespace {
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
@@ -64,4 +64,4 @@ void render_png(const std::string& png_path, const std::string& script,
   write_file_atomic(png_path, content);
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 struct GnuplotData {
   std::string name;     // file name the script refers to, e.g. "thumb.dat"
@@ -21,4 +21,9 @@ std::string gnuplot_quote(const std::string& s);
 void render_png(const std::string& png_path, const std::string& script,
                 const std::vector<GnuplotData>& data, int width = 1000, int height = 750);
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace foldhand {
+namespace foldhand::model::io {
 
 class InputError : public std::runtime_error {
  public:
@@ -34,4 +34,10 @@ class InputError : public std::runtime_error {
   std::string key_;
 };
 
+}  // namespace foldhand::model::io
+
+// The stages above the model name this foldhand::io, and the error foldhand::InputError.
+namespace foldhand {
+namespace io = model::io;
+using model::io::InputError;
 }  // namespace foldhand

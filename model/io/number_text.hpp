@@ -4,7 +4,7 @@
 #include <charconv>
 #include <string>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 inline std::string number_text(double v) {
   char buf[64];
@@ -12,4 +12,9 @@ inline std::string number_text(double v) {
   return std::string(buf, r.ptr);
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -11,7 +11,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 namespace fs = std::filesystem;
 
@@ -58,4 +58,4 @@ OutputLock::~OutputLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io

@@ -9,7 +9,7 @@
 // (io::remove_staging_leftovers): no live writer can own them.
 #include <string>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 class OutputLock {
  public:
@@ -30,4 +30,9 @@ class OutputLock {
   int fd_ = -1;
 };
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 namespace {
 
 constexpr std::array<uint32_t, 64> kRound = {
@@ -86,4 +86,4 @@ std::string sha256_hex(std::string_view data) {
   return out;
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io

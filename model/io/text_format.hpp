@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 inline std::string vfmt(const char* format, std::va_list ap) {
   std::va_list again;
@@ -35,4 +35,9 @@ inline std::string fmt(const char* format, ...) {
   return out;
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -10,7 +10,7 @@
 
 #include "model/io/input_error.hpp"
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 // Offset of the first byte that does not begin a well-formed sequence, or npos when all of `s`
 // is well-formed UTF-8.
@@ -132,4 +132,9 @@ inline void require_utf8_text(std::string_view s, const std::string& file, int l
   }
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

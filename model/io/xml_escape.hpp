@@ -3,7 +3,7 @@
 // alike). Used by the report's HTML and the URDF/MJCF exports.
 #include <string>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 inline std::string xml_escape(const std::string& s) {
   std::string o;
@@ -29,4 +29,9 @@ inline std::string xml_escape(const std::string& s) {
   return o;
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -11,7 +11,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 namespace {
 
 std::string child_key(const std::string& path, const std::string& k) {
@@ -236,4 +236,4 @@ const YAML::Node& YamlMap::sequence(const std::string& k, const std::string& of)
   return n;
 }
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace foldhand::io {
+namespace foldhand::model::io {
 
 // 1-based line of a node; 0 when yaml-cpp has no mark (a node built in code, a missing key).
 int yaml_line(const YAML::Node& n);
@@ -104,4 +104,9 @@ class YamlMap {
   std::vector<Entry> entries_;
 };
 
-}  // namespace foldhand::io
+}  // namespace foldhand::model::io
+
+// The stages above the model name these foldhand::io (and use them as io::…).
+namespace foldhand {
+namespace io = model::io;
+}  // namespace foldhand

@@ -19,7 +19,7 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/jacobian.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 // Fingertip position and d(fingertip)/dq (columns beyond dofs() zero), q = [φ, β, θ_1 … θ_n].
 inline void fingertip_position_jacobian(const FingerChain& chain, const double* q,
@@ -81,4 +81,4 @@ inline PointJacobian fingertip_jacobian_analytic(const FingerChain& chain, const
   return jac;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

@@ -4,7 +4,7 @@
 
 #include "model/kinematics/rotation.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 FingerChain make_finger_chain(const Hand& hand, int finger) {
   const Finger& f = hand.fingers.at(static_cast<size_t>(finger));
@@ -34,4 +34,4 @@ FingerChain make_finger_chain(const Hand& hand, int finger) {
   return c;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

@@ -12,7 +12,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 inline constexpr int kMaxPhalanges = 4;
 
@@ -39,4 +39,4 @@ struct FingerChain {
 // a missing frame (the hand loader validates this first).
 FingerChain make_finger_chain(const Hand& hand, int finger);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

@@ -9,7 +9,7 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/rotation.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 // Everything a grasp analysis needs of one finger posture, in the palm base frame b_h.
 template <typename T>
@@ -93,4 +93,4 @@ Vec3<T> fingertip_position(const FingerChain& chain, const T* q) {
   return detail::palm_rotate(chain.side, q[0], pm);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

@@ -7,7 +7,7 @@
 
 #include "model/kinematics/forward_kinematics.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 inline constexpr int kMaxDofs = kMaxPhalanges + 2;
 using ChainJet = ceres::Jet<double, kMaxDofs>;
@@ -39,4 +39,4 @@ inline PointJacobian contact_jacobian(const FingerChain& chain, const double* q,
   return detail::jet_jacobian(finger_pose(chain, qj.data()).contact[k]);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-namespace foldhand::model {
+namespace foldhand::model::inline kinematics {
 
 template <typename T>
 using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -60,4 +60,4 @@ inline Eigen::Matrix3d rot_rpy(const Eigen::Vector3d& rpy) {
   return rot_z(rpy.z()) * rot_y(rpy.y()) * rot_x(rpy.x());
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline kinematics

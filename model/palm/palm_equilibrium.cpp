@@ -7,7 +7,7 @@
 #include "model/palm/palm_solver.hpp"
 #include "model/solvers/jet_nlp.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 namespace {
 
 constexpr int kMaxMovingFrames = 8;
@@ -222,4 +222,4 @@ PalmEquilibrium solve_palm_equilibrium(const PalmGeometry& g, double release_m,
   return eq;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

@@ -13,7 +13,7 @@
 
 #include "model/palm/palm_geometry.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 // Frame angles of the palm, one per Hand::palm.frames entry (the fixed frame's is 0).
 struct PalmState {
@@ -55,4 +55,4 @@ PalmEquilibrium solve_palm_equilibrium_ipopt(const PalmGeometry& g, double relea
                                              const PalmState* start = nullptr,
                                              double tolerance = 1e-10);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

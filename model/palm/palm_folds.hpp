@@ -6,7 +6,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 // Why the palm of `hand` does not fold, or "" when it does (a palm servo, at least one moving
 // frame and at least one palm tendon).
@@ -24,4 +24,4 @@ inline bool palm_folds(const Hand& hand) {
   return palm_fold_refusal(hand).empty();
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

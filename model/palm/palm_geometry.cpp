@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 PalmGeometry make_palm_geometry(const Hand& hand) {
   PalmGeometry g;
@@ -39,4 +39,4 @@ PalmGeometry make_palm_geometry(const Hand& hand) {
   return g;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

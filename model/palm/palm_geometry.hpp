@@ -17,7 +17,7 @@
 #include "model/hand/hand.hpp"
 #include "model/kinematics/rotation.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 struct PalmGeometry {
   struct Frame {
@@ -94,4 +94,4 @@ inline double eq9_printed_length(double phi2, double phi1, double d, double l1, 
          std::sqrt(d * d + l1 * l1 * s2 * s2 + l1 * l1 * (1 - c2) * (1 - c2)) + 2 * b;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 PalmInterpolator::PalmInterpolator(const PalmTable& table) {
   if (table.rows.size() < 2) throw std::invalid_argument("palm interpolator: table needs 2 rows");
@@ -24,4 +24,4 @@ double PalmInterpolator::frame_angle(int frame, double a) const {
   return a0 + t * (a1 - a0);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

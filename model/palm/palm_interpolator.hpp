@@ -7,7 +7,7 @@
 
 #include "model/palm/palm_table.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 class PalmInterpolator {
  public:
@@ -23,4 +23,4 @@ class PalmInterpolator {
   std::vector<double> angles_;  // rows × frames, row-major
 };
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

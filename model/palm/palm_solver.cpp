@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -300,4 +300,4 @@ PalmSqpResult solve_palm_sqp(const PalmGeometry& g, const std::vector<double>& b
   return res;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

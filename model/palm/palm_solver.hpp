@@ -21,7 +21,7 @@
 
 #include "model/palm/palm_geometry.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 inline constexpr int kPalmSolverMaxFrames = 8;   // moving frames
 inline constexpr int kPalmSolverMaxTendons = 8;  // palm tendons
@@ -67,4 +67,4 @@ PalmMat palm_energy_hessian(const PalmGeometry& g);
 bool solve_dense_qp(const PalmMat& G, const PalmVec& a, const QpConstraints& C, const QpRowVec& b,
                     PalmVec& x, QpRowVec& u);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

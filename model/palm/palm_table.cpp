@@ -8,7 +8,7 @@
 #include "model/palm/palm_folds.hpp"
 #include "model/palm/servo_map.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 PalmTable palm_fold_table(const Hand& hand, int n_rows) {
   if (n_rows < 2) throw std::invalid_argument("palm table: at least 2 rows");
@@ -38,4 +38,4 @@ PalmTable palm_fold_table(const Hand& hand, int n_rows) {
   return table;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

@@ -5,7 +5,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 struct PalmTableRow {
   double servo_angle_rad = 0;            // 0 = tendons fully wound (palm adducted)
@@ -26,4 +26,4 @@ struct PalmTable {
 // not fold (model/palm/palm_folds.hpp: a fixed palm has no fold table).
 PalmTable palm_fold_table(const Hand& hand, int n_rows);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

@@ -23,7 +23,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline palm {
 
 class ServoMap {
  public:
@@ -89,4 +89,4 @@ T pulley_angle_rad(const T& tendon_m, double pulley_radius_m) {
   return tendon_m / T(pulley_radius_m);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline palm

@@ -3,7 +3,7 @@
 #include <boost/random/sobol.hpp>
 #include <stdexcept>
 
-namespace foldhand::model {
+namespace foldhand::model::inline sampling {
 namespace {
 
 uint32_t reverse_bits(uint32_t x) {
@@ -85,4 +85,4 @@ void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
     }
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline sampling

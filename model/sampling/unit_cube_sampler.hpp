@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline sampling {
 
 enum class SamplerKind { kSobol, kRandom };
 
@@ -45,4 +45,4 @@ inline uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline sampling

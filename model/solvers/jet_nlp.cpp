@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace foldhand::model {
+namespace foldhand::model::inline solvers {
 namespace {
 
 using Ipopt::Index;
@@ -153,4 +153,4 @@ JetNlpResult solve_jet_nlp_erased(const JetNlpCallbacks& cb, const JetNlpBounds&
   return result;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline solvers

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline solvers {
 
 struct JetNlpBounds {
   std::vector<double> x_lower, x_upper;  // size n
@@ -77,4 +77,4 @@ JetNlpResult solve_jet_nlp(const Problem& problem, const JetNlpBounds& bounds,
 
 inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline solvers

@@ -11,7 +11,7 @@
 
 #include "model/hand/hand.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline statics {
 
 inline double dorsal_contact_angle(const DorsalSpring& s) {
   return std::acos(s.bearing_radius_m / s.anchor_proximal_m) +
@@ -62,4 +62,4 @@ requires(!std::is_arithmetic_v<T>) T dorsal_spring_torque(const DorsalSpring& s,
   return detail::dorsal_spring_torque(s, gamma);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline statics

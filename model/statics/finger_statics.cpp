@@ -4,7 +4,7 @@
 
 #include "model/statics/dorsal_spring.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline statics {
 
 FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, const double* q,
                              const FingerPose<double>& pose, double tendon_tension_n,
@@ -62,4 +62,4 @@ std::array<double, kMaxPhalanges> base_torque_distribution(const FingerPose<doub
   return lambda;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline statics

@@ -10,7 +10,7 @@
 #include "model/hand/hand.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline statics {
 
 struct FingerStatics {
   int n = 0;
@@ -33,4 +33,4 @@ std::array<double, kMaxPhalanges> base_torque_distribution(const FingerPose<doub
                                                            const FingerStatics& statics,
                                                            const Eigen::Vector3d& center);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline statics

@@ -6,7 +6,7 @@
 
 #include "model/statics/dorsal_spring.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline statics {
 namespace {
 
 using V2 = Eigen::Vector2d;  // (y, z) in the flexion plane
@@ -136,4 +136,4 @@ PaperEq4 paper_eq4(const Finger& finger, const double* gamma, double t, const Eq
   return out;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline statics

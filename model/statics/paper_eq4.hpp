@@ -60,7 +60,7 @@
 #include "model/hand/hand.hpp"
 #include "model/kinematics/finger_chain.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline statics {
 
 // θ's of one row of Eq. 4 (rad), evaluated in phalanx n's frame (see above). `*_out` are unused
 // in the last row.
@@ -103,4 +103,4 @@ struct PaperEq4 {
 PaperEq4 paper_eq4(const Finger& finger, const double* flexion, double tendon_tension_n,
                    const Eq4Routing& routing = {});
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline statics

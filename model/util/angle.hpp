@@ -5,9 +5,16 @@
 // x · (180/π) and x / (π/180) can differ in the last bit.)
 #include <numbers>
 
-namespace foldhand {
+namespace foldhand::model::inline util {
 
 inline constexpr double kDeg = std::numbers::pi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
+}  // namespace foldhand::model::inline util
+
+// The stages above the model (calibration, optimisation, firmware, studies, CLI) convert angles
+// with the same two constants, spelled bare.
+namespace foldhand {
+using model::util::kDeg;
+using model::util::kRadToDeg;
 }  // namespace foldhand

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 
-namespace foldhand::model::util {
+namespace foldhand::model::inline util {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -34,4 +34,4 @@ std::string join_list(const std::vector<std::string>& v) {
   return s;
 }
 
-}  // namespace foldhand::model::util
+}  // namespace foldhand::model::inline util

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-namespace foldhand::model::util {
+namespace foldhand::model::inline util {
 
 std::size_t edit_distance(const std::string& a, const std::string& b);
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 std::string join_list(const std::vector<std::string>& v);
 
-}  // namespace foldhand::model::util
+}  // namespace foldhand::model::inline util

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline util {
 
 template <typename F>
 void parallel_for(int n, int threads, F f) {
@@ -26,4 +26,4 @@ inline int resolve_threads(int requested) {
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline util

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-namespace foldhand::model {
+namespace foldhand::model::inline util {
 
 inline double standard_error(const std::vector<double>& v) {
   if (v.size() < 2) return 0;
@@ -15,4 +15,4 @@ inline double standard_error(const std::vector<double>& v) {
   return std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline util

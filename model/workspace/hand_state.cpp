@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 
 HandState parse_hand_state(const std::string& name) {
   if (name == "fixed") return HandState::kFixed;
@@ -24,4 +24,4 @@ const char* hand_state_name(HandState s) {
   return "?";
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -7,11 +7,11 @@
 //                equilibrium, model/palm) and compliant bases free.
 #include <string>
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 
 enum class HandState { kFixed, kCompliant, kFolding };
 
 HandState parse_hand_state(const std::string& name);  // throws std::invalid_argument
 const char* hand_state_name(HandState s);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -7,7 +7,7 @@
 #include "model/palm/palm_interpolator.hpp"
 #include "model/workspace/hand_state.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 
 struct PostureSampler {
   const FingerChain* chain = nullptr;
@@ -32,4 +32,4 @@ struct PostureSampler {
   }
 };
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -15,7 +15,7 @@
 #include "model/sampling/unit_cube_sampler.hpp"
 #include "model/workspace/hand_state.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 
 struct WorkspaceOptions {
   HandState state = HandState::kFolding;
@@ -64,4 +64,4 @@ struct WorkspaceResult {
 WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& options,
                                     const PalmTable* palm_table = nullptr);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

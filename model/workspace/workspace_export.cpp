@@ -8,7 +8,7 @@
 #include "model/io/version.hpp"
 #include "model/plot/hand_figure.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 namespace {
 
 nlohmann::ordered_json volume_json(const VolumeEstimate& v) {
@@ -109,4 +109,4 @@ void plot_workspace(const Hand* hand, const WorkspaceResult& r, const std::strin
   plot::plot_points_with_hand(hand, sets, png_path, title + vol, max_points);
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -7,7 +7,7 @@
 
 #include "model/workspace/reachable_workspace.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 
 struct Provenance {
   std::string hand_file;
@@ -24,4 +24,4 @@ void plot_workspace(const WorkspaceResult& r, const std::string& png_path, const
 void plot_workspace(const Hand* hand, const WorkspaceResult& r, const std::string& png_path,
                     const std::string& title, size_t max_points_per_finger = 6000);
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -10,12 +10,12 @@ using namespace foldhand::model;
 using namespace foldhand::model::grasp;
 
 namespace {
-const Hand& hand() {
+const Hand& the_hand() {
   static const Hand h = default_hand();
   return h;
 }
 const PalmTable& table() {
-  static const PalmTable t = palm_fold_table(hand(), GraspOptions().palm_table_rows);
+  static const PalmTable t = palm_fold_table(the_hand(), GraspOptions().palm_table_rows);
   return t;
 }
 GraspResult analyse(std::vector<int> fingers, PalmMode palm, uint64_t samples = 1 << 13,
@@ -24,17 +24,17 @@ GraspResult analyse(std::vector<int> fingers, PalmMode palm, uint64_t samples = 
   GraspOptions o;
   o.samples = samples;
   o.seed = seed;
-  return grasp_analysis(hand(), c, o, &table());
+  return grasp_analysis(the_hand(), c, o, &table());
 }
 }  // namespace
 
 TEST(GraspConfiguration, ParsesPaperNumbersAndRequiresTheThumb) {
-  EXPECT_EQ(parse_finger_list("1,2,3", hand()), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(parse_finger_list("5,1", hand()), (std::vector<int>{0, 4}));
-  EXPECT_THROW(parse_finger_list("2,3", hand()), foldhand::InputError);
-  EXPECT_THROW(parse_finger_list("1,6", hand()), foldhand::InputError);
-  EXPECT_THROW(parse_finger_list("1,x", hand()), foldhand::InputError);
-  EXPECT_THROW(parse_finger_list("1,2,2", hand()), foldhand::InputError);
+  EXPECT_EQ(parse_finger_list("1,2,3", the_hand()), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(parse_finger_list("5,1", the_hand()), (std::vector<int>{0, 4}));
+  EXPECT_THROW(parse_finger_list("2,3", the_hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,6", the_hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,x", the_hand()), foldhand::InputError);
+  EXPECT_THROW(parse_finger_list("1,2,2", the_hand()), foldhand::InputError);
 }
 
 TEST(GraspWorkspace, EtaIsAFractionAndInstancesExist) {

@@ -240,9 +240,8 @@ int line_of_byte(const std::string& text, size_t byte) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
 }
 
-}  // namespace
-
-CalibrationSet parse_calibration_json(const std::string& text, const std::string& source) {
+// The text as JSON, its syntax errors on the line where they are.
+Json parse_json_text(const std::string& text, const std::string& source) {
   Json root;
   try {
     root = Json::parse(text);
@@ -261,6 +260,160 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
     throw InputError(source, at == std::string::npos ? 0 : line_of_byte(text, at), "number",
                      "not valid JSON: " + what);
   }
+  return root;
+}
+
+// The optional "fit" block: the options of the run that wrote the file.
+void read_fit_block(const Reader& r, const Json& root, CalibrationSet& set) {
+  set.has_fit = root.contains("fit");
+  if (root.contains("fit")) {
+    const Json& fit = root["fit"];
+    if (!fit.is_object()) r.fail("fit", "expected an object");
+    const Json& seed = r.member(fit, "fit", "seed");
+    if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0))
+      r.fail("fit.seed", "expected a non-negative integer");
+    set.seed = seed.get<unsigned long long>();
+    set.cv_folds = r.integer(fit, "fit", "cv_folds");
+    set.cv_fold_method = r.str(fit, "fit", "cv_fold_method");
+    set.loss = r.str(fit, "fit", "loss");
+    set.loss_scale_n = r.num(fit, "fit", "loss_scale_n");
+    if (fit.contains("time_offset_s")) {
+      set.has_time_offset = true;
+      set.time_offset_s = r.num(fit, "fit", "time_offset_s");
+      set.time_offset_sigma_s = r.num(fit, "fit", "time_offset_sigma_s");
+    }
+  }
+}
+
+// A sensor's provenance: its own block (schema 2), or the file's (schema 1, which kept provenance
+// per file only).
+void read_provenance(const Reader& r, const Json& js, const std::string& path, bool v1,
+                     const CalibrationSet& set, SensorCalibration& s) {
+  if (v1) {
+    // Schema 1 kept provenance per file only: every sensor was fitted by that run from (a
+    // subset of) its inputs, on an unknown day.
+    s.fit_tool_version = set.tool_version;
+    s.fit_options = set.options;
+    s.input_files = set.input_files;
+    s.input_sha256 = set.input_sha256;
+    s.has_time_offset = set.has_time_offset;
+    s.time_offset_s = set.time_offset_s;
+    s.time_offset_sigma_s = set.time_offset_sigma_s;
+  } else {
+    const std::string pp = path + ".provenance";
+    const Json& pv = r.member(js, path, "provenance");
+    if (!pv.is_object()) r.fail(pp, "expected an object");
+    if (pv.contains("date")) {
+      s.date = r.str(pv, pp, "date");
+      if (!valid_date(s.date))
+        r.fail(pp + ".date", "expected a date YYYY-MM-DD, got \"" + s.date + "\"");
+    }
+    s.fit_tool_version = r.str(pv, pp, "tool_version");
+    s.fit_options = r.str(pv, pp, "options");
+    const Json& pin = r.member(pv, pp, "inputs");
+    if (!pin.is_array()) r.fail(pp + ".inputs", "expected an array");
+    for (size_t k = 0; k < pin.size(); ++k) {
+      const std::string ip = pp + ".inputs[" + std::to_string(k) + "]";
+      s.input_files.push_back(r.str(pin[k], ip, "file"));
+      const std::string h = r.str(pin[k], ip, "sha256");
+      if (h.size() != 64 || h.find_first_not_of("0123456789abcdef") != std::string::npos)
+        r.fail(ip + ".sha256", "expected 64 lower-case hex digits");
+      s.input_sha256.push_back(h);
+    }
+    if (pv.contains("time_offset_s")) {
+      s.has_time_offset = true;
+      s.time_offset_s = r.num(pv, pp, "time_offset_s");
+      s.time_offset_sigma_s = r.num(pv, pp, "time_offset_sigma_s");
+    }
+  }
+}
+
+// One entry of "sensors": model, parameters and covariance, ADC and front end, metrics.
+SensorCalibration read_sensor(const Reader& r, const Json& js, const std::string& path, bool v1,
+                              const CalibrationSet& set) {
+  SensorCalibration s;
+  s.sensor = r.str(js, path, "sensor");
+  if (s.sensor.empty()) r.fail(path + ".sensor", "expected a non-empty name");
+  if (set.find(s.sensor)) r.fail(path + ".sensor", "duplicate sensor '" + s.sensor + "'");
+  s.model = r.str(js, path, "model");
+  ModelKind kind;
+  try {
+    kind = model_from_name(s.model);
+  } catch (const std::invalid_argument& e) {
+    r.fail(path + ".model", e.what());
+  }
+  const int n = parameter_count(kind);
+  const Json& names = r.member(js, path, "parameter_names");
+  if (!names.is_array() || names.size() != static_cast<size_t>(n))
+    r.fail(path + ".parameter_names",
+           "expected " + std::to_string(n) + " names for model " + s.model);
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (!names[k].is_string())
+      r.fail(path + ".parameter_names[" + std::to_string(k) + "]", "expected a string");
+    s.parameter_names.push_back(names[k].get<std::string>());
+  }
+  s.parameters = r.numbers(r.member(js, path, "parameters"), path + ".parameters");
+  if (static_cast<int>(s.parameters.size()) != n)
+    r.fail(path + ".parameters", "expected " + std::to_string(n) + " numbers for model " + s.model);
+  if (js.contains("standard_errors"))
+    s.standard_errors = r.numbers(js["standard_errors"], path + ".standard_errors");
+  const Json& cov = r.member(js, path, "covariance");
+  if (!cov.is_array() || cov.size() != static_cast<size_t>(n))
+    r.fail(path + ".covariance",
+           "expected a " + std::to_string(n) + "×" + std::to_string(n) + " matrix");
+  s.covariance.resize(n, n);
+  for (int a = 0; a < n; ++a) {
+    const std::string rp = path + ".covariance[" + std::to_string(a) + "]";
+    auto row = r.numbers(cov[a], rp);
+    if (static_cast<int>(row.size()) != n) r.fail(rp, "expected " + std::to_string(n) + " numbers");
+    for (int b = 0; b < n; ++b) s.covariance(a, b) = row[b];
+  }
+  const Json& adc = r.member(js, path, "adc");
+  s.adc_min = r.integer(adc, path + ".adc", "min");
+  s.adc_max = r.integer(adc, path + ".adc", "max");
+  s.adc_saturation = r.integer(adc, path + ".adc", "saturation");
+  s.adc_bits = r.integer(adc, path + ".adc", "bits");
+  if (s.adc_bits < 1 || s.adc_bits > 24) r.fail(path + ".adc.bits", "expected 1…24");
+  if (s.adc_min > s.adc_max) r.fail(path + ".adc", "expected min ≤ max");
+  if (js.contains("front_end")) {
+    const Json& fe = js["front_end"];
+    s.v_ref_v = r.num(fe, path + ".front_end", "v_ref_v");
+    s.feedback_resistance_ohm = r.num(fe, path + ".front_end", "feedback_resistance_ohm");
+    s.adc_reference_v = r.num(fe, path + ".front_end", "adc_reference_v");
+    if (s.v_ref_v == 0) r.fail(path + ".front_end.v_ref_v", "expected a non-zero voltage");
+    if (s.feedback_resistance_ohm <= 0)
+      r.fail(path + ".front_end.feedback_resistance_ohm", "expected a positive resistance");
+    if (s.adc_reference_v <= 0)
+      r.fail(path + ".front_end.adc_reference_v", "expected a positive voltage");
+  }
+  s.full_scale_n = r.num(js, path, "full_scale_n");
+  if (js.contains("loss")) {
+    s.loss = r.str(js, path, "loss");
+    s.loss_scale_n = r.num(js, path, "loss_scale_n");
+  }
+  const Json& m = r.member(js, path, "metrics");
+  const std::string mp = path + ".metrics";
+  s.metrics.rmse_n = r.num(m, mp, "rmse_n");
+  s.metrics.mae_n = r.num(m, mp, "mae_n");
+  s.metrics.max_error_n = r.num(m, mp, "max_error_n");
+  s.metrics.rmse_percent_fs = r.num(m, mp, "rmse_percent_fs");
+  s.metrics.max_error_percent_fs = r.num(m, mp, "max_error_percent_fs");
+  s.metrics.r_squared = r.num(m, mp, "r_squared");
+  s.metrics.hysteresis_percent_fs = r.num(m, mp, "hysteresis_percent_fs");
+  s.metrics.repeatability_percent_fs = r.num(m, mp, "repeatability_percent_fs");
+  s.metrics.cv_rmse_n = r.num(m, mp, "cv_rmse_n");
+  s.metrics.aic = r.num(m, mp, "aic");
+  s.metrics.bic = r.num(m, mp, "bic");
+  s.metrics.samples_used = r.integer(m, mp, "samples_used");
+  s.metrics.samples_saturated = r.integer(m, mp, "samples_saturated");
+  read_provenance(r, js, path, v1, set, s);
+  return s;
+}
+
+}  // namespace
+
+CalibrationSet parse_calibration_json(const std::string& text, const std::string& source) {
+  const Json root = parse_json_text(text, source);
   Reader r{source};
   CalibrationSet set;
   if (!root.is_object()) r.fail("", "expected a JSON object at the top level");
@@ -284,144 +437,13 @@ CalibrationSet parse_calibration_json(const std::string& text, const std::string
     if (v1 && (h.size() != 64 || h.find_first_not_of("0123456789abcdef") != std::string::npos))
       r.fail(path + ".sha256", "expected 64 lower-case hex digits");
   }
-  set.has_fit = root.contains("fit");
-  if (root.contains("fit")) {
-    const Json& fit = root["fit"];
-    if (!fit.is_object()) r.fail("fit", "expected an object");
-    const Json& seed = r.member(fit, "fit", "seed");
-    if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0))
-      r.fail("fit.seed", "expected a non-negative integer");
-    set.seed = seed.get<unsigned long long>();
-    set.cv_folds = r.integer(fit, "fit", "cv_folds");
-    set.cv_fold_method = r.str(fit, "fit", "cv_fold_method");
-    set.loss = r.str(fit, "fit", "loss");
-    set.loss_scale_n = r.num(fit, "fit", "loss_scale_n");
-    if (fit.contains("time_offset_s")) {
-      set.has_time_offset = true;
-      set.time_offset_s = r.num(fit, "fit", "time_offset_s");
-      set.time_offset_sigma_s = r.num(fit, "fit", "time_offset_sigma_s");
-    }
-  }
+  read_fit_block(r, root, set);
   const Json& sensors = r.member(root, "", "sensors");
   if (!sensors.is_array()) r.fail("sensors", "expected an array");
   for (size_t i = 0; i < sensors.size(); ++i) {
     const Json& js = sensors[i];
     const std::string path = "sensors[" + std::to_string(i) + "]";
-    SensorCalibration s;
-    s.sensor = r.str(js, path, "sensor");
-    if (s.sensor.empty()) r.fail(path + ".sensor", "expected a non-empty name");
-    if (set.find(s.sensor)) r.fail(path + ".sensor", "duplicate sensor '" + s.sensor + "'");
-    s.model = r.str(js, path, "model");
-    ModelKind kind;
-    try {
-      kind = model_from_name(s.model);
-    } catch (const std::invalid_argument& e) {
-      r.fail(path + ".model", e.what());
-    }
-    const int n = parameter_count(kind);
-    const Json& names = r.member(js, path, "parameter_names");
-    if (!names.is_array() || names.size() != static_cast<size_t>(n))
-      r.fail(path + ".parameter_names",
-             "expected " + std::to_string(n) + " names for model " + s.model);
-    for (size_t k = 0; k < names.size(); ++k) {
-      if (!names[k].is_string())
-        r.fail(path + ".parameter_names[" + std::to_string(k) + "]", "expected a string");
-      s.parameter_names.push_back(names[k].get<std::string>());
-    }
-    s.parameters = r.numbers(r.member(js, path, "parameters"), path + ".parameters");
-    if (static_cast<int>(s.parameters.size()) != n)
-      r.fail(path + ".parameters",
-             "expected " + std::to_string(n) + " numbers for model " + s.model);
-    if (js.contains("standard_errors"))
-      s.standard_errors = r.numbers(js["standard_errors"], path + ".standard_errors");
-    const Json& cov = r.member(js, path, "covariance");
-    if (!cov.is_array() || cov.size() != static_cast<size_t>(n))
-      r.fail(path + ".covariance",
-             "expected a " + std::to_string(n) + "×" + std::to_string(n) + " matrix");
-    s.covariance.resize(n, n);
-    for (int a = 0; a < n; ++a) {
-      const std::string rp = path + ".covariance[" + std::to_string(a) + "]";
-      auto row = r.numbers(cov[a], rp);
-      if (static_cast<int>(row.size()) != n)
-        r.fail(rp, "expected " + std::to_string(n) + " numbers");
-      for (int b = 0; b < n; ++b) s.covariance(a, b) = row[b];
-    }
-    const Json& adc = r.member(js, path, "adc");
-    s.adc_min = r.integer(adc, path + ".adc", "min");
-    s.adc_max = r.integer(adc, path + ".adc", "max");
-    s.adc_saturation = r.integer(adc, path + ".adc", "saturation");
-    s.adc_bits = r.integer(adc, path + ".adc", "bits");
-    if (s.adc_bits < 1 || s.adc_bits > 24) r.fail(path + ".adc.bits", "expected 1…24");
-    if (s.adc_min > s.adc_max) r.fail(path + ".adc", "expected min ≤ max");
-    if (js.contains("front_end")) {
-      const Json& fe = js["front_end"];
-      s.v_ref_v = r.num(fe, path + ".front_end", "v_ref_v");
-      s.feedback_resistance_ohm = r.num(fe, path + ".front_end", "feedback_resistance_ohm");
-      s.adc_reference_v = r.num(fe, path + ".front_end", "adc_reference_v");
-      if (s.v_ref_v == 0) r.fail(path + ".front_end.v_ref_v", "expected a non-zero voltage");
-      if (s.feedback_resistance_ohm <= 0)
-        r.fail(path + ".front_end.feedback_resistance_ohm", "expected a positive resistance");
-      if (s.adc_reference_v <= 0)
-        r.fail(path + ".front_end.adc_reference_v", "expected a positive voltage");
-    }
-    s.full_scale_n = r.num(js, path, "full_scale_n");
-    if (js.contains("loss")) {
-      s.loss = r.str(js, path, "loss");
-      s.loss_scale_n = r.num(js, path, "loss_scale_n");
-    }
-    const Json& m = r.member(js, path, "metrics");
-    const std::string mp = path + ".metrics";
-    s.metrics.rmse_n = r.num(m, mp, "rmse_n");
-    s.metrics.mae_n = r.num(m, mp, "mae_n");
-    s.metrics.max_error_n = r.num(m, mp, "max_error_n");
-    s.metrics.rmse_percent_fs = r.num(m, mp, "rmse_percent_fs");
-    s.metrics.max_error_percent_fs = r.num(m, mp, "max_error_percent_fs");
-    s.metrics.r_squared = r.num(m, mp, "r_squared");
-    s.metrics.hysteresis_percent_fs = r.num(m, mp, "hysteresis_percent_fs");
-    s.metrics.repeatability_percent_fs = r.num(m, mp, "repeatability_percent_fs");
-    s.metrics.cv_rmse_n = r.num(m, mp, "cv_rmse_n");
-    s.metrics.aic = r.num(m, mp, "aic");
-    s.metrics.bic = r.num(m, mp, "bic");
-    s.metrics.samples_used = r.integer(m, mp, "samples_used");
-    s.metrics.samples_saturated = r.integer(m, mp, "samples_saturated");
-    if (v1) {
-      // Schema 1 kept provenance per file only: every sensor was fitted by that run from (a
-      // subset of) its inputs, on an unknown day.
-      s.fit_tool_version = set.tool_version;
-      s.fit_options = set.options;
-      s.input_files = set.input_files;
-      s.input_sha256 = set.input_sha256;
-      s.has_time_offset = set.has_time_offset;
-      s.time_offset_s = set.time_offset_s;
-      s.time_offset_sigma_s = set.time_offset_sigma_s;
-    } else {
-      const std::string pp = path + ".provenance";
-      const Json& pv = r.member(js, path, "provenance");
-      if (!pv.is_object()) r.fail(pp, "expected an object");
-      if (pv.contains("date")) {
-        s.date = r.str(pv, pp, "date");
-        if (!valid_date(s.date))
-          r.fail(pp + ".date", "expected a date YYYY-MM-DD, got \"" + s.date + "\"");
-      }
-      s.fit_tool_version = r.str(pv, pp, "tool_version");
-      s.fit_options = r.str(pv, pp, "options");
-      const Json& pin = r.member(pv, pp, "inputs");
-      if (!pin.is_array()) r.fail(pp + ".inputs", "expected an array");
-      for (size_t k = 0; k < pin.size(); ++k) {
-        const std::string ip = pp + ".inputs[" + std::to_string(k) + "]";
-        s.input_files.push_back(r.str(pin[k], ip, "file"));
-        const std::string h = r.str(pin[k], ip, "sha256");
-        if (h.size() != 64 || h.find_first_not_of("0123456789abcdef") != std::string::npos)
-          r.fail(ip + ".sha256", "expected 64 lower-case hex digits");
-        s.input_sha256.push_back(h);
-      }
-      if (pv.contains("time_offset_s")) {
-        s.has_time_offset = true;
-        s.time_offset_s = r.num(pv, pp, "time_offset_s");
-        s.time_offset_sigma_s = r.num(pv, pp, "time_offset_sigma_s");
-      }
-    }
-    set.sensors.push_back(std::move(s));
+    set.sensors.push_back(read_sensor(r, js, path, v1, set));
   }
   return set;
 }

@@ -42,11 +42,9 @@ int32_t to_mn(double force_n, const std::string& source, const std::string& key)
   return static_cast<int32_t>(mn);
 }
 
-}  // namespace
-
-ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points,
-                             const std::string& source) {
-  const std::string key = "sensors[" + cal.sensor + "]";
+// The table's code range from the calibration: ADC_MIN … ADC_MAX below the saturation code.
+ForceTable table_range(const calibrate::SensorCalibration& cal, int points,
+                       const std::string& source, const std::string& key) {
   if (points != 17 && points != 33)
     throw InputError(source, 0, "table_points", "expected 17 or 33 table points");
   if (cal.adc_bits < 1 || cal.adc_bits > 16)
@@ -66,10 +64,13 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
                          ", saturation " + std::to_string(cal.adc_saturation) + ")");
   if (!(cal.full_scale_n > 0))
     throw InputError(source, 0, key + ".full_scale_n", "expected a positive full scale");
+  return t;
+}
 
-  // Curve at every code of the valid range; it must be finite and non-decreasing there.
-  const int cal_min = t.adc_min;
-  int n_codes = t.adc_max - t.adc_min + 1;
+// The curve at every code of the valid range; it must be finite and non-decreasing there.
+std::vector<double> curve_over_range(const calibrate::SensorCalibration& cal, ForceTable& t,
+                                     const std::string& source, const std::string& key) {
+  const int n_codes = t.adc_max - t.adc_min + 1;
   std::vector<double> f(n_codes);
   for (int k = 0; k < n_codes; ++k) {
     f[k] = cal.force_n(t.adc_min + k);
@@ -84,36 +85,37 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
                            std::to_string(f[k]) + " N at code " + std::to_string(t.adc_min + k) +
                            " (expected non-decreasing over the valid range)");
   }
+  return f;
+}
 
-  // No negative force reaches the firmware. Where the fitted curve starts below 0 N (its
-  // intercept), ADC_MIN is raised to the first code with a non-negative force: lower codes are
-  // clamped to it, so they read at most one count's force step above 0, and the table holds no
-  // kink at the zero crossing (clamping the curve inside the first cell would cost ~0.5 % FS).
-  const std::vector<double> full_curve = f;
-  if (f[0] < 0) {
-    int k0 = 0;
-    while (k0 < n_codes && f[k0] < 0) ++k0;
-    if (k0 >= n_codes - 1)
-      throw InputError(source, 0, key + ".parameters",
-                       "the curve is below 0 N over (almost) the whole valid range");
-    t.clamped_below_zero = true;
-    t.adc_min = cal_min + k0;
-    t.zero_until_code = t.adc_min;
-    f.erase(f.begin(), f.begin() + k0);
-    n_codes = static_cast<int>(f.size());
-  }
+// No negative force reaches the firmware. Where the fitted curve starts below 0 N (its
+// intercept), ADC_MIN is raised to the first code with a non-negative force: lower codes are
+// clamped to it, so they read at most one count's force step above 0, and the table holds no
+// kink at the zero crossing (clamping the curve inside the first cell would cost ~0.5 % FS).
+void raise_min_past_zero(ForceTable& t, std::vector<double>& f, const std::string& source,
+                         const std::string& key) {
+  if (f[0] >= 0) return;
+  const int n_codes = static_cast<int>(f.size());
+  int k0 = 0;
+  while (k0 < n_codes && f[k0] < 0) ++k0;
+  if (k0 >= n_codes - 1)
+    throw InputError(source, 0, key + ".parameters",
+                     "the curve is below 0 N over (almost) the whole valid range");
+  t.clamped_below_zero = true;
+  t.adc_min += k0;
+  t.zero_until_code = t.adc_min;
+  f.erase(f.begin(), f.begin() + k0);
+}
 
-  // Smallest spacing 2^shift whose points−1 cells cover the valid range.
-  const int cells = points - 1;
-  while (t.adc_min + cells * (1 << t.shift) < t.adc_max) ++t.shift;
+// Sampled values: the curve at nodes inside the range; nodes past adc_max continue the last
+// in-range segment linearly (never evaluated outside the valid range, so never extrapolating
+// the fit itself).
+std::vector<double> sampled_nodes(const ForceTable& t, const std::vector<double>& f) {
   const int step = 1 << t.shift;
-
-  // Sampled values: the curve at nodes inside the range; nodes past adc_max continue the last
-  // in-range segment linearly (never evaluated outside the valid range, so never extrapolating
-  // the fit itself).
-  std::vector<double> sampled(points);
+  const int n_codes = static_cast<int>(f.size());
+  std::vector<double> sampled(t.points);
   int last_in = 0;
-  for (int i = 0; i < points; ++i) {
+  for (int i = 0; i < t.points; ++i) {
     const int x = t.adc_min + i * step;
     if (x <= t.adc_max) {
       sampled[i] = f[x - t.adc_min];
@@ -121,13 +123,21 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
     }
   }
   const int x_last = t.adc_min + last_in * step;
-  for (int i = last_in + 1; i < points; ++i) {
+  for (int i = last_in + 1; i < t.points; ++i) {
     const int x = t.adc_min + i * step;
     const double slope = (f[n_codes - 1] - sampled[last_in]) / (t.adc_max - x_last);
     sampled[i] = sampled[last_in] + slope * (x - x_last);
   }
+  return sampled;
+}
 
-  // Least squares over the nodes the valid codes touch (the last code may sit exactly on a node).
+// Least squares over the nodes the valid codes touch (the last code may sit exactly on a node),
+// with the firmware's interpolation weights. False when the solve is not finite.
+bool least_squares_nodes(const ForceTable& t, const std::vector<double>& f,
+                         const std::vector<double>& sampled, std::vector<double>& fitted) {
+  const int step = 1 << t.shift;
+  const int n_codes = static_cast<int>(f.size());
+  const int points = t.points;
   const int used = std::min(points, (t.adc_max - t.adc_min) / step + 2);
   Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(used, used);
   Eigen::VectorXd atb = Eigen::VectorXd::Zero(used);
@@ -143,7 +153,7 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
       atb(i + 1) += w * f[k];
     }
   }
-  std::vector<double> fitted = sampled;
+  fitted = sampled;
   bool fit_ok = true;
   // A node that no code weighs (only possible at the far end) keeps its sampled value.
   for (int i = 0; i < used; ++i) {
@@ -161,40 +171,65 @@ ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points
   }
   for (int i = used; i < points; ++i)
     fitted[i] = fitted[used - 1] + (fitted[used - 1] - fitted[used - 2]) * (i - used + 1);
+  return fit_ok;
+}
 
-  auto to_table = [&](const std::vector<double>& v) {
-    std::vector<int32_t> out(points);
-    // A least-squares node may undershoot the 0 N clamp; clamping a monotone table stays monotone.
-    for (int i = 0; i < points; ++i) out[i] = std::max<int32_t>(0, to_mn(v[i], source, key));
-    return out;
-  };
-  // Over the calibration's whole valid range, against the curve clamped at 0 N.
-  auto measure = [&](ForceTable& tt) {
-    tt.max_error_n = 0;
-    tt.worst_code = cal_min;
-    for (size_t k = 0; k < full_curve.size(); ++k) {
-      const int code = cal_min + static_cast<int>(k);
-      const double e =
-          std::abs(interpolate_force_table(tt, code) / 1000.0 - std::max(0.0, full_curve[k]));
-      if (e > tt.max_error_n) {
-        tt.max_error_n = e;
-        tt.worst_code = code;
-      }
+// A least-squares node may undershoot the 0 N clamp; clamping a monotone table stays monotone.
+std::vector<int32_t> to_table(const std::vector<double>& v, const std::string& source,
+                              const std::string& key) {
+  std::vector<int32_t> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) out[i] = std::max<int32_t>(0, to_mn(v[i], source, key));
+  return out;
+}
+
+// The table's largest error over the calibration's whole valid range (from `cal_min`), against
+// the curve clamped at 0 N.
+void measure(ForceTable& tt, const std::vector<double>& full_curve, int cal_min,
+             double full_scale_n) {
+  tt.max_error_n = 0;
+  tt.worst_code = cal_min;
+  for (size_t k = 0; k < full_curve.size(); ++k) {
+    const int code = cal_min + static_cast<int>(k);
+    const double e =
+        std::abs(interpolate_force_table(tt, code) / 1000.0 - std::max(0.0, full_curve[k]));
+    if (e > tt.max_error_n) {
+      tt.max_error_n = e;
+      tt.worst_code = code;
     }
-    tt.max_error_percent_fs = 100.0 * tt.max_error_n / cal.full_scale_n;
-  };
+  }
+  tt.max_error_percent_fs = 100.0 * tt.max_error_n / full_scale_n;
+}
+
+}  // namespace
+
+ForceTable build_force_table(const calibrate::SensorCalibration& cal, int points,
+                             const std::string& source) {
+  const std::string key = "sensors[" + cal.sensor + "]";
+  ForceTable t = table_range(cal, points, source, key);
+  const int cal_min = t.adc_min;
+  std::vector<double> f = curve_over_range(cal, t, source, key);
+  const std::vector<double> full_curve = f;
+  raise_min_past_zero(t, f, source, key);
+
+  // Smallest spacing 2^shift whose points−1 cells cover the valid range.
+  const int cells = points - 1;
+  while (t.adc_min + cells * (1 << t.shift) < t.adc_max) ++t.shift;
+  const int step = 1 << t.shift;
+  const std::vector<double> sampled = sampled_nodes(t, f);
+  std::vector<double> fitted;
+  const bool fit_ok = least_squares_nodes(t, f, sampled, fitted);
 
   ForceTable best = t;
-  best.values_mn = to_table(sampled);
+  best.values_mn = to_table(sampled, source, key);
   if (!monotone(best.values_mn))
     throw InputError(source, 0, key + ".parameters", "the sampled table is not monotone");
-  measure(best);
+  measure(best, full_curve, cal_min, cal.full_scale_n);
   if (fit_ok) {
     ForceTable ls = t;
-    ls.values_mn = to_table(fitted);
+    ls.values_mn = to_table(fitted, source, key);
     ls.least_squares = true;
     if (monotone(ls.values_mn)) {
-      measure(ls);
+      measure(ls, full_curve, cal_min, cal.full_scale_n);
       if (ls.max_error_n < best.max_error_n) best = ls;
     }
   }

@@ -185,58 +185,30 @@ Kernel make_kernel(const std::vector<double>& found, int dims, double h, int cap
   return k;
 }
 
-}  // namespace
+// The sampled postures come in blocks of kBlock, each block one task of parallel_for, so that the
+// results do not depend on the thread count.
+constexpr uint64_t kBlock = 2048;
 
-GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
-                           const PalmTable* palm_table) {
+void check_grasp_options(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt) {
   if (opt.replicates < 1 || opt.samples < static_cast<uint64_t>(opt.replicates))
     throw std::invalid_argument("grasp: need at least one sample per replicate");
   if (const std::string why = configuration_not_applicable(cfg, hand); !why.empty())
     throw InputError("", 0, "palm", why);
   if (cfg.fingers.empty()) throw InputError("", 0, "config", "expected at least one finger");
-  const bool adaptive = opt.estimator == GraspEstimator::kAdaptive;
-  if (adaptive &&
+  if (opt.estimator == GraspEstimator::kAdaptive &&
       (!(opt.explore_fraction > 0 && opt.explore_fraction <= 1) || !(opt.adaptive_fraction >= 0) ||
        opt.adaptive_rounds < 1 || !(opt.kernel_half_width > 0) ||
        !(opt.defensive_fraction > 0 && opt.defensive_fraction <= 1)))
     throw std::invalid_argument(
         "grasp: adaptive estimator needs explore_fraction in (0, 1], adaptive_fraction >= 0, "
         "adaptive_rounds >= 1, kernel_half_width > 0 and defensive_fraction in (0, 1]");
-  const int threads = resolve_threads(opt.threads);
-  const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
-  std::vector<FingerChain> chains;
-  for (int f : cfg.fingers) chains.push_back(make_finger_chain(hand, f));
-  const PalmGeometry palm = make_palm_geometry(hand);
-  const PalmState closed = closed_palm(palm);
-  std::unique_ptr<PalmInterpolator> interp;
-  if (cfg.palm == PalmMode::kFolding)
-    interp = std::make_unique<PalmInterpolator>(
-        palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
-  int dims = cfg.palm == PalmMode::kFolding ? 1 : 0;
-  for (const auto& c : chains) dims += c.n + 1;
+}
 
-  const int R = opt.replicates;
-  const uint64_t per_rep = opt.samples / static_cast<uint64_t>(R);
-  // Uniform postures given the full test: all (plain) or the first explore_fraction (adaptive).
-  const uint64_t explore =
-      adaptive ? std::clamp<uint64_t>(static_cast<uint64_t>(std::ceil(
-                                          opt.explore_fraction * static_cast<double>(per_rep))),
-                                      1, per_rep)
-               : per_rep;
-  constexpr uint64_t kBlock = 2048;
-  const uint64_t blocks_per_rep = (per_rep + kBlock - 1) / kBlock;
-  const int n_blocks = static_cast<int>(blocks_per_rep * static_cast<uint64_t>(R));
-  std::vector<BlockResult> blocks(static_cast<size_t>(n_blocks));
-  FeasibilityOptions fopt;
-  fopt.friction_mu = mu;
-  fopt.tolerance = opt.feasibility_tolerance;
-  fopt.stop_when_certified_infeasible = true;  // only the verdict is used here
-  GraspQualityOptions qopt;
-  qopt.wrench.mu = mu;
-
-  // One posture u ∈ [0,1)^dims: its contact candidates go to `reach` (when given, V_r); with
-  // `test` the statics and the wrench balance decide whether it is a grasp instance, which is
-  // then recorded in `out` with importance weight `weight(u)`.
+// One posture u ∈ [0,1)^dims: its contact candidates go to `reach` (when given, V_r); with `test`
+// the statics and the wrench balance decide whether it is a grasp instance, which is then
+// recorded in `out` with importance weight `weight(u)`.
+class PostureTest {
+ public:
   struct Scratch {
     std::vector<LoadedContact> contacts;
     std::vector<BaseJoint> bases;
@@ -244,18 +216,67 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
     std::vector<FingerPose<double>> poses;
     ContactSet cs;
   };
-  auto posture = [&](Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach, bool test,
-                     BlockResult& out, auto&& weight) {
+
+  PostureTest(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
+              const PalmTable* palm_table)
+      : hand_(hand), cfg_(cfg), opt_(opt), closed_(closed_palm(make_palm_geometry(hand))) {
+    const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
+    for (int f : cfg.fingers) chains_.push_back(make_finger_chain(hand, f));
+    if (cfg.palm == PalmMode::kFolding)
+      interp_ = std::make_unique<PalmInterpolator>(
+          palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
+    dims_ = cfg.palm == PalmMode::kFolding ? 1 : 0;
+    for (const auto& c : chains_) dims_ += c.n + 1;
+    fopt_.friction_mu = mu;
+    fopt_.tolerance = opt.feasibility_tolerance;
+    fopt_.stop_when_certified_infeasible = true;  // only the verdict is used here
+    qopt_.wrench.mu = mu;
+  }
+
+  int dims() const { return dims_; }
+
+  Scratch scratch() const {
+    Scratch sc;
+    sc.bases.resize(chains_.size());
+    sc.qs.resize(chains_.size());
+    sc.poses.resize(chains_.size());
+    return sc;
+  }
+
+  template <typename Weight>
+  void operator()(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach, bool test,
+                  BlockResult& out, Weight&& weight) const {
+    pose_fingers(sc, ui, reach);
+    if (!test) return;
+    Eigen::Vector3d center;
+    if (!balanced(sc, center, out)) return;
+    ++out.instances;
+    sc.cs.clear();
+    for (const auto& lc : sc.contacts) {
+      sc.cs.push_back({lc.position_m, lc.normal});
+      out.grasp_points.push_back(lc.position_m);
+    }
+    const double w = weight(ui);
+    if (opt_.compute_epsilon)
+      out.quality.add(evaluate_grasp_quality(sc.cs, center, qopt_), w);
+    else
+      out.quality.add(grasp_matrix_metrics(sc.cs, center), w);
+    if (opt_.estimator == GraspEstimator::kAdaptive)
+      out.found_u.insert(out.found_u.end(), ui, ui + dims_);
+  }
+
+ private:
+  // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the poses
+  // come first; the statics and the wrench balance only decide grasp instances.
+  void pose_fingers(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach) const {
     int d = 0;
-    const double servo = cfg.palm == PalmMode::kFolding ? ui[d++] * interp->max_servo_angle() : 0.0;
-    sc.contacts.clear();
-    // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the
-    // poses come first; the statics and the wrench balance only decide grasp instances.
-    for (size_t fi = 0; fi < chains.size(); ++fi) {
-      const FingerChain& c = chains[fi];
+    const double servo =
+        cfg_.palm == PalmMode::kFolding ? ui[d++] * interp_->max_servo_angle() : 0.0;
+    for (size_t fi = 0; fi < chains_.size(); ++fi) {
+      const FingerChain& c = chains_[fi];
       double* q = sc.qs[fi].data();
-      q[0] = interp ? interp->frame_angle(c.frame, servo)
-                    : closed.frame_angles[static_cast<size_t>(c.frame)];
+      q[0] = interp_ ? interp_->frame_angle(c.frame, servo)
+                     : closed_.frame_angles[static_cast<size_t>(c.frame)];
       q[1] = c.base_min + ui[d++] * (c.base_max - c.base_min);
       for (int k = 0; k < c.n; ++k)
         q[2 + k] = c.joint_min[k] + ui[d++] * (c.joint_max[k] - c.joint_min[k]);
@@ -263,17 +284,21 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       if (reach)
         for (int k = 0; k < c.n; ++k) reach->push_back(sc.poses[fi].contact[k]);
     }
-    if (!test) return;
-    // A posture is an instance only if every finger of Ω touches (C_i ≠ 0) and the balance is
-    // feasible. A finger's statics depend on that finger alone, so stopping at the first finger
-    // without a contact rejects exactly the postures the all-fingers test rejected.
+  }
+
+  // A posture is an instance only if every finger of Ω touches (C_i ≠ 0) and the balance is
+  // feasible. A finger's statics depend on that finger alone, so stopping at the first finger
+  // without a contact rejects exactly the postures the all-fingers test rejected. `center` is
+  // the contacts' centroid.
+  bool balanced(Scratch& sc, Eigen::Vector3d& center, BlockResult& out) const {
+    sc.contacts.clear();
     bool every_finger_touches = true;
-    for (size_t fi = 0; fi < chains.size() && every_finger_touches; ++fi) {
-      const FingerChain& c = chains[fi];
-      const Finger& finger = hand.fingers[static_cast<size_t>(cfg.fingers[fi])];
+    for (size_t fi = 0; fi < chains_.size() && every_finger_touches; ++fi) {
+      const FingerChain& c = chains_[fi];
+      const Finger& finger = hand_.fingers[static_cast<size_t>(cfg_.fingers[fi])];
       const double* q = sc.qs[fi].data();
       const FingerPose<double>& pose = sc.poses[fi];
-      const FingerStatics st = finger_statics(finger, c, q, pose, opt.tendon_tension_n);
+      const FingerStatics st = finger_statics(finger, c, q, pose, opt_.tendon_tension_n);
       bool touches = false;
       for (int k = 0; k < c.n; ++k) {
         if (st.solvable && st.in_contact[k]) {
@@ -288,8 +313,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
       const Eigen::Matrix3d rz = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       sc.bases[fi] = {rz * c.mount_position, rz * c.mount_rotation * c.base_axis, st.base_torque};
     }
-    if (!every_finger_touches || sc.contacts.size() < 2) return;
-    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    if (!every_finger_touches || sc.contacts.size() < 2) return false;
+    center = Eigen::Vector3d::Zero();
     double total_normal = 0;  // summed in wrench_balance's order: the same target
     for (const auto& lc : sc.contacts) {
       center += lc.position_m;
@@ -299,159 +324,186 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
     // Necessary condition in closed form (proof in grasp_feasibility.cpp): a residual bound
     // above the target means wrench_balance would reject too. The 1e-9 margin absorbs rounding
     // between the two computations, so no posture wrench_balance accepts is rejected here.
-    if (wrench_residual_lower_bound(sc.contacts, sc.bases, center, fopt) >
-        fopt.tolerance * total_normal * (1 + 1e-9))
-      return;
+    if (wrench_residual_lower_bound(sc.contacts, sc.bases, center, fopt_) >
+        fopt_.tolerance * total_normal * (1 + 1e-9))
+      return false;
     // Second certified filter: a short dual search (grasp_feasibility.hpp) proves most of the
     // remaining postures infeasible without wrench_balance's eigen-decomposition; same margin.
-    if (opt.prefilter_iterations >= 0 &&
-        wrench_dual_bound(sc.contacts, sc.bases, center, fopt, opt.prefilter_iterations) >
-            fopt.tolerance * total_normal * (1 + 1e-9)) {
+    if (opt_.prefilter_iterations >= 0 &&
+        wrench_dual_bound(sc.contacts, sc.bases, center, fopt_, opt_.prefilter_iterations) >
+            fopt_.tolerance * total_normal * (1 + 1e-9)) {
       ++out.prefilter_rejected;
-      if (opt.audit_prefilter && wrench_balance(sc.contacts, sc.bases, center, fopt).feasible)
+      if (opt_.audit_prefilter && wrench_balance(sc.contacts, sc.bases, center, fopt_).feasible)
         ++out.prefilter_false_rejections;
-      return;
+      return false;
     }
-    if (!wrench_balance(sc.contacts, sc.bases, center, fopt).feasible) return;
-    ++out.instances;
-    sc.cs.clear();
-    for (const auto& lc : sc.contacts) {
-      sc.cs.push_back({lc.position_m, lc.normal});
-      out.grasp_points.push_back(lc.position_m);
-    }
-    const double w = weight(ui);
-    if (opt.compute_epsilon)
-      out.quality.add(evaluate_grasp_quality(sc.cs, center, qopt), w);
-    else
-      out.quality.add(grasp_matrix_metrics(sc.cs, center), w);
-    if (adaptive) out.found_u.insert(out.found_u.end(), ui, ui + dims);
-  };
-  auto make_scratch = [&] {
-    Scratch sc;
-    sc.bases.resize(chains.size());
-    sc.qs.resize(chains.size());
-    sc.poses.resize(chains.size());
-    return sc;
-  };
-  const auto unit_weight = [](const double*) { return 1.0; };
+    return wrench_balance(sc.contacts, sc.bases, center, fopt_).feasible;
+  }
 
+  const Hand& hand_;
+  const GraspConfiguration& cfg_;
+  const GraspOptions& opt_;
+  std::vector<FingerChain> chains_;
+  PalmState closed_;
+  std::unique_ptr<PalmInterpolator> interp_;
+  int dims_ = 0;
+  FeasibilityOptions fopt_;
+  GraspQualityOptions qopt_;
+};
+
+// How the samples of a replicate split: `per_rep` postures, of which the first `explore` are
+// tested (all of them for the plain estimator), in `blocks` blocks.
+struct SampleSplit {
+  int replicates = 1;
+  uint64_t per_rep = 0, explore = 0, blocks = 0;
+};
+
+SampleSplit split_samples(const GraspOptions& opt) {
+  SampleSplit s;
+  s.replicates = opt.replicates;
+  s.per_rep = opt.samples / static_cast<uint64_t>(s.replicates);
+  s.explore =
+      opt.estimator == GraspEstimator::kAdaptive
+          ? std::clamp<uint64_t>(static_cast<uint64_t>(std::ceil(opt.explore_fraction *
+                                                                 static_cast<double>(s.per_rep))),
+                                 1, s.per_rep)
+          : s.per_rep;
+  s.blocks = (s.per_rep + kBlock - 1) / kBlock;
+  return s;
+}
+
+// The uniform postures (Sobol' or random, one stream per replicate), block by block: V_r's
+// candidates of every posture, the instances among the tested ones.
+std::vector<BlockResult> uniform_blocks(const PostureTest& test, const GraspOptions& opt,
+                                        const SampleSplit& split, int threads) {
+  const int dims = test.dims();
+  const int n_blocks = static_cast<int>(split.blocks * static_cast<uint64_t>(split.replicates));
+  std::vector<BlockResult> blocks(static_cast<size_t>(n_blocks));
+  const auto unit_weight = [](const double*) { return 1.0; };
   parallel_for(n_blocks, threads, [&](int b) {
-    const int r = static_cast<int>(static_cast<uint64_t>(b) / blocks_per_rep);
-    const uint64_t begin = (static_cast<uint64_t>(b) % blocks_per_rep) * kBlock;
-    const uint64_t count = std::min(kBlock, per_rep - begin);
+    const int r = static_cast<int>(static_cast<uint64_t>(b) / split.blocks);
+    const uint64_t begin = (static_cast<uint64_t>(b) % split.blocks) * kBlock;
+    const uint64_t count = std::min(kBlock, split.per_rep - begin);
     const UnitCubeSampler sampler(opt.sampler, dims, opt.seed, 0x6700u + static_cast<uint64_t>(r));
     std::vector<double> u(count * static_cast<uint64_t>(dims));
     sampler.fill(begin, count, u.data());
     BlockResult& out = blocks[static_cast<size_t>(b)];
-    Scratch sc = make_scratch();
+    PostureTest::Scratch sc = test.scratch();
     for (uint64_t i = 0; i < count; ++i)
-      posture(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < explore, out,
-              unit_weight);
+      test(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < split.explore,
+           out, unit_weight);
     // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
     out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
     reduce_to_hull(out.reach_points);
   });
+  return blocks;
+}
 
-  // Adaptive rounds: each draws its postures from the kernel of the grasps found before it in
-  // the same replicate; one extra coordinate picks the mixture component.
-  std::vector<std::vector<BlockResult>> rounds;
-  uint64_t tested_per_rep = explore;
-  if (adaptive) {
-    const uint64_t total =
-        static_cast<uint64_t>(std::llround(opt.adaptive_fraction * static_cast<double>(per_rep)));
-    const uint64_t per_round = (total + static_cast<uint64_t>(opt.adaptive_rounds) - 1) /
-                               static_cast<uint64_t>(opt.adaptive_rounds);
-    const uint64_t round_blocks = (per_round + kBlock - 1) / kBlock;
-    std::vector<std::vector<double>> found(static_cast<size_t>(R));
-    for (int r = 0; r < R; ++r)
-      for (uint64_t k = 0; k < blocks_per_rep; ++k) {
-        const auto& f =
-            blocks[static_cast<size_t>(static_cast<uint64_t>(r) * blocks_per_rep + k)].found_u;
-        found[static_cast<size_t>(r)].insert(found[static_cast<size_t>(r)].end(), f.begin(),
-                                             f.end());
-      }
-    const double alpha = opt.defensive_fraction;
-    for (int round = 0; round < opt.adaptive_rounds && per_round > 0; ++round) {
-      std::vector<Kernel> kernels;
-      for (int r = 0; r < R; ++r)
-        kernels.push_back(make_kernel(found[static_cast<size_t>(r)], dims, opt.kernel_half_width,
-                                      opt.max_kernel_centres));
-      std::vector<BlockResult> rb(static_cast<size_t>(round_blocks) * static_cast<size_t>(R));
-      parallel_for(static_cast<int>(rb.size()), threads, [&](int b) {
-        const int r = static_cast<int>(static_cast<uint64_t>(b) / round_blocks);
-        const uint64_t begin = (static_cast<uint64_t>(b) % round_blocks) * kBlock;
-        const uint64_t count = std::min(kBlock, per_round - begin);
-        const Kernel& kern = kernels[static_cast<size_t>(r)];
-        // i.i.d. uniforms, one independent stream per (replicate, round).
-        const UnitCubeSampler sampler(
-            SamplerKind::kRandom, dims + 1, opt.seed,
-            0x6800u + static_cast<uint64_t>(r) * 4096u + static_cast<uint64_t>(round));
-        std::vector<double> v(count * static_cast<uint64_t>(dims + 1));
-        sampler.fill(begin, count, v.data());
-        std::vector<double> x(static_cast<size_t>(dims));
-        BlockResult& out = rb[static_cast<size_t>(b)];
-        Scratch sc = make_scratch();
-        const auto weight = [&](const double* ui) {
-          return kern.size() ? 1.0 / (alpha + (1 - alpha) * kern.box_density(ui)) : 1.0;
-        };
-        for (uint64_t i = 0; i < count; ++i) {
-          const double* vi = &v[i * static_cast<uint64_t>(dims + 1)];
-          if (kern.size() == 0 || vi[0] < alpha) {
-            std::copy(vi + 1, vi + 1 + dims, x.begin());
-          } else {
-            const size_t k =
-                std::min(kern.size() - 1, static_cast<size_t>((vi[0] - alpha) / (1 - alpha) *
-                                                              static_cast<double>(kern.size())));
-            const double* l = &kern.lo[k * static_cast<size_t>(dims)];
-            const double* h = &kern.hi[k * static_cast<size_t>(dims)];
-            for (int d = 0; d < dims; ++d)
-              x[static_cast<size_t>(d)] = l[d] + vi[1 + d] * (h[d] - l[d]);
-          }
-          posture(sc, x.data(), nullptr, true, out, weight);
-        }
-      });
-      for (int r = 0; r < R; ++r)
-        for (uint64_t k = 0; k < round_blocks; ++k) {
-          const auto& f =
-              rb[static_cast<size_t>(static_cast<uint64_t>(r) * round_blocks + k)].found_u;
-          found[static_cast<size_t>(r)].insert(found[static_cast<size_t>(r)].end(), f.begin(),
-                                               f.end());
-        }
-      rounds.push_back(std::move(rb));
+// The grasps found so far per replicate, as unit-cube points (the adaptive kernels' centres).
+void collect_found(const std::vector<BlockResult>& blocks, uint64_t blocks_per_rep,
+                   std::vector<std::vector<double>>& found) {
+  for (size_t r = 0; r < found.size(); ++r)
+    for (uint64_t k = 0; k < blocks_per_rep; ++k) {
+      const auto& f = blocks[r * blocks_per_rep + k].found_u;
+      found[r].insert(found[r].end(), f.begin(), f.end());
     }
-    tested_per_rep += per_round * static_cast<uint64_t>(rounds.size());
-  }
+}
 
-  GraspResult res;
-  res.config = cfg;
-  res.options = opt;
-  res.samples = per_rep * static_cast<uint64_t>(R);
-  res.tested = tested_per_rep * static_cast<uint64_t>(R);
+// Adaptive rounds: each draws its postures from the kernel of the grasps found before it in the
+// same replicate (a defensive mixture with the uniform density); one extra coordinate picks the
+// mixture component. Returns each round's blocks; `tested_per_rep` grows by what they tested.
+std::vector<std::vector<BlockResult>> adaptive_rounds(const PostureTest& test,
+                                                      const GraspOptions& opt,
+                                                      const SampleSplit& split, int threads,
+                                                      const std::vector<BlockResult>& uniform,
+                                                      uint64_t& tested_per_rep) {
+  const int dims = test.dims();
+  const int R = split.replicates;
+  const uint64_t total = static_cast<uint64_t>(
+      std::llround(opt.adaptive_fraction * static_cast<double>(split.per_rep)));
+  const uint64_t per_round = (total + static_cast<uint64_t>(opt.adaptive_rounds) - 1) /
+                             static_cast<uint64_t>(opt.adaptive_rounds);
+  const uint64_t round_blocks = (per_round + kBlock - 1) / kBlock;
+  std::vector<std::vector<double>> found(static_cast<size_t>(R));
+  collect_found(uniform, split.blocks, found);
+  const double alpha = opt.defensive_fraction;
+  std::vector<std::vector<BlockResult>> rounds;
+  for (int round = 0; round < opt.adaptive_rounds && per_round > 0; ++round) {
+    std::vector<Kernel> kernels;
+    for (int r = 0; r < R; ++r)
+      kernels.push_back(make_kernel(found[static_cast<size_t>(r)], dims, opt.kernel_half_width,
+                                    opt.max_kernel_centres));
+    std::vector<BlockResult> rb(static_cast<size_t>(round_blocks) * static_cast<size_t>(R));
+    parallel_for(static_cast<int>(rb.size()), threads, [&](int b) {
+      const int r = static_cast<int>(static_cast<uint64_t>(b) / round_blocks);
+      const uint64_t begin = (static_cast<uint64_t>(b) % round_blocks) * kBlock;
+      const uint64_t count = std::min(kBlock, per_round - begin);
+      const Kernel& kern = kernels[static_cast<size_t>(r)];
+      // i.i.d. uniforms, one independent stream per (replicate, round).
+      const UnitCubeSampler sampler(
+          SamplerKind::kRandom, dims + 1, opt.seed,
+          0x6800u + static_cast<uint64_t>(r) * 4096u + static_cast<uint64_t>(round));
+      std::vector<double> v(count * static_cast<uint64_t>(dims + 1));
+      sampler.fill(begin, count, v.data());
+      std::vector<double> x(static_cast<size_t>(dims));
+      BlockResult& out = rb[static_cast<size_t>(b)];
+      PostureTest::Scratch sc = test.scratch();
+      const auto weight = [&](const double* ui) {
+        return kern.size() ? 1.0 / (alpha + (1 - alpha) * kern.box_density(ui)) : 1.0;
+      };
+      for (uint64_t i = 0; i < count; ++i) {
+        const double* vi = &v[i * static_cast<uint64_t>(dims + 1)];
+        if (kern.size() == 0 || vi[0] < alpha) {
+          std::copy(vi + 1, vi + 1 + dims, x.begin());
+        } else {
+          const size_t k =
+              std::min(kern.size() - 1, static_cast<size_t>((vi[0] - alpha) / (1 - alpha) *
+                                                            static_cast<double>(kern.size())));
+          const double* l = &kern.lo[k * static_cast<size_t>(dims)];
+          const double* h = &kern.hi[k * static_cast<size_t>(dims)];
+          for (int d = 0; d < dims; ++d)
+            x[static_cast<size_t>(d)] = l[d] + vi[1 + d] * (h[d] - l[d]);
+        }
+        test(sc, x.data(), nullptr, true, out, weight);
+      }
+    });
+    collect_found(rb, round_blocks, found);
+    rounds.push_back(std::move(rb));
+  }
+  tested_per_rep += per_round * static_cast<uint64_t>(rounds.size());
+  return rounds;
+}
+
+void add_counts(const BlockResult& blk, GraspResult& res, QualityAccumulator& all) {
+  all.merge(blk.quality);
+  res.instances += blk.instances;
+  res.prefilter_rejected += blk.prefilter_rejected;
+  res.prefilter_false_rejections += blk.prefilter_false_rejections;
+}
+
+// η per replicate (hull of its grasp points over hull of its V_r) and over all replicates, the
+// voxel estimates beside them, the quality summary over every instance.
+void reduce_blocks(std::vector<BlockResult>& blocks, std::vector<std::vector<BlockResult>>& rounds,
+                   const GraspOptions& opt, const SampleSplit& split, GraspResult& res) {
   QualityAccumulator all;
   std::vector<Eigen::Vector3d> grasp_all, reach_all;
   std::vector<std::vector<uint64_t>> grasp_vox, reach_vox;
-  for (int r = 0; r < R; ++r) {
+  for (int r = 0; r < split.replicates; ++r) {
     std::vector<Eigen::Vector3d> gp, rp;
     std::vector<std::vector<uint64_t>> rv;
-    for (uint64_t k = 0; k < blocks_per_rep; ++k) {
-      BlockResult& blk = blocks[static_cast<size_t>(static_cast<uint64_t>(r) * blocks_per_rep + k)];
+    for (uint64_t k = 0; k < split.blocks; ++k) {
+      BlockResult& blk = blocks[static_cast<size_t>(static_cast<uint64_t>(r) * split.blocks + k)];
       gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
       rp.insert(rp.end(), blk.reach_points.begin(), blk.reach_points.end());
       rv.push_back(std::move(blk.reach_voxels));
-      all.merge(blk.quality);
-      res.instances += blk.instances;
-      res.prefilter_rejected += blk.prefilter_rejected;
-      res.prefilter_false_rejections += blk.prefilter_false_rejections;
+      add_counts(blk, res, all);
     }
     for (auto& rb : rounds) {
-      const size_t round_blocks = rb.size() / static_cast<size_t>(R);
+      const size_t round_blocks = rb.size() / static_cast<size_t>(split.replicates);
       for (size_t k = 0; k < round_blocks; ++k) {
         BlockResult& blk = rb[static_cast<size_t>(r) * round_blocks + k];
         gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
-        all.merge(blk.quality);
-        res.instances += blk.instances;
-        res.prefilter_rejected += blk.prefilter_rejected;
-        res.prefilter_false_rejections += blk.prefilter_false_rejections;
+        add_counts(blk, res, all);
       }
     }
     grasp_vox.push_back(voxel_keys(gp, opt.voxel_size_m));
@@ -474,6 +526,27 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   res.eta_voxel = res.reach_voxel_m3 > 0 ? res.grasp_voxel_m3 / res.reach_voxel_m3 : 0.0;
   res.eta_se = standard_error(res.eta_replicates);
   res.quality = all.summary();
+}
+
+}  // namespace
+
+GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
+                           const PalmTable* palm_table) {
+  check_grasp_options(hand, cfg, opt);
+  const int threads = resolve_threads(opt.threads);
+  const PostureTest test(hand, cfg, opt, palm_table);
+  const SampleSplit split = split_samples(opt);
+  std::vector<BlockResult> blocks = uniform_blocks(test, opt, split, threads);
+  uint64_t tested_per_rep = split.explore;
+  std::vector<std::vector<BlockResult>> rounds;
+  if (opt.estimator == GraspEstimator::kAdaptive)
+    rounds = adaptive_rounds(test, opt, split, threads, blocks, tested_per_rep);
+  GraspResult res;
+  res.config = cfg;
+  res.options = opt;
+  res.samples = split.per_rep * static_cast<uint64_t>(split.replicates);
+  res.tested = tested_per_rep * static_cast<uint64_t>(split.replicates);
+  reduce_blocks(blocks, rounds, opt, split, res);
   return res;
 }
 

@@ -18,7 +18,7 @@
 #include "model/util/standard_error.hpp"
 #include "model/workspace/posture_sampler.hpp"
 
-namespace foldhand::model {
+namespace foldhand::model::inline workspace {
 namespace {
 
 // One unit of work: the samples of one replicate of one finger.
@@ -50,16 +50,122 @@ class BufferPool {
   std::vector<std::vector<Eigen::Vector3d>> free_;
 };
 
-}  // namespace
-
-WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& opt,
-                                    const PalmTable* palm_table) {
+void check_workspace_options(const WorkspaceOptions& opt) {
   if (opt.replicates < 1) throw std::invalid_argument("workspace: replicates must be ≥ 1");
   if (opt.samples < static_cast<uint64_t>(opt.replicates) * 4)
     throw std::invalid_argument("workspace: need at least 4 samples per replicate");
   if (!(opt.voxel_size_m > 0)) throw std::invalid_argument("workspace: voxel size must be > 0");
   if (opt.stream_block < 1024)
     throw std::invalid_argument("workspace: stream_block must be ≥ 1024 samples");
+}
+
+// One (finger, replicate) block: `per_rep` fingertips drawn from `sampler`, reduced to the
+// block's bounds, hull and voxel set. `points` is a reused sample buffer. A block longer than
+// `stream_block` is drawn and reduced piece by piece, so memory does not grow with the sample
+// count (issue 19, limits): the hull of the pieces' hull vertices (a flat piece: its 2-D hull's
+// points) is the hull of all the samples, and voxel sets merge.
+void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
+                const UnitCubeSampler& sampler, const WorkspaceOptions& opt, uint64_t per_rep,
+                std::vector<Eigen::Vector3d>& points) {
+  const int dims = ps.dims();
+  constexpr uint64_t kChunk = 4096;
+  std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
+  double q[kMaxPhalanges + 2];
+  const uint64_t piece = std::min(per_rep, opt.stream_block);
+  std::vector<Eigen::Vector3d> carry;  // extreme points of the pieces drawn so far
+  for (uint64_t p0 = 0; p0 < per_rep; p0 += piece) {
+    const uint64_t n = std::min(piece, per_rep - p0);
+    points.resize(n);
+    for (uint64_t start = 0; start < n; start += kChunk) {
+      const uint64_t count = std::min(kChunk, n - start);
+      sampler.fill(p0 + start, count, u.data());
+      for (uint64_t i = 0; i < count; ++i) {
+        ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
+        points[start + i] = fingertip_position(chain, q);
+      }
+    }
+    for (const auto& p : points) {
+      blk.min_m = blk.min_m.cwiseMin(p);
+      blk.max_m = blk.max_m.cwiseMax(p);
+    }
+    if (n == per_rep) {
+      // The whole block at once. Qhull on the samples not provably interior
+      // (model/geometry/hull_prefilter.hpp): the same hull, a fraction of the points.
+      blk.hull = convex_hull_3d(hull_candidates(points));
+      blk.voxels = voxel_keys(points, opt.voxel_size_m);
+      if (opt.keep_points || blk.hull.degenerate) blk.points = points;
+      return;
+    }
+    blk.voxels = voxel_union({std::move(blk.voxels), voxel_keys(points, opt.voxel_size_m)});
+    ConvexHull3 h = convex_hull_3d(hull_candidates(points));
+    const std::vector<Eigen::Vector3d> ext =
+        h.degenerate ? planar_hull_points(points) : std::move(h.vertices);
+    carry.insert(carry.end(), ext.begin(), ext.end());
+    if (opt.keep_points) blk.points.insert(blk.points.end(), points.begin(), points.end());
+    if (carry.size() > piece) {  // keep the carried extremes bounded too
+      ConvexHull3 c = convex_hull_3d(carry);
+      carry = c.degenerate ? planar_hull_points(carry) : std::move(c.vertices);
+    }
+    if (p0 + n == per_rep) {
+      blk.hull = convex_hull_3d(carry);
+      if (blk.hull.degenerate && !opt.keep_points) blk.points = std::move(carry);
+    }
+  }
+}
+
+// Finger f over all its replicates: the hull of the replicates' hull vertices is the hull of all
+// their points; voxel sets merge.
+void finger_workspace(FingerWorkspace& fw, const std::vector<Block>& blocks, int f, int R,
+                      const WorkspaceOptions& opt) {
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<std::vector<uint64_t>> vox;
+  fw.min_m = Eigen::Vector3d::Constant(INFINITY);
+  fw.max_m = Eigen::Vector3d::Constant(-INFINITY);
+  for (int r = 0; r < R; ++r) {
+    const Block& blk = blocks[static_cast<size_t>(f * R + r)];
+    verts.insert(verts.end(), blk.hull.vertices.begin(), blk.hull.vertices.end());
+    vox.push_back(blk.voxels);
+    fw.volume.hull_replicates_m3.push_back(blk.hull.volume_m3);
+    fw.volume.voxel_replicates_m3.push_back(voxel_volume(blk.voxels.size(), opt.voxel_size_m));
+    fw.min_m = fw.min_m.cwiseMin(blk.min_m);
+    fw.max_m = fw.max_m.cwiseMax(blk.max_m);
+  }
+  // A finger whose fingertip set is flat (fixed state: planar flexion) has no hull volume.
+  // (The replicates' vertices lie near the hull's surface: the interior filter drops few of them,
+  // and a different Qhull input would move the volume's last digit, so they go in as they are.)
+  fw.volume.hull_m3 = verts.size() >= 4 ? convex_hull_3d(verts).volume_m3 : 0.0;
+  fw.volume.voxel_m3 = voxel_volume(voxel_union(vox).size(), opt.voxel_size_m);
+  fw.volume.hull_se_m3 = standard_error(fw.volume.hull_replicates_m3);
+  fw.volume.voxel_se_m3 = standard_error(fw.volume.voxel_replicates_m3);
+  if (opt.keep_points) {
+    for (int r = 0; r < R; ++r) {
+      const auto& pts = blocks[static_cast<size_t>(f * R + r)].points;
+      fw.points.insert(fw.points.end(), pts.begin(), pts.end());
+    }
+  }
+}
+
+// The whole hand in replicate r: the hull of every finger's block (its vertices, or a flat
+// block's points) and the union of their voxels.
+void replicate_hand(ConvexHull3& hull, std::vector<uint64_t>& voxels,
+                    const std::vector<Block>& blocks, int r, int R, int n_fingers) {
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<std::vector<uint64_t>> vox;
+  for (int f = 0; f < n_fingers; ++f) {
+    const Block& blk = blocks[static_cast<size_t>(f * R + r)];
+    const auto& src = blk.hull.degenerate ? blk.points : blk.hull.vertices;
+    verts.insert(verts.end(), src.begin(), src.end());
+    vox.push_back(blk.voxels);
+  }
+  hull = convex_hull_3d(verts);
+  voxels = voxel_union(vox);
+}
+
+}  // namespace
+
+WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& opt,
+                                    const PalmTable* palm_table) {
+  check_workspace_options(opt);
   const int threads = resolve_threads(opt.threads);
   const int n_fingers = static_cast<int>(hand.fingers.size());
   const int R = opt.replicates;
@@ -82,62 +188,15 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   int blocks_done = 0;
   parallel_for(n_fingers * R, threads, [&](int b) {
     const int f = b / R, r = b % R;
-    PostureSampler ps{&chains[f], opt.state, interp.get(),
-                      closed.frame_angles[static_cast<size_t>(chains[f].frame)]};
-    const int dims = ps.dims();
+    const PostureSampler ps{&chains[f], opt.state, interp.get(),
+                            closed.frame_angles[static_cast<size_t>(chains[f].frame)]};
     // Finger f, replicate r: its own stream, so fingers and replicates are independent.
-    const UnitCubeSampler sampler(opt.sampler, std::max(dims, 1), opt.seed,
+    const UnitCubeSampler sampler(opt.sampler, std::max(ps.dims(), 1), opt.seed,
                                   static_cast<uint64_t>(f) * 1024u + static_cast<uint64_t>(r));
-    Block& blk = blocks[static_cast<size_t>(b)];
     // Sample buffers reused across blocks (at most one per thread): a fresh 1.5 MB vector per
     // block paid its page faults every time (≈ 12 % of a 2^18 run before issue 18).
     std::vector<Eigen::Vector3d> points = buffers.take();
-    constexpr uint64_t kChunk = 4096;
-    std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
-    double q[kMaxPhalanges + 2];
-    // A block longer than `stream_block` is drawn and reduced piece by piece, so memory does not
-    // grow with the sample count (issue 19, limits): the hull of the pieces' hull vertices (a
-    // flat piece: its 2-D hull's points) is the hull of all the samples, and voxel sets merge.
-    const uint64_t piece = std::min(per_rep, opt.stream_block);
-    std::vector<Eigen::Vector3d> carry;  // extreme points of the pieces drawn so far
-    for (uint64_t p0 = 0; p0 < per_rep; p0 += piece) {
-      const uint64_t n = std::min(piece, per_rep - p0);
-      points.resize(n);
-      for (uint64_t start = 0; start < n; start += kChunk) {
-        const uint64_t count = std::min(kChunk, n - start);
-        sampler.fill(p0 + start, count, u.data());
-        for (uint64_t i = 0; i < count; ++i) {
-          ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
-          points[start + i] = fingertip_position(chains[f], q);
-        }
-      }
-      for (const auto& p : points) {
-        blk.min_m = blk.min_m.cwiseMin(p);
-        blk.max_m = blk.max_m.cwiseMax(p);
-      }
-      if (n == per_rep) {
-        // The whole block at once. Qhull on the samples not provably interior
-        // (model/geometry/hull_prefilter.hpp): the same hull, a fraction of the points.
-        blk.hull = convex_hull_3d(hull_candidates(points));
-        blk.voxels = voxel_keys(points, opt.voxel_size_m);
-        if (opt.keep_points || blk.hull.degenerate) blk.points = points;
-        break;
-      }
-      blk.voxels = voxel_union({std::move(blk.voxels), voxel_keys(points, opt.voxel_size_m)});
-      ConvexHull3 h = convex_hull_3d(hull_candidates(points));
-      const std::vector<Eigen::Vector3d> ext =
-          h.degenerate ? planar_hull_points(points) : std::move(h.vertices);
-      carry.insert(carry.end(), ext.begin(), ext.end());
-      if (opt.keep_points) blk.points.insert(blk.points.end(), points.begin(), points.end());
-      if (carry.size() > piece) {  // keep the carried extremes bounded too
-        ConvexHull3 c = convex_hull_3d(carry);
-        carry = c.degenerate ? planar_hull_points(carry) : std::move(c.vertices);
-      }
-      if (p0 + n == per_rep) {
-        blk.hull = convex_hull_3d(carry);
-        if (blk.hull.degenerate && !opt.keep_points) blk.points = std::move(carry);
-      }
-    }
+    draw_block(blocks[static_cast<size_t>(b)], chains[f], ps, sampler, opt, per_rep, points);
     buffers.give(std::move(points));
     if (opt.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -149,59 +208,20 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   result.options = opt;
   result.options.progress = nullptr;  // the caller's callback, not a result
   result.fingers.resize(static_cast<size_t>(n_fingers));
-  // Stage 2: per finger, all N samples (hull of the replicates' hull vertices is the hull of all
-  // their points; voxel sets merge). Stage 3: the whole hand, per replicate, then for all samples.
-  // Stages 2 and 3 read only the blocks, so their n_fingers + R hulls share one parallel loop,
-  // each writing its own slot (two loops left a thread idle at the end of each).
+  // Stage 2: per finger, all N samples. Stage 3: the whole hand, per replicate, then for all
+  // samples. Stages 2 and 3 read only the blocks, so their n_fingers + R hulls share one
+  // parallel loop, each writing its own slot (two loops left a thread idle at the end of each).
   std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
   std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
-  auto finger_task = [&](int f) {
-    FingerWorkspace& fw = result.fingers[static_cast<size_t>(f)];
-    fw.name = chains[f].name;
-    std::vector<Eigen::Vector3d> verts;
-    std::vector<std::vector<uint64_t>> vox;
-    fw.min_m = Eigen::Vector3d::Constant(INFINITY);
-    fw.max_m = Eigen::Vector3d::Constant(-INFINITY);
-    for (int r = 0; r < R; ++r) {
-      const Block& blk = blocks[static_cast<size_t>(f * R + r)];
-      verts.insert(verts.end(), blk.hull.vertices.begin(), blk.hull.vertices.end());
-      vox.push_back(blk.voxels);
-      fw.volume.hull_replicates_m3.push_back(blk.hull.volume_m3);
-      fw.volume.voxel_replicates_m3.push_back(voxel_volume(blk.voxels.size(), opt.voxel_size_m));
-      fw.min_m = fw.min_m.cwiseMin(blk.min_m);
-      fw.max_m = fw.max_m.cwiseMax(blk.max_m);
-    }
-    // A finger whose fingertip set is flat (fixed state: planar flexion) has no hull volume.
-    // (The replicates' vertices lie near the hull's surface: the interior filter drops few of them,
-    // and a different Qhull input would move the volume's last digit, so they go in as they are.)
-    fw.volume.hull_m3 = verts.size() >= 4 ? convex_hull_3d(verts).volume_m3 : 0.0;
-    fw.volume.voxel_m3 = voxel_volume(voxel_union(vox).size(), opt.voxel_size_m);
-    fw.volume.hull_se_m3 = standard_error(fw.volume.hull_replicates_m3);
-    fw.volume.voxel_se_m3 = standard_error(fw.volume.voxel_replicates_m3);
-    if (opt.keep_points) {
-      for (int r = 0; r < R; ++r) {
-        const auto& pts = blocks[static_cast<size_t>(f * R + r)].points;
-        fw.points.insert(fw.points.end(), pts.begin(), pts.end());
-      }
-    }
-  };
-  auto replicate_task = [&](int r) {
-    std::vector<Eigen::Vector3d> verts;
-    std::vector<std::vector<uint64_t>> vox;
-    for (int f = 0; f < n_fingers; ++f) {
-      const Block& blk = blocks[static_cast<size_t>(f * R + r)];
-      const auto& src = blk.hull.degenerate ? blk.points : blk.hull.vertices;
-      verts.insert(verts.end(), src.begin(), src.end());
-      vox.push_back(blk.voxels);
-    }
-    rep_hulls[static_cast<size_t>(r)] = convex_hull_3d(verts);
-    all_vox[static_cast<size_t>(r)] = voxel_union(vox);
-  };
   parallel_for(n_fingers + R, threads, [&](int t) {
-    if (t < R)
-      replicate_task(t);
-    else
-      finger_task(t - R);
+    if (t < R) {
+      replicate_hand(rep_hulls[static_cast<size_t>(t)], all_vox[static_cast<size_t>(t)], blocks, t,
+                     R, n_fingers);
+    } else {
+      FingerWorkspace& fw = result.fingers[static_cast<size_t>(t - R)];
+      fw.name = chains[t - R].name;
+      finger_workspace(fw, blocks, t - R, R, opt);
+    }
   });
   std::vector<Eigen::Vector3d> all_verts;
   for (int r = 0; r < R; ++r) {
@@ -218,4 +238,4 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   return result;
 }
 
-}  // namespace foldhand::model
+}  // namespace foldhand::model::inline workspace

@@ -170,6 +170,113 @@ std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
   return out;
 }
 
+namespace {
+
+Json objective_terms_json(const OptimizationSpec& spec, const OptimizationResult& r) {
+  Json terms = Json::array();
+  for (size_t k = 0; k < spec.objective.size(); ++k) {
+    Json t = {{"metric", optimize::metric_label(spec.objective[k].metric)},
+              {"weight", spec.objective[k].weight},
+              {"reference", r.reference[k]},
+              {"start", r.start.metrics.at(k)},
+              {"best", r.best.metrics.at(k)}};
+    if (k < r.best_replicates.metric_sd.size()) {
+      t["start_replicate_mean"] = r.start_replicates.metric_mean[k];
+      t["start_replicate_sd"] = r.start_replicates.metric_sd[k];
+      t["best_replicate_mean"] = r.best_replicates.metric_mean[k];
+      t["best_replicate_sd"] = r.best_replicates.metric_sd[k];
+    }
+    terms.push_back(t);
+  }
+  return terms;
+}
+
+Json holdout_json(const OptimizationSpec& spec, const optimize::HoldoutSummary& h) {
+  Json hj = {{"criterion",
+              "holds when gain > 2 gain_se (gain_se combined: sqrt(start_se^2 + "
+              "best_se^2), se = sd over the sets / sqrt(sets))"},
+             {"seed", h.seed},
+             {"seed_derivation",
+              "splitmix64(sampling.seed ^ 0x686f6c646f75742e), moved on "
+              "while any set's seed is one the run uses"},
+             {"seeds", h.seeds},
+             {"sets", h.seeds.size()},
+             {"samples_per_set", h.samples_per_set},
+             {"samples", h.samples},
+             {"error", h.error}};
+  if (h.error.empty()) {
+    hj["start_objective"] = h.start_objective;
+    hj["best_objective"] = h.best_objective;
+    hj["objective"] = holdout_term_json(h.objective);
+    Json mt = Json::array();
+    for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k) {
+      Json t = holdout_term_json(h.metrics[k]);
+      t["metric"] = optimize::metric_label(spec.objective[k].metric);
+      mt.push_back(t);
+    }
+    hj["metrics"] = mt;
+    hj["holds"] = h.holds;
+  }
+  return hj;
+}
+
+Json sensitivities_json(const OptimizationResult& r) {
+  Json sens = Json::array();
+  for (const auto& s : r.sensitivities)
+    sens.push_back({{"path", s.path},
+                    {"x", s.x},
+                    {"f_minus", s.f_minus},
+                    {"f_plus", s.f_plus},
+                    {"h_minus", s.h_minus},
+                    {"h_plus", s.h_plus},
+                    {"feasible_minus", s.feasible_minus},
+                    {"feasible_plus", s.feasible_plus},
+                    {"derivative", s.derivative},
+                    {"elasticity", s.elasticity}});
+  return sens;
+}
+
+Json springs_json(const std::vector<SpringSuggestion>& springs) {
+  Json sp = Json::array();
+  for (const auto& s : springs)
+    sp.push_back({{"path", s.path},
+                  {"rate", s.rate},
+                  {"spring", s.spring},
+                  {"rate_error", s.rate_error},
+                  {"stress_margin", s.stress_margin},
+                  {"note", s.note}});
+  return sp;
+}
+
+Json sizing_json(const OptimizationSpec& spec, const SizingOutcome& sizing) {
+  Json sz = {{"status", sizing.result.status},
+             {"converged", sizing.result.converged},
+             {"error", sizing.error},
+             {"fingertip_force_target_n", spec.sizing.fingertip_force_n},
+             {"objective", sizing.objective},
+             {"metrics", sizing.metrics},
+             {"sized_hand_sha256", model::canonical_hand_sha256(sizing.result.sized_hand)}};
+  Json fingers = Json::array();
+  for (const auto& f : sizing.result.fingers)
+    fingers.push_back({{"finger", f.finger},
+                       {"status", f.status},
+                       {"dorsal_rate_n_per_m_before", f.dorsal_rate_before_n_per_m},
+                       {"dorsal_rate_n_per_m", f.dorsal_rate_n_per_m},
+                       {"pulley_radius_m_before", f.pulley_radius_before_m},
+                       {"pulley_radius_m", f.pulley_radius_m},
+                       {"tendon_tension_n_before", f.tendon_tension_before_n},
+                       {"tendon_tension_n", f.tendon_tension_n},
+                       {"servo_torque_nm_before", f.servo_torque_before_nm},
+                       {"servo_torque_nm", f.servo_torque_nm},
+                       {"fingertip_force_n", f.fingertip_force_n},
+                       {"active", f.active},
+                       {"blocking", f.blocking}});
+  sz["fingers"] = fingers;
+  return sz;
+}
+
+}  // namespace
+
 std::string optimization_result_json(const OptimizationSpec& spec, const std::string& hand_source,
                                      const std::string& hand_sha256, const OptimizationResult& r,
                                      const std::vector<SpringSuggestion>& springs,
@@ -202,22 +309,7 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
                     {"start", r.x_start[i]},
                     {"best", r.x_best[i]}});
   j["variables"] = vars;
-  Json terms = Json::array();
-  for (size_t k = 0; k < spec.objective.size(); ++k) {
-    Json t = {{"metric", optimize::metric_label(spec.objective[k].metric)},
-              {"weight", spec.objective[k].weight},
-              {"reference", r.reference[k]},
-              {"start", r.start.metrics.at(k)},
-              {"best", r.best.metrics.at(k)}};
-    if (k < r.best_replicates.metric_sd.size()) {
-      t["start_replicate_mean"] = r.start_replicates.metric_mean[k];
-      t["start_replicate_sd"] = r.start_replicates.metric_sd[k];
-      t["best_replicate_mean"] = r.best_replicates.metric_mean[k];
-      t["best_replicate_sd"] = r.best_replicates.metric_sd[k];
-    }
-    terms.push_back(t);
-  }
-  j["objective_terms"] = terms;
+  j["objective_terms"] = objective_terms_json(spec, r);
   j["objective"] = {{"start", r.start.objective},
                     {"best", r.best.objective},
                     {"gain", r.best.objective - r.start.objective},
@@ -225,35 +317,7 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
                     {"best_replicates", r.best_replicates.objective},
                     {"sampling_sd_start", r.start_replicates.sd},
                     {"sampling_sd_best", r.best_replicates.sd}};
-  {
-    const auto& h = r.holdout;
-    Json hj = {{"criterion",
-                "holds when gain > 2 gain_se (gain_se combined: sqrt(start_se^2 + "
-                "best_se^2), se = sd over the sets / sqrt(sets))"},
-               {"seed", h.seed},
-               {"seed_derivation",
-                "splitmix64(sampling.seed ^ 0x686f6c646f75742e), moved on "
-                "while any set's seed is one the run uses"},
-               {"seeds", h.seeds},
-               {"sets", h.seeds.size()},
-               {"samples_per_set", h.samples_per_set},
-               {"samples", h.samples},
-               {"error", h.error}};
-    if (h.error.empty()) {
-      hj["start_objective"] = h.start_objective;
-      hj["best_objective"] = h.best_objective;
-      hj["objective"] = holdout_term_json(h.objective);
-      Json mt = Json::array();
-      for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k) {
-        Json t = holdout_term_json(h.metrics[k]);
-        t["metric"] = optimize::metric_label(spec.objective[k].metric);
-        mt.push_back(t);
-      }
-      hj["metrics"] = mt;
-      hj["holds"] = h.holds;
-    }
-    j["holdout"] = hj;
-  }
+  j["holdout"] = holdout_json(spec, r.holdout);
   // What one evaluation costs; "seconds" is a measured duration (differs between runs).
   j["evaluation_cost"] = {{"postures", optimize::postures_per_evaluation(spec)},
                           {"seconds", seconds_per_evaluation(r)}};
@@ -262,54 +326,9 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
     cons.push_back(
         {{"name", c.name}, {"g", c.g}, {"value", c.value}, {"limit", c.limit}, {"unit", c.unit}});
   j["constraints_at_best"] = cons;
-  Json sens = Json::array();
-  for (const auto& s : r.sensitivities)
-    sens.push_back({{"path", s.path},
-                    {"x", s.x},
-                    {"f_minus", s.f_minus},
-                    {"f_plus", s.f_plus},
-                    {"h_minus", s.h_minus},
-                    {"h_plus", s.h_plus},
-                    {"feasible_minus", s.feasible_minus},
-                    {"feasible_plus", s.feasible_plus},
-                    {"derivative", s.derivative},
-                    {"elasticity", s.elasticity}});
-  j["sensitivities"] = sens;
-  Json sp = Json::array();
-  for (const auto& s : springs)
-    sp.push_back({{"path", s.path},
-                  {"rate", s.rate},
-                  {"spring", s.spring},
-                  {"rate_error", s.rate_error},
-                  {"stress_margin", s.stress_margin},
-                  {"note", s.note}});
-  j["springs"] = sp;
-  if (sizing) {
-    Json sz = {{"status", sizing->result.status},
-               {"converged", sizing->result.converged},
-               {"error", sizing->error},
-               {"fingertip_force_target_n", spec.sizing.fingertip_force_n},
-               {"objective", sizing->objective},
-               {"metrics", sizing->metrics},
-               {"sized_hand_sha256", model::canonical_hand_sha256(sizing->result.sized_hand)}};
-    Json fingers = Json::array();
-    for (const auto& f : sizing->result.fingers)
-      fingers.push_back({{"finger", f.finger},
-                         {"status", f.status},
-                         {"dorsal_rate_n_per_m_before", f.dorsal_rate_before_n_per_m},
-                         {"dorsal_rate_n_per_m", f.dorsal_rate_n_per_m},
-                         {"pulley_radius_m_before", f.pulley_radius_before_m},
-                         {"pulley_radius_m", f.pulley_radius_m},
-                         {"tendon_tension_n_before", f.tendon_tension_before_n},
-                         {"tendon_tension_n", f.tendon_tension_n},
-                         {"servo_torque_nm_before", f.servo_torque_before_nm},
-                         {"servo_torque_nm", f.servo_torque_nm},
-                         {"fingertip_force_n", f.fingertip_force_n},
-                         {"active", f.active},
-                         {"blocking", f.blocking}});
-    sz["fingers"] = fingers;
-    j["sizing"] = sz;
-  }
+  j["sensitivities"] = sensitivities_json(r);
+  j["springs"] = springs_json(springs);
+  if (sizing) j["sizing"] = sizing_json(spec, *sizing);
   j["evaluations"] = r.evaluations;
   j["replayed_from_journal"] = r.replayed;
   j["best_evaluation"] = r.best.index;
@@ -318,26 +337,12 @@ std::string optimization_result_json(const OptimizationSpec& spec, const std::st
   return j.dump(2) + "\n";
 }
 
-OptimizationOutputs write_optimization_outputs(const std::string& dir, const OptimizationSpec& spec,
-                                               const model::Hand& start,
-                                               const std::string& hand_source,
-                                               const std::string& hand_sha256,
-                                               const OptimizationResult& r,
-                                               const std::optional<SizingOutcome>& sizing) {
-  OptimizationOutputs o;
-  io::make_directories(dir);
-  const auto springs = suggest_springs(start, spec, r);
-  o.hand_yaml = dir + "/optimized_hand.yaml";
-  io::write_file_atomic(o.hand_yaml, model::hand_to_yaml(r.best_hand));
-  if (sizing && sizing->error.empty()) {
-    o.sized_hand_yaml = dir + "/optimized_sized_hand.yaml";
-    io::write_file_atomic(o.sized_hand_yaml, model::hand_to_yaml(sizing->result.sized_hand));
-  }
-  o.result_json = dir + "/result.json";
-  io::write_file_atomic(
-      o.result_json, optimization_result_json(spec, hand_source, hand_sha256, r, springs, sizing));
+namespace {
 
-  // Convergence: every feasible design's objective, and the best so far.
+// Convergence: every feasible design's objective, and the best so far (convergence.png in
+// `dir`). Returns the note that stands in the report when gnuplot could not draw it.
+std::string plot_convergence(const std::string& dir, const OptimizationResult& r,
+                             OptimizationOutputs& o) {
   std::ostringstream all, best, infeasible;
   double b = -1e300;
   for (const auto& e : r.history) {
@@ -376,23 +381,14 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
     o.convergence_png.clear();
   }
 
-  ReportDocument d;
-  d.heading(1, "Design optimisation");
-  d.paragraph(
-      format("Spec `%s` (sha256 %.12s…), start hand %s (sha256 %.12s…), foldhand %s. "
-             "Optimised hand: `optimized_hand.yaml` (sha256 %.12s…).",
-             spec.source.c_str(), spec.text_sha256.c_str(), hand_source.c_str(),
-             hand_sha256.c_str(), kVersion, model::canonical_hand_sha256(r.best_hand).c_str()));
-  d.paragraph(
-      format("%s then %s; %d evaluations (%d from the journal), best at evaluation %d; %.1f s; "
-             "stopped by: %s. Objective: fixed scrambled-Sobol point set of %llu postures per "
-             "configuration, seed %llu (common random numbers).",
-             spec.algorithm.global.c_str(), spec.algorithm.local.c_str(), r.evaluations, r.replayed,
-             r.best.index, r.wall_s, r.stop_reason.c_str(),
-             static_cast<unsigned long long>(spec.sampling.samples),
-             static_cast<unsigned long long>(spec.sampling.seed)));
-  d.heading(2, "Parameters");
+  return plot_note;
+}
+
+// The parameters' ranges, start and optimum; the metrics with their sampling sd.
+void report_parameters_and_metrics(ReportDocument& d, const OptimizationSpec& spec,
+                                   const OptimizationResult& r) {
   std::vector<std::vector<std::string>> rows;
+  d.heading(2, "Parameters");
   for (size_t i = 0; i < spec.variables.size(); ++i)
     rows.push_back({"`" + spec.variables[i].path + "`", fmt_g(spec.variables[i].min),
                     fmt_g(spec.variables[i].max), fmt_g(r.x_start[i]), fmt_g(r.x_best[i])});
@@ -422,59 +418,61 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
       static_cast<unsigned long long>(spec.sampling.seed + spec.sampling.replicates),
       r.best.objective - r.start.objective, r.best_replicates.sd, r.start_replicates.mean,
       r.best_replicates.mean));
-  {
-    // Out of sample (issue 18 aim 5): the same difference on point sets the search never saw.
-    const auto& h = r.holdout;
-    d.heading(2, "Out of sample");
-    if (!h.error.empty()) {
-      d.paragraph("The hold-out re-evaluation failed: " + h.error);
-    } else {
-      d.paragraph(format(
-          "The start and the optimum re-evaluated on %zu independent point sets of %llu "
-          "postures each (%llu in all, %.3g× the search's), seeds %llu + 0…%zu (derived from "
-          "seed %llu, disjoint from the run's). Each set is the search's estimator on other "
-          "postures; 'SE' is the sd over the sets / √%zu, the gain's SE combines the two "
-          "(√(SE² + SE²), ignoring the sets' pairing, so it overstates the error; the paired SE "
-          "is beside it). 'one-set sd' is the spread of a gain measured on one set: the error the "
-          "in-sample gain carries.",
-          h.seeds.size(), static_cast<unsigned long long>(h.samples_per_set),
-          static_cast<unsigned long long>(h.samples),
-          static_cast<double>(h.samples) / static_cast<double>(spec.sampling.samples),
-          static_cast<unsigned long long>(h.seed), h.seeds.size() - 1,
-          static_cast<unsigned long long>(spec.sampling.seed), h.seeds.size()));
-      rows.clear();
-      auto row = [&](const std::string& name, double s_in, double b_in,
-                     const optimize::HoldoutTerm& t) {
-        rows.push_back({name, format("%+.4g", t.in_sample_gain), percent(b_in, s_in),
-                        mean_pm(t.start_mean, t.start_se), mean_pm(t.best_mean, t.best_se),
-                        pm(t.gain, t.gain_se), format("%.2g", t.gain_se_paired),
-                        percent(t.best_mean, t.start_mean), format("%.2g", t.one_set_sd)});
-      };
-      for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k)
-        row(optimize::metric_label(spec.objective[k].metric), r.start.metrics[k], r.best.metrics[k],
-            h.metrics[k]);
-      row("**objective**", r.start.objective, r.best.objective, h.objective);
-      d.table({"metric", "gain in sample", "change", "hold-out start", "hold-out optimum",
-               "hold-out gain ± SE", "paired SE", "change", "one-set sd"},
-              rows);
-      d.paragraph(
-          format("Verdict: the gain %s out of sample — %+.4g against 2 SE = %.3g (in sample %+.4g, "
-                 "one-set sd %.3g).",
-                 h.holds ? "holds" : "does **not** hold", h.objective.gain, 2 * h.objective.gain_se,
-                 h.objective.in_sample_gain, h.objective.one_set_sd));
-    }
+}
+
+// Out of sample (issue 18 aim 5): the same difference on point sets the search never saw.
+void report_holdout(ReportDocument& d, const OptimizationSpec& spec, const OptimizationResult& r) {
+  std::vector<std::vector<std::string>> rows;
+  const auto& h = r.holdout;
+  d.heading(2, "Out of sample");
+  if (!h.error.empty()) {
+    d.paragraph("The hold-out re-evaluation failed: " + h.error);
+  } else {
+    d.paragraph(format(
+        "The start and the optimum re-evaluated on %zu independent point sets of %llu "
+        "postures each (%llu in all, %.3g× the search's), seeds %llu + 0…%zu (derived from "
+        "seed %llu, disjoint from the run's). Each set is the search's estimator on other "
+        "postures; 'SE' is the sd over the sets / √%zu, the gain's SE combines the two "
+        "(√(SE² + SE²), ignoring the sets' pairing, so it overstates the error; the paired SE "
+        "is beside it). 'one-set sd' is the spread of a gain measured on one set: the error the "
+        "in-sample gain carries.",
+        h.seeds.size(), static_cast<unsigned long long>(h.samples_per_set),
+        static_cast<unsigned long long>(h.samples),
+        static_cast<double>(h.samples) / static_cast<double>(spec.sampling.samples),
+        static_cast<unsigned long long>(h.seed), h.seeds.size() - 1,
+        static_cast<unsigned long long>(spec.sampling.seed), h.seeds.size()));
+    auto row = [&](const std::string& name, double s_in, double b_in,
+                   const optimize::HoldoutTerm& t) {
+      rows.push_back({name, format("%+.4g", t.in_sample_gain), percent(b_in, s_in),
+                      mean_pm(t.start_mean, t.start_se), mean_pm(t.best_mean, t.best_se),
+                      pm(t.gain, t.gain_se), format("%.2g", t.gain_se_paired),
+                      percent(t.best_mean, t.start_mean), format("%.2g", t.one_set_sd)});
+    };
+    for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k)
+      row(optimize::metric_label(spec.objective[k].metric), r.start.metrics[k], r.best.metrics[k],
+          h.metrics[k]);
+    row("**objective**", r.start.objective, r.best.objective, h.objective);
+    d.table({"metric", "gain in sample", "change", "hold-out start", "hold-out optimum",
+             "hold-out gain ± SE", "paired SE", "change", "one-set sd"},
+            rows);
     d.paragraph(
-        format("Cost: %llu postures per evaluation, %.3g s per evaluation (mean over the "
-               "evaluations that sampled metrics).",
-               static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
-               seconds_per_evaluation(r)));
+        format("Verdict: the gain %s out of sample — %+.4g against 2 SE = %.3g (in sample %+.4g, "
+               "one-set sd %.3g).",
+               h.holds ? "holds" : "does **not** hold", h.objective.gain, 2 * h.objective.gain_se,
+               h.objective.in_sample_gain, h.objective.one_set_sd));
   }
-  if (!o.convergence_png.empty())
-    d.image("convergence.png", "Objective per evaluation and best so far");
-  else
-    d.paragraph(plot_note);
+  d.paragraph(
+      format("Cost: %llu postures per evaluation, %.3g s per evaluation (mean over the "
+             "evaluations that sampled metrics).",
+             static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
+             seconds_per_evaluation(r)));
+}
+
+// The constraints at the optimum, and the one-at-a-time sensitivities there.
+void report_constraints_and_sensitivities(ReportDocument& d, const OptimizationSpec& spec,
+                                          const OptimizationResult& r) {
+  std::vector<std::vector<std::string>> rows;
   d.heading(2, "Constraints at the optimum");
-  rows.clear();
   for (const auto& c : r.best.constraints)
     rows.push_back({c.name, fmt_g(c.value), fmt_g(c.limit), c.unit, format("%.3g", c.g),
                     c.g > -0.01 ? "active" : ""});
@@ -499,6 +497,11 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
                "the sampling sd above are not resolved.",
                spec.sensitivity.step_fraction));
   }
+}
+
+// Catalogue springs for the optimised rates (optimize/springs).
+void report_springs(ReportDocument& d, const std::vector<SpringSuggestion>& springs) {
+  std::vector<std::vector<std::string>> rows;
   if (!springs.empty()) {
     d.heading(2, "Real springs for the optimised rates");
     rows.clear();
@@ -508,6 +511,12 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
                       s.spring.empty() ? "" : format("%.2f", s.stress_margin)});
     d.table({"spring", "rate", "proposal (optimize/springs)", "rate error", "stress margin"}, rows);
   }
+}
+
+// The Ipopt sizing of dorsal springs and pulleys, when the spec asks for it.
+void report_sizing(ReportDocument& d, const OptimizationSpec& spec, const OptimizationResult& r,
+                   const std::optional<SizingOutcome>& sizing) {
+  std::vector<std::vector<std::string>> rows;
   if (sizing) {
     d.heading(2, "Spring and tendon sizing (Ipopt)");
     if (!sizing->error.empty()) {
@@ -539,6 +548,55 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
               rows);
     }
   }
+}
+
+}  // namespace
+
+OptimizationOutputs write_optimization_outputs(const std::string& dir, const OptimizationSpec& spec,
+                                               const model::Hand& start,
+                                               const std::string& hand_source,
+                                               const std::string& hand_sha256,
+                                               const OptimizationResult& r,
+                                               const std::optional<SizingOutcome>& sizing) {
+  OptimizationOutputs o;
+  io::make_directories(dir);
+  const auto springs = suggest_springs(start, spec, r);
+  o.hand_yaml = dir + "/optimized_hand.yaml";
+  io::write_file_atomic(o.hand_yaml, model::hand_to_yaml(r.best_hand));
+  if (sizing && sizing->error.empty()) {
+    o.sized_hand_yaml = dir + "/optimized_sized_hand.yaml";
+    io::write_file_atomic(o.sized_hand_yaml, model::hand_to_yaml(sizing->result.sized_hand));
+  }
+  o.result_json = dir + "/result.json";
+  io::write_file_atomic(
+      o.result_json, optimization_result_json(spec, hand_source, hand_sha256, r, springs, sizing));
+
+  const std::string plot_note = plot_convergence(dir, r, o);
+
+  ReportDocument d;
+  d.heading(1, "Design optimisation");
+  d.paragraph(
+      format("Spec `%s` (sha256 %.12s…), start hand %s (sha256 %.12s…), foldhand %s. "
+             "Optimised hand: `optimized_hand.yaml` (sha256 %.12s…).",
+             spec.source.c_str(), spec.text_sha256.c_str(), hand_source.c_str(),
+             hand_sha256.c_str(), kVersion, model::canonical_hand_sha256(r.best_hand).c_str()));
+  d.paragraph(
+      format("%s then %s; %d evaluations (%d from the journal), best at evaluation %d; %.1f s; "
+             "stopped by: %s. Objective: fixed scrambled-Sobol point set of %llu postures per "
+             "configuration, seed %llu (common random numbers).",
+             spec.algorithm.global.c_str(), spec.algorithm.local.c_str(), r.evaluations, r.replayed,
+             r.best.index, r.wall_s, r.stop_reason.c_str(),
+             static_cast<unsigned long long>(spec.sampling.samples),
+             static_cast<unsigned long long>(spec.sampling.seed)));
+  report_parameters_and_metrics(d, spec, r);
+  report_holdout(d, spec, r);
+  if (!o.convergence_png.empty())
+    d.image("convergence.png", "Objective per evaluation and best so far");
+  else
+    d.paragraph(plot_note);
+  report_constraints_and_sensitivities(d, spec, r);
+  report_springs(d, springs);
+  report_sizing(d, spec, r, sizing);
   o.report_md = dir + "/report.md";
   o.report_html = dir + "/report.html";
   io::write_file_atomic(o.report_md, d.markdown());

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "model/io/ascii_text.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 
@@ -19,21 +20,15 @@ namespace foldhand::calibrate {
 namespace {
 
 std::string trim(const std::string& s) {
-  size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
+  return io::ascii_trim(s);
 }
 
 std::string_view trim_view(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
+  return io::ascii_trim_view(s);
 }
 
 std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
+  return io::ascii_lower(std::move(s));
 }
 
 // A line of the log: a view into the text (a 200 MB log is not copied line by line).
@@ -180,14 +175,12 @@ bool split_unit(const std::string& header, std::string& name, std::string& unit)
   return false;
 }
 
-bool is_force_unit_name(const std::string& u);
-
 // A unit word as labs and pandas exports append it to a column name. Time: s, sec, ms, min;
 // counts: counts, count, lsb; force: every unit force_unit_to_n knows.
 bool is_unit_word(const std::string& u) {
   const std::string l = lower(u);
   return l == "s" || l == "sec" || l == "ms" || l == "min" || l == "counts" || l == "count" ||
-         l == "lsb" || is_force_unit_name(l);
+         l == "lsb" || is_force_unit(l);
 }
 
 // A unit carried by the name itself, when no brackets give one: a snake-case suffix (`force_n`,
@@ -214,7 +207,7 @@ bool unit_from_name(const std::string& header, std::string& name, std::string& u
       break;
     }
   }
-  if (h.size() >= 2 && is_force_unit_name(h) && lower(h) != "mn") {
+  if (h.size() >= 2 && is_force_unit(h) && lower(h) != "mn") {
     name = h;
     unit = h;
     return true;
@@ -300,8 +293,7 @@ double force_unit_to_n(const std::string& unit) {
                               "' (expected N, mN, kN, gf, kgf, lbf or lbs)");
 }
 
-namespace {
-bool is_force_unit_name(const std::string& u) {
+bool is_force_unit(const std::string& u) {
   try {
     force_unit_to_n(u);
     return true;
@@ -309,7 +301,6 @@ bool is_force_unit_name(const std::string& u) {
     return false;
   }
 }
-}  // namespace
 
 double time_unit_to_s(const std::string& unit) {
   const std::string u = lower(trim(unit));
@@ -434,206 +425,6 @@ std::string skipped_lines_summary(const Table& t) {
     s += (i ? ", " : "") + std::to_string(t.skipped_lines[i]);
   if (n > 10) s += ", …";
   return s + "); first: " + t.first_skip_reason;
-}
-
-namespace {
-
-bool contains(const std::string& hay, const char* needle) {
-  return hay.find(needle) != std::string::npos;
-}
-
-bool is_force_unit(const std::string& u) {
-  return is_force_unit_name(u);
-}
-
-int find_named(const Table& t, const std::string& want, const std::string& role) {
-  const std::string w = lower(trim(want));
-  for (size_t c = 0; c < t.columns.size(); ++c)
-    if (lower(t.columns[c].name) == w || lower(t.columns[c].header) == w)
-      return static_cast<int>(c);
-  std::string have;
-  for (const auto& c : t.columns) have += (have.empty() ? "" : ", ") + ("'" + c.header + "'");
-  throw InputError(t.source, t.header_line, want,
-                   "no " + role + " column of that name (columns: " + have + ")");
-}
-
-std::string list_names(const Table& t, const std::vector<int>& idx) {
-  std::string s;
-  for (int i : idx) s += (s.empty() ? "" : ", ") + ("'" + t.columns[i].header + "'");
-  return s;
-}
-
-}  // namespace
-
-LogStream select_columns(const Table& t, const ColumnChoice& choice, bool need_time,
-                         bool need_force, bool need_adc, int adc_full_code,
-                         const std::vector<std::string>& sensor_names) {
-  const int ncol = static_cast<int>(t.columns.size());
-  auto lname = [&](int c) { return lower(t.columns[c].name); };
-  auto lunit = [&](int c) { return lower(t.columns[c].unit); };
-
-  int time_col = -1, force_col = -1;
-  if (!choice.time.empty()) {
-    time_col = find_named(t, choice.time, "time");
-  } else {
-    std::vector<int> cand;
-    for (int c = 0; c < ncol; ++c) {
-      const std::string n = lname(c), u = lunit(c);
-      if (u == "s" || u == "ms" || u == "min" || u == "sec" || contains(n, "time") ||
-          contains(n, "zeit") || n == "t")
-        cand.push_back(c);
-    }
-    if (cand.size() > 1)
-      throw InputError(
-          t.source, t.header_line, "time",
-          "ambiguous time column (" + list_names(t, cand) + "): choose with --time-col");
-    if (cand.size() == 1) time_col = cand[0];
-  }
-  if (!choice.force.empty()) {
-    force_col = find_named(t, choice.force, "force");
-  } else {
-    std::vector<int> cand;
-    for (int c = 0; c < ncol; ++c)
-      if (c != time_col && (is_force_unit(t.columns[c].unit) || contains(lname(c), "force") ||
-                            contains(lname(c), "load") || contains(lname(c), "kraft")))
-        cand.push_back(c);
-    if (cand.size() > 1)
-      throw InputError(
-          t.source, t.header_line, "force",
-          "ambiguous force column (" + list_names(t, cand) + "): choose with --force-col");
-    if (cand.size() == 1) force_col = cand[0];
-  }
-  std::vector<int> adc_cols;
-  if (!choice.adc.empty()) {
-    for (const auto& a : choice.adc) {
-      const int c = find_named(t, a, "ADC");
-      adc_cols.push_back(c);
-    }
-  } else {
-    for (int c = 0; c < ncol; ++c) {
-      if (c == time_col || c == force_col) continue;
-      const std::string n = lname(c), u = lunit(c);
-      bool adc = contains(n, "adc") || contains(n, "raw") || contains(n, "count") ||
-                 contains(n, "code") || u == "counts" || u == "count" || u == "lsb";
-      for (const auto& s : sensor_names)
-        if (lower(s) == n) adc = true;
-      if (adc) adc_cols.push_back(c);
-    }
-  }
-
-  LogStream out;
-  out.source = t.source;
-  out.lines = t.lines;
-  const size_t rows = t.lines.size();
-  if (need_time && time_col < 0)
-    throw InputError(t.source, t.header_line, "time",
-                     "no time column found (expected a unit s/ms/min or a name containing 'time'; "
-                     "choose with --time-col)");
-  if (need_force && force_col < 0)
-    throw InputError(t.source, t.header_line, "force",
-                     "no force column found (expected a force unit N/kN/gf/kgf/lbf/lbs or a name "
-                     "containing 'force' or 'load'; choose with --force-col)");
-  if (need_adc && adc_cols.empty())
-    throw InputError(t.source, t.header_line, "adc",
-                     "no ADC column found (expected a name containing 'adc', 'raw', 'counts' or a "
-                     "sensor name; choose with --adc-col)");
-  if (time_col >= 0) {
-    const TableColumn& col = t.columns[time_col];
-    double k;
-    try {
-      k = time_unit_to_s(col.unit);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(t.source, t.header_line, col.name, e.what());
-    }
-    out.has_time = true;
-    out.time_s.resize(rows);
-    for (size_t r = 0; r < rows; ++r) {
-      out.time_s[r] = t.values[time_col][r] * k;
-      // A finite value can overflow in the unit conversion (1e307 min).
-      if (!std::isfinite(out.time_s[r]))
-        throw InputError(t.source, t.lines[r], col.name,
-                         "time out of range in seconds (expected a finite number)");
-      if (r > 0 && !(out.time_s[r] > out.time_s[r - 1]))
-        throw InputError(t.source, t.lines[r], col.name,
-                         "time must increase strictly (previous row has " +
-                             std::to_string(t.values[time_col][r - 1]) + ")");
-    }
-  }
-  if (force_col >= 0) {
-    const TableColumn& col = t.columns[force_col];
-    if (col.unit.empty())
-      throw InputError(t.source, t.header_line, col.name,
-                       "force column has no unit: give it in the header ('Force (N)', "
-                       "'force_n', 'Load_kN') or in a units row");
-    double k;
-    try {
-      k = force_unit_to_n(col.unit);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(t.source, t.header_line, col.name, e.what());
-    }
-    out.has_force = true;
-    out.force_n.resize(rows);
-    for (size_t r = 0; r < rows; ++r) {
-      out.force_n[r] = t.values[force_col][r] * k;
-      if (!std::isfinite(out.force_n[r]))  // 1e306 kN
-        throw InputError(t.source, t.lines[r], col.name,
-                         "force out of range in N (expected a finite number)");
-    }
-  }
-  for (int c : adc_cols) {
-    const TableColumn& col = t.columns[c];
-    for (size_t r = 0; r < rows; ++r) {
-      const double v = t.values[c][r];
-      if (v < 0 || v > adc_full_code)
-        throw InputError(
-            t.source, t.lines[r], col.name,
-            "ADC value " + std::to_string(v) + " outside 0…" + std::to_string(adc_full_code));
-    }
-    out.adc_names.push_back(col.name);
-    out.adc.push_back(t.values[c]);
-  }
-  return out;
-}
-
-int sensor_column(const LogStream& ls, const std::string& sensor, int header_line,
-                  const std::vector<std::string>& hand_sensors) {
-  const int n = static_cast<int>(ls.adc_names.size());
-  std::string have;
-  for (const auto& a : ls.adc_names) have += (have.empty() ? "'" : ", '") + a + "'";
-  if (n == 0) throw InputError(ls.source, header_line, "adc", "no ADC column");
-  if (sensor.empty()) {
-    if (n == 1) return 0;
-    throw InputError(ls.source, header_line, "adc",
-                     "several ADC columns (" + have +
-                         "): choose the sensor with --sensor, --log SENSOR=FILE or --adc-col");
-  }
-  const std::string want = lower(sensor);
-  if (n == 1) {
-    // The one column is this sensor's whatever it is called, but a column named after another
-    // sensor of the hand is most likely the wrong log.
-    const std::string col = lower(ls.adc_names[0]);
-    if (col != want)
-      for (const auto& h : hand_sensors)
-        if (lower(h) == col && col != want)
-          throw InputError(ls.source, header_line, sensor,
-                           "the only ADC column, '" + ls.adc_names[0] +
-                               "', is another sensor of the hand: is this the right log?");
-    return 0;
-  }
-  for (int c = 0; c < n; ++c)
-    if (lower(ls.adc_names[c]) == want) return c;
-  std::vector<int> cand;
-  for (int c = 0; c < n; ++c)
-    if (lower(ls.adc_names[c]).find(want) != std::string::npos) cand.push_back(c);
-  if (cand.size() == 1) return cand[0];
-  if (cand.empty())
-    throw InputError(ls.source, header_line, sensor,
-                     "no ADC column of that name, nor one containing it (columns: " + have + ")");
-  std::string amb;
-  for (int c : cand) amb += (amb.empty() ? "'" : ", '") + ls.adc_names[c] + "'";
-  throw InputError(
-      ls.source, header_line, sensor,
-      "ambiguous: several ADC columns contain the name (" + amb + "): choose with --adc-col");
 }
 
 }  // namespace foldhand::calibrate

@@ -50,6 +50,8 @@ std::string skipped_lines_summary(const Table& table);
 // Factor converting a force in `unit` to N (N, mN, kN, gf/g, kgf/kg, lbf/lb/lbs); throws
 // std::invalid_argument.
 double force_unit_to_n(const std::string& unit);
+// Whether force_unit_to_n knows the unit.
+bool is_force_unit(const std::string& unit);
 // Factor converting a time in `unit` to s (s, ms, min, "" = s); throws std::invalid_argument.
 double time_unit_to_s(const std::string& unit);
 

@@ -13,6 +13,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/output_lock.hpp"
+#include "model/io/text_format.hpp"
 #include "optimize/search/design_optimizer.hpp"
 #include "optimize/spec/optimization_spec.hpp"
 #include "studies/optimization/optimization_report.hpp"
@@ -92,7 +93,7 @@ void run(const OptimizeCli& o) {
   if (o.json) {
     cli::emit(io::read_file(outs.result_json));
   } else {
-    cli::emit(studies::format(
+    cli::emit(io::fmt(
         "objective %.5g -> %.5g (%+.1f %%; sampling sd %.2g) in %d "
         "evaluations, %.1f s (%s)\nout of sample: gain %+.4g ± %.2g over %zu sets (in sample "
         "%+.4g): %s\nhand: %s\nreport: %s\n",

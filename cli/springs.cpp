@@ -163,9 +163,7 @@ std::string torsion_text(const sp::TorsionSpringDesign& s, const sp::TorsionAnal
   return t;
 }
 
-void run_torsion(TorsionOpts& o) {
-  const auto mat = sp::parse_wire_material(o.common.material, "--material");
-  const auto rm = sp::parse_rate_model(o.rate_model, "--rate-model");
+void check_torsion_inputs(const TorsionOpts& o) {
   for (auto [opt, name] : {std::pair{&o.wire, "--wire-mm"},
                            {&o.od, "--od-mm"},
                            {&o.coils, "--coils"},
@@ -181,6 +179,59 @@ void run_torsion(TorsionOpts& o) {
     throw InputError("command line", 0, "--preload-deg", "must be finite");
   if (o.arbor.given() && o.arbor.value <= 0)
     throw InputError("command line", 0, "--arbor-mm", "must be > 0");
+}
+
+// The tuner's design space from the options: the envelope, legs, working deflection, arbor,
+// body length, material, rate model and the standard-size grid.
+sp::TorsionSpace torsion_space(const TorsionOpts& o, double leg1, double leg2, double theta,
+                               std::optional<double> arbor,
+                               const foldhand::model::WireMaterial& mat, sp::RateModel rm) {
+  sp::TorsionSpace space;
+  space.max_outer_diameter_m = o.max_od.value * 1e-3;
+  space.max_coils = o.max_coils.value;
+  if (!(space.max_outer_diameter_m > 0))
+    throw InputError("command line", 0, "--max-od-mm", "must be > 0");
+  if (!(space.max_coils > 0)) throw InputError("command line", 0, "--max-coils", "must be > 0");
+  if (leg1 < 0) throw InputError("command line", 0, "--leg1-mm", "must be ≥ 0");
+  if (leg2 < 0) throw InputError("command line", 0, "--leg2-mm", "must be ≥ 0");
+  space.leg1_m = leg1;
+  space.leg2_m = leg2;
+  space.working_deflection_rad = theta;
+  space.arbor_diameter_m = arbor;
+  if (o.max_body_length.given()) {
+    if (!(o.max_body_length.value > 0))
+      throw InputError("command line", 0, "--max-body-length-mm", "must be > 0");
+    space.max_body_length_m = o.max_body_length.value * 1e-3;
+  }
+  space.material = mat;
+  space.rate_model = rm;
+  space.grid = grid_from(o.common);
+  if (space.grid.min_coils > space.max_coils)
+    throw InputError("command line", 0, "--min-coils", "must be ≤ --max-coils");
+  return space;
+}
+
+// The tuner's proposals as a text table.
+std::string torsion_proposals_text(const TorsionOpts& o, const sp::TorsionSpace& space,
+                                   const sp::TorsionSearch& r) {
+  std::string t = "target " + fmt("%.4g N·mm/rad", o.target.value) + " (" +
+                  sp::rate_model_name(space.rate_model) + " rate), " + std::to_string(r.feasible) +
+                  " of " + std::to_string(r.considered) + " candidates feasible\n";
+  t += "  #  wire_mm   od_mm  coils  rate_nmm/rad  err_%   stress_MPa  margin_%\n";
+  int i = 1;
+  for (const auto& p : r.proposals) {
+    t += fmt("%3d  %6.2f  %6.2f  %5.2f  %12.4g  %+6.2f  %10.4g  %8.1f\n", i++,
+             p.design.wire_diameter_m * 1e3, p.design.outer_diameter_m * 1e3, p.design.body_coils,
+             p.rate_nm_per_rad * 1e3, p.rate_error * 100, p.analysis.stress_pa * 1e-6,
+             p.analysis.stress_margin * 100);
+  }
+  return t;
+}
+
+void run_torsion(TorsionOpts& o) {
+  const auto mat = sp::parse_wire_material(o.common.material, "--material");
+  const auto rm = sp::parse_rate_model(o.rate_model, "--rate-model");
+  check_torsion_inputs(o);
   // The preload is the wind-up already present at the assembled position; the working deflection
   // adds to it in the winding sense.
   const double theta = (std::abs(o.preload_deg) + std::abs(o.deflection_deg)) * kDeg;
@@ -241,28 +292,7 @@ void run_torsion(TorsionOpts& o) {
                      "(solve wire), or with none of them (tune within --max-od-mm/--max-coils)");
   require_given(o.max_od, "--max-od-mm", "for the tuner");
   require_given(o.max_coils, "--max-coils", "for the tuner");
-  sp::TorsionSpace space;
-  space.max_outer_diameter_m = o.max_od.value * 1e-3;
-  space.max_coils = o.max_coils.value;
-  if (!(space.max_outer_diameter_m > 0))
-    throw InputError("command line", 0, "--max-od-mm", "must be > 0");
-  if (!(space.max_coils > 0)) throw InputError("command line", 0, "--max-coils", "must be > 0");
-  if (leg1 < 0) throw InputError("command line", 0, "--leg1-mm", "must be ≥ 0");
-  if (leg2 < 0) throw InputError("command line", 0, "--leg2-mm", "must be ≥ 0");
-  space.leg1_m = leg1;
-  space.leg2_m = leg2;
-  space.working_deflection_rad = theta;
-  space.arbor_diameter_m = arbor;
-  if (o.max_body_length.given()) {
-    if (!(o.max_body_length.value > 0))
-      throw InputError("command line", 0, "--max-body-length-mm", "must be > 0");
-    space.max_body_length_m = o.max_body_length.value * 1e-3;
-  }
-  space.material = mat;
-  space.rate_model = rm;
-  space.grid = grid_from(o.common);
-  if (space.grid.min_coils > space.max_coils)
-    throw InputError("command line", 0, "--min-coils", "must be ≤ --max-coils");
+  const sp::TorsionSpace space = torsion_space(o, leg1, leg2, theta, arbor, mat, rm);
   const auto r = sp::propose_torsion_springs(target, space, o.common.top);
   if (r.proposals.empty())
     throw InputError("command line", 0, "--max-od-mm",
@@ -271,19 +301,7 @@ void run_torsion(TorsionOpts& o) {
                          "stress at --deflection-deg (and --arbor-mm / --max-body-length-mm)");
   nlohmann::json j = sp::to_json(target, space, r);
   j["mode"] = "tune";
-  std::string t = "target " + fmt("%.4g N·mm/rad", o.target.value) + " (" +
-                  sp::rate_model_name(rm) + " rate), " + std::to_string(r.feasible) + " of " +
-                  std::to_string(r.considered) + " candidates feasible\n";
-  t += "  #  wire_mm   od_mm  coils  rate_nmm/rad  err_%   stress_MPa  margin_%\n";
-  int i = 1;
-  for (const auto& p : r.proposals) {
-    char line[160];
-    std::snprintf(line, sizeof line, "%3d  %6.2f  %6.2f  %5.2f  %12.4g  %+6.2f  %10.4g  %8.1f\n",
-                  i++, p.design.wire_diameter_m * 1e3, p.design.outer_diameter_m * 1e3,
-                  p.design.body_coils, p.rate_nm_per_rad * 1e3, p.rate_error * 100,
-                  p.analysis.stress_pa * 1e-6, p.analysis.stress_margin * 100);
-    t += line;
-  }
+  const std::string t = torsion_proposals_text(o, space, r);
   print(o.common, j, t);
 }
 

@@ -7,15 +7,14 @@
 #include "firmware_params/c_identifier.hpp"
 #include "firmware_params/firmware_params.hpp"
 #include "firmware_params/runtime_text.hpp"
+#include "model/io/ascii_text.hpp"
 
 namespace foldhand::firmware {
 
 namespace {
 
 std::string lower(std::string s) {
-  for (char& c : s)
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  return s;
+  return io::ascii_lower(std::move(s));
 }
 
 // Fixed-point decimal text for comments (the same on every host).

@@ -2,6 +2,7 @@
 // section checks whether it applies, serves or computes its cached steps, and renders its part of
 // the report and of results.json; the order of the list is the order of the report.
 #include "studies/paper_study.hpp"
+#include "model/io/text_format.hpp"
 
 #include <chrono>
 
@@ -55,7 +56,7 @@ std::string run_paper_study(const StudyInput& in, const PaperStudyOptions& optio
   folder.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string md = folder.final_path() + "/report.md";
-  sections::progress(format("done in %.1f s: %s", secs, md.c_str()));
+  sections::progress(io::fmt("done in %.1f s: %s", secs, md.c_str()));
   return md;
 }
 

@@ -1,6 +1,5 @@
 #include "studies/report_document.hpp"
 
-#include <cstdarg>
 #include <cstdio>
 
 #include "model/io/xml_escape.hpp"
@@ -36,15 +35,6 @@ std::string md_cell(const std::string& s) {
 }
 
 }  // namespace
-
-std::string format(const char* fmt, ...) {
-  char buf[2048];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
 
 void ReportDocument::heading(int level, std::string text) {
   blocks_.push_back({ReportBlock::Kind::kHeading, level, std::move(text), {}, {}, {}});

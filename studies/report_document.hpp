@@ -30,7 +30,4 @@ class ReportDocument {
   std::vector<ReportBlock> blocks_;
 };
 
-// printf-style formatting into a std::string.
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-
 }  // namespace foldhand::studies

@@ -11,6 +11,7 @@
 #include "model/hand/hand_validate.hpp"
 #include "model/hand/spring_rate.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/utf8.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/util/nearest_word.hpp"
@@ -87,11 +88,7 @@ class Validator {
     return 0;
   }
 
-  static std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-  }
+  static std::string num(double v) { return io::fmt("%.6g", v); }
   // v is SI; messages speak in the file's unit.
   void finite(const std::string& key, double v) const {
     if (!std::isfinite(v)) fail(key, "every number must be finite, got " + num(v));

@@ -314,9 +314,7 @@ void fill_physics(FingerSizing& out, const model::Hand& hand, int fi, const mode
   out.servo_torque_nm = out.pulley_radius_m * out.tendon_tension_n;
 }
 
-}  // namespace
-
-SizingResult size_springs_and_tendons(const model::Hand& hand, const SizingOptions& opt) {
+void check_sizing_options(const model::Hand& hand, const SizingOptions& opt) {
   if (!(opt.fingertip_force_target_n > 0) || !std::isfinite(opt.fingertip_force_target_n))
     throw std::invalid_argument("sizing: fingertip_force_target_n must be positive");
   if (!(opt.closing_margin >= 0) || !std::isfinite(opt.closing_margin))
@@ -330,6 +328,83 @@ SizingResult size_springs_and_tendons(const model::Hand& hand, const SizingOptio
     throw std::invalid_argument("sizing: rate_regularization must be ≥ 0");
   for (const auto& name : opt.fingers)
     if (hand.finger_index(name) < 0) throw std::invalid_argument("sizing: no finger " + name);
+}
+
+// The hand as given is x = 1 in the scaled variables (rates and radius), at the tension it needs:
+// which constraints it violates before sizing.
+void record_before(Problem& problem, FingerSizing& out) {
+  // The hand as given is x = 1 in the scaled variables (rates and radius), at that tension.
+  std::vector<double> xb(static_cast<size_t>(problem.num_variables()), 1.0);
+  xb.back() =
+      out.tendon_tension_before_n / problem.tension(std::vector<double>(xb.size(), 1.0).data());
+  std::vector<double> g(static_cast<size_t>(problem.num_constraints()));
+  double f;
+  problem.evaluate(xb.data(), &f, g.data());
+  for (size_t i = 0; i < g.size(); ++i) {
+    const auto& c = problem.constraints()[i];
+    if (g[i] < c.lower - kActiveTol || g[i] > c.upper + kActiveTol)
+      out.before_violated.push_back(c.name);
+  }
+}
+
+// A feasible solution: the sized rates, radius and tension, and what is active there (scaled
+// values within kActiveTol of a bound).
+void record_solution(Problem& problem, const model::JetNlpResult& r, FingerSizing& out) {
+  out.converged = true;
+  out.status = r.status;
+  const int n = problem.n();
+  for (int j = 0; j < n; ++j) out.dorsal_rate_n_per_m.push_back(problem.rate(r.x.data(), j));
+  out.pulley_radius_m = problem.radius(r.x.data());
+  out.tendon_tension_n = problem.tension(r.x.data());
+  // Active constraints and bounds (scaled values within kActiveTol of a bound).
+  std::vector<double> g(static_cast<size_t>(problem.num_constraints()));
+  double f;
+  problem.evaluate(r.x.data(), &f, g.data());
+  for (size_t i = 0; i < g.size(); ++i) {
+    const auto& c = problem.constraints()[i];
+    if (g[i] - c.lower <= kActiveTol || c.upper - g[i] <= kActiveTol) out.active.push_back(c.name);
+  }
+  const auto& lo = problem.x_lower();
+  const auto& hi = problem.x_upper();
+  for (int i = 0; i <= n; ++i) {
+    const std::string what = i < n ? "rate_" : "radius_";
+    const std::string idx = i < n ? "[" + std::to_string(i + 1) + "]" : "";
+    if (r.x[i] - lo[i] <= kActiveTol * std::max(1.0, lo[i]))
+      out.active.push_back(what + "min" + idx);
+    if (hi[i] - r.x[i] <= kActiveTol * std::max(1.0, hi[i]))
+      out.active.push_back(what + "max" + idx);
+  }
+}
+
+// Which single group, relaxed, makes the finger sizeable? Those are the blockers; and the most
+// fingertip force the finger can reach.
+void diagnose_infeasible(const Problem& problem, const SizingOptions& opt, FingerSizing& out) {
+  // Which single group, relaxed, makes the finger sizeable? Those are the blockers.
+  std::vector<Group> groups;
+  for (const auto& c : problem.constraints())
+    if (std::find(groups.begin(), groups.end(), c.group) == groups.end()) groups.push_back(c.group);
+  for (Group g : groups) {
+    Problem relaxed = problem;
+    relaxed.relax(g);
+    const model::JetNlpResult rr = solve(relaxed, opt);
+    if (rr.success && max_violation(relaxed, rr.x) <= 1e-7) out.blocking.push_back(group_name(g));
+  }
+  Problem relaxed = problem;
+  relaxed.relax_variable_bounds();
+  const model::JetNlpResult rr = solve(relaxed, opt);
+  if (rr.success && max_violation(relaxed, rr.x) <= 1e-7) out.blocking.push_back("variable_bounds");
+  if (out.blocking.empty()) out.blocking.push_back("no single group (several together)");
+  Problem most = problem;
+  most.maximize_fingertip_force();
+  const model::JetNlpResult rm = solve(most, opt);
+  if (rm.success && max_violation(most, rm.x) <= 1e-7)
+    out.fingertip_force_max_n = -rm.objective * opt.fingertip_force_target_n;
+}
+
+}  // namespace
+
+SizingResult size_springs_and_tendons(const model::Hand& hand, const SizingOptions& opt) {
+  check_sizing_options(hand, opt);
 
   SizingResult result;
   result.sized_hand = hand;
@@ -348,21 +423,7 @@ SizingResult size_springs_and_tendons(const model::Hand& hand, const SizingOptio
     out.pulley_radius_before_m = finger.tendon_pulley_radius_m;
     out.tendon_tension_before_n = tension_needed(t, out.dorsal_rate_before_n_per_m, opt);
     out.servo_torque_before_nm = out.pulley_radius_before_m * out.tendon_tension_before_n;
-    {
-      // The hand as given is x = 1 in the scaled variables (rates and radius), at that tension.
-      std::vector<double> xb(static_cast<size_t>(problem.num_variables()), 1.0);
-      xb.back() =
-          out.tendon_tension_before_n / problem.tension(std::vector<double>(xb.size(), 1.0).data());
-      std::vector<double> g(static_cast<size_t>(problem.num_constraints()));
-      double f;
-      problem.evaluate(xb.data(), &f, g.data());
-      for (size_t i = 0; i < g.size(); ++i) {
-        const auto& c = problem.constraints()[i];
-        if (g[i] < c.lower - kActiveTol || g[i] > c.upper + kActiveTol)
-          out.before_violated.push_back(c.name);
-      }
-    }
-
+    record_before(problem, out);
     if (hand.control.max_fingertip_force_n > 0 &&
         opt.fingertip_force_target_n > hand.control.max_fingertip_force_n) {
       out.status = "Infeasible: fingertip_force_target_n " +
@@ -375,58 +436,10 @@ SizingResult size_springs_and_tendons(const model::Hand& hand, const SizingOptio
       out.iterations = r.iterations;
       const bool feasible = r.success && !r.x.empty() && max_violation(problem, r.x) <= 1e-7;
       if (feasible) {
-        out.converged = true;
-        out.status = r.status;
-        const int n = problem.n();
-        for (int j = 0; j < n; ++j) out.dorsal_rate_n_per_m.push_back(problem.rate(r.x.data(), j));
-        out.pulley_radius_m = problem.radius(r.x.data());
-        out.tendon_tension_n = problem.tension(r.x.data());
-        // Active constraints and bounds (scaled values within kActiveTol of a bound).
-        std::vector<double> g(static_cast<size_t>(problem.num_constraints()));
-        double f;
-        problem.evaluate(r.x.data(), &f, g.data());
-        for (size_t i = 0; i < g.size(); ++i) {
-          const auto& c = problem.constraints()[i];
-          if (g[i] - c.lower <= kActiveTol || c.upper - g[i] <= kActiveTol)
-            out.active.push_back(c.name);
-        }
-        const auto& lo = problem.x_lower();
-        const auto& hi = problem.x_upper();
-        for (int i = 0; i <= n; ++i) {
-          const std::string what = i < n ? "rate_" : "radius_";
-          const std::string idx = i < n ? "[" + std::to_string(i + 1) + "]" : "";
-          if (r.x[i] - lo[i] <= kActiveTol * std::max(1.0, lo[i]))
-            out.active.push_back(what + "min" + idx);
-          if (hi[i] - r.x[i] <= kActiveTol * std::max(1.0, hi[i]))
-            out.active.push_back(what + "max" + idx);
-        }
+        record_solution(problem, r, out);
       } else {
         out.status = "Infeasible: " + r.status;
-        if (opt.diagnose_infeasible) {
-          // Which single group, relaxed, makes the finger sizeable? Those are the blockers.
-          std::vector<Group> groups;
-          for (const auto& c : problem.constraints())
-            if (std::find(groups.begin(), groups.end(), c.group) == groups.end())
-              groups.push_back(c.group);
-          for (Group g : groups) {
-            Problem relaxed = problem;
-            relaxed.relax(g);
-            const model::JetNlpResult rr = solve(relaxed, opt);
-            if (rr.success && max_violation(relaxed, rr.x) <= 1e-7)
-              out.blocking.push_back(group_name(g));
-          }
-          Problem relaxed = problem;
-          relaxed.relax_variable_bounds();
-          const model::JetNlpResult rr = solve(relaxed, opt);
-          if (rr.success && max_violation(relaxed, rr.x) <= 1e-7)
-            out.blocking.push_back("variable_bounds");
-          if (out.blocking.empty()) out.blocking.push_back("no single group (several together)");
-          Problem most = problem;
-          most.maximize_fingertip_force();
-          const model::JetNlpResult rm = solve(most, opt);
-          if (rm.success && max_violation(most, rm.x) <= 1e-7)
-            out.fingertip_force_max_n = -rm.objective * opt.fingertip_force_target_n;
-        }
+        if (opt.diagnose_infeasible) diagnose_infeasible(problem, opt, out);
         std::string b;
         for (const auto& s : out.blocking) b += (b.empty() ? "" : ", ") + s;
         if (!b.empty()) out.status += " (blocking: " + b + ")";

@@ -1,5 +1,6 @@
 // Writing the optimisation's outputs (see optimization_report.hpp).
 #include "studies/optimization/optimization_report.hpp"
+#include "model/io/text_format.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -44,20 +45,20 @@ int base_spring_finger(const model::Hand& h, const std::string& path) {
 }
 
 std::string fmt_g(double v) {
-  return format("%.5g", v);
+  return io::fmt("%.5g", v);
 }
 
 // "+0.123 ± 0.045": a gain and its standard error; mean_pm without the sign.
 std::string pm(double v, double se) {
-  return format("%+.4g ± %.2g", v, se);
+  return io::fmt("%+.4g ± %.2g", v, se);
 }
 
 std::string mean_pm(double v, double se) {
-  return format("%.4g ± %.2g", v, se);
+  return io::fmt("%.4g ± %.2g", v, se);
 }
 
 std::string percent(double after, double before) {
-  return before != 0 ? format("%+.1f %%", 100 * (after / before - 1)) : "–";
+  return before != 0 ? io::fmt("%+.1f %%", 100 * (after / before - 1)) : "–";
 }
 
 Json holdout_term_json(const optimize::HoldoutTerm& t) {
@@ -84,13 +85,13 @@ double seconds_per_evaluation(const OptimizationResult& r) {
 
 std::string holdout_summary_text(const OptimizationSpec& spec, const OptimizationResult& r) {
   const auto& h = r.holdout;
-  std::string out = format(
+  std::string out = io::fmt(
       "optimize: %llu postures per evaluation, %.3f s per evaluation (mean of the journalled "
       "evaluations)\n",
       static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
       seconds_per_evaluation(r));
   if (!h.error.empty()) return out + "optimize: hold-out re-evaluation failed: " + h.error + "\n";
-  out += format(
+  out += io::fmt(
       "optimize: gain in sample (seed %llu): objective %+.4g (one-set sd %.2g); out of sample "
       "(%zu independent sets x %llu postures, seeds %llu+0..%zu): %s (combined SE; paired %.2g): "
       "%s\n",
@@ -101,10 +102,10 @@ std::string holdout_summary_text(const OptimizationSpec& spec, const Optimizatio
       h.holds ? "holds (> 2 SE)" : "does NOT hold out of sample (≤ 2 SE)");
   for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k) {
     const auto& t = h.metrics[k];
-    out += format("optimize:   %s: in sample %+.4g (%s), out of sample %s (%s)\n",
-                  optimize::metric_label(spec.objective[k].metric).c_str(), t.in_sample_gain,
-                  percent(r.best.metrics[k], r.start.metrics[k]).c_str(),
-                  pm(t.gain, t.gain_se).c_str(), percent(t.best_mean, t.start_mean).c_str());
+    out += io::fmt("optimize:   %s: in sample %+.4g (%s), out of sample %s (%s)\n",
+                   optimize::metric_label(spec.objective[k].metric).c_str(), t.in_sample_gain,
+                   percent(r.best.metrics[k], r.start.metrics[k]).c_str(),
+                   pm(t.gain, t.gain_se).c_str(), percent(t.best_mean, t.start_mean).c_str());
   }
   return out;
 }
@@ -155,15 +156,15 @@ std::vector<SpringSuggestion> suggest_springs(const model::Hand& start,
                  std::fabs(fin.base.max_rad - fin.base.spring.unloaded_angle_rad));
     const auto best = optimize::springs::best_torsion_spring(s.rate * 1e-3, space);
     if (best) {
-      s.spring = format("d %.2f mm × OD %.1f mm × %.2f coils, %s",
-                        best->design.wire_diameter_m * 1e3, best->design.outer_diameter_m * 1e3,
-                        best->design.body_coils, model::wire_material_name(best->design.material));
+      s.spring = io::fmt("d %.2f mm × OD %.1f mm × %.2f coils, %s",
+                         best->design.wire_diameter_m * 1e3, best->design.outer_diameter_m * 1e3,
+                         best->design.body_coils, model::wire_material_name(best->design.material));
       s.rate_error = best->rate_error;
       s.stress_margin = best->analysis.stress_margin;
     } else {
-      s.note = format("no standard spring within OD %.1f mm and %.1f coils at %.1f° wind-up",
-                      space.max_outer_diameter_m * 1e3, space.max_coils,
-                      space.working_deflection_rad * 180 / M_PI);
+      s.note = io::fmt("no standard spring within OD %.1f mm and %.1f coils at %.1f° wind-up",
+                       space.max_outer_diameter_m * 1e3, space.max_coils,
+                       space.working_deflection_rad * 180 / M_PI);
     }
     out.push_back(s);
   }
@@ -404,13 +405,13 @@ void report_parameters_and_metrics(ReportDocument& d, const OptimizationSpec& sp
     rows.push_back({optimize::metric_label(spec.objective[k].metric),
                     fmt_g(spec.objective[k].weight), fmt_g(r.start.metrics[k]), sd_s,
                     fmt_g(r.best.metrics[k]), sd_b,
-                    format("%+.1f %%", 100 * (r.best.metrics[k] / r.start.metrics[k] - 1))});
+                    io::fmt("%+.1f %%", 100 * (r.best.metrics[k] / r.start.metrics[k] - 1))});
   }
   rows.push_back({"**objective**", "", fmt_g(r.start.objective), fmt_g(r.start_replicates.sd),
                   fmt_g(r.best.objective), fmt_g(r.best_replicates.sd),
-                  format("%+.1f %%", 100 * (r.best.objective / r.start.objective - 1))});
+                  io::fmt("%+.1f %%", 100 * (r.best.objective / r.start.objective - 1))});
   d.table({"metric", "weight", "start", "sd (seeds)", "optimised", "sd (seeds)", "change"}, rows);
-  d.paragraph(format(
+  d.paragraph(io::fmt(
       "Sampling error: the objective at %d further seeds (%llu…%llu) besides the fixed one; "
       "'sd' is their standard deviation, the error of one evaluation. Gain %.4g against an sd of "
       "%.3g at the optimum. Replicate means: start %.4g, optimised %.4g.",
@@ -428,7 +429,7 @@ void report_holdout(ReportDocument& d, const OptimizationSpec& spec, const Optim
   if (!h.error.empty()) {
     d.paragraph("The hold-out re-evaluation failed: " + h.error);
   } else {
-    d.paragraph(format(
+    d.paragraph(io::fmt(
         "The start and the optimum re-evaluated on %zu independent point sets of %llu "
         "postures each (%llu in all, %.3g× the search's), seeds %llu + 0…%zu (derived from "
         "seed %llu, disjoint from the run's). Each set is the search's estimator on other "
@@ -443,10 +444,10 @@ void report_holdout(ReportDocument& d, const OptimizationSpec& spec, const Optim
         static_cast<unsigned long long>(spec.sampling.seed), h.seeds.size()));
     auto row = [&](const std::string& name, double s_in, double b_in,
                    const optimize::HoldoutTerm& t) {
-      rows.push_back({name, format("%+.4g", t.in_sample_gain), percent(b_in, s_in),
+      rows.push_back({name, io::fmt("%+.4g", t.in_sample_gain), percent(b_in, s_in),
                       mean_pm(t.start_mean, t.start_se), mean_pm(t.best_mean, t.best_se),
-                      pm(t.gain, t.gain_se), format("%.2g", t.gain_se_paired),
-                      percent(t.best_mean, t.start_mean), format("%.2g", t.one_set_sd)});
+                      pm(t.gain, t.gain_se), io::fmt("%.2g", t.gain_se_paired),
+                      percent(t.best_mean, t.start_mean), io::fmt("%.2g", t.one_set_sd)});
     };
     for (size_t k = 0; k < h.metrics.size() && k < spec.objective.size(); ++k)
       row(optimize::metric_label(spec.objective[k].metric), r.start.metrics[k], r.best.metrics[k],
@@ -456,16 +457,16 @@ void report_holdout(ReportDocument& d, const OptimizationSpec& spec, const Optim
              "hold-out gain ± SE", "paired SE", "change", "one-set sd"},
             rows);
     d.paragraph(
-        format("Verdict: the gain %s out of sample — %+.4g against 2 SE = %.3g (in sample %+.4g, "
-               "one-set sd %.3g).",
-               h.holds ? "holds" : "does **not** hold", h.objective.gain, 2 * h.objective.gain_se,
-               h.objective.in_sample_gain, h.objective.one_set_sd));
+        io::fmt("Verdict: the gain %s out of sample — %+.4g against 2 SE = %.3g (in sample %+.4g, "
+                "one-set sd %.3g).",
+                h.holds ? "holds" : "does **not** hold", h.objective.gain, 2 * h.objective.gain_se,
+                h.objective.in_sample_gain, h.objective.one_set_sd));
   }
   d.paragraph(
-      format("Cost: %llu postures per evaluation, %.3g s per evaluation (mean over the "
-             "evaluations that sampled metrics).",
-             static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
-             seconds_per_evaluation(r)));
+      io::fmt("Cost: %llu postures per evaluation, %.3g s per evaluation (mean over the "
+              "evaluations that sampled metrics).",
+              static_cast<unsigned long long>(optimize::postures_per_evaluation(spec)),
+              seconds_per_evaluation(r)));
 }
 
 // The constraints at the optimum, and the one-at-a-time sensitivities there.
@@ -474,7 +475,7 @@ void report_constraints_and_sensitivities(ReportDocument& d, const OptimizationS
   std::vector<std::vector<std::string>> rows;
   d.heading(2, "Constraints at the optimum");
   for (const auto& c : r.best.constraints)
-    rows.push_back({c.name, fmt_g(c.value), fmt_g(c.limit), c.unit, format("%.3g", c.g),
+    rows.push_back({c.name, fmt_g(c.value), fmt_g(c.limit), c.unit, io::fmt("%.3g", c.g),
                     c.g > -0.01 ? "active" : ""});
   d.table({"constraint", "value", "limit", "unit", "g (≤ 0)", ""}, rows);
   const auto unchecked = optimize::unchecked_springs(r.best_hand, spec.constraints);
@@ -488,14 +489,14 @@ void report_constraints_and_sensitivities(ReportDocument& d, const OptimizationS
     rows.clear();
     for (const auto& s : r.sensitivities)
       rows.push_back({"`" + s.path + "`", fmt_g(s.x), fmt_g(s.f_minus), fmt_g(s.f_plus),
-                      fmt_g(s.derivative), format("%.3g", s.elasticity),
+                      fmt_g(s.derivative), io::fmt("%.3g", s.elasticity),
                       (s.feasible_minus ? "" : "− infeasible ") +
                           std::string(s.feasible_plus ? "" : "+ infeasible")});
     d.table({"parameter", "x*", "f(x* − h)", "f(x* + h)", "df/dx", "elasticity", "note"}, rows);
     d.paragraph(
-        format("h = %.3g of each range (one-sided at a bound). Differences smaller than "
-               "the sampling sd above are not resolved.",
-               spec.sensitivity.step_fraction));
+        io::fmt("h = %.3g of each range (one-sided at a bound). Differences smaller than "
+                "the sampling sd above are not resolved.",
+                spec.sensitivity.step_fraction));
   }
 }
 
@@ -507,8 +508,8 @@ void report_springs(ReportDocument& d, const std::vector<SpringSuggestion>& spri
     rows.clear();
     for (const auto& s : springs)
       rows.push_back({"`" + s.path + "`", fmt_g(s.rate), s.spring.empty() ? s.note : s.spring,
-                      s.spring.empty() ? "" : format("%+.2f %%", 100 * s.rate_error),
-                      s.spring.empty() ? "" : format("%.2f", s.stress_margin)});
+                      s.spring.empty() ? "" : io::fmt("%+.2f %%", 100 * s.rate_error),
+                      s.spring.empty() ? "" : io::fmt("%.2f", s.stress_margin)});
     d.table({"spring", "rate", "proposal (optimize/springs)", "rate error", "stress margin"}, rows);
   }
 }
@@ -522,7 +523,7 @@ void report_sizing(ReportDocument& d, const OptimizationSpec& spec, const Optimi
     if (!sizing->error.empty()) {
       d.paragraph("The sizing failed: " + sizing->error);
     } else {
-      d.paragraph(format(
+      d.paragraph(io::fmt(
           "Dorsal spring rates and pulley radii of the optimised hand sized so that each finger "
           "closes proximal-first (margin %.0f %%) and reaches %.3g N at the fingertip with the "
           "least servo torque (optimize/sizing/README.md). Status: %s. Written as "
@@ -539,9 +540,9 @@ void report_sizing(ReportDocument& d, const OptimizationSpec& spec, const Optimi
           after += (after.empty() ? "" : ", ") + fmt_g(k * 1e-3);
         rows.push_back(
             {f.finger, before + " → " + after,
-             format("%.2f → %.2f", f.pulley_radius_before_m * 1e3, f.pulley_radius_m * 1e3),
-             format("%.2f → %.2f", f.tendon_tension_before_n, f.tendon_tension_n),
-             format("%.3f → %.3f", f.servo_torque_before_nm, f.servo_torque_nm), f.status});
+             io::fmt("%.2f → %.2f", f.pulley_radius_before_m * 1e3, f.pulley_radius_m * 1e3),
+             io::fmt("%.2f → %.2f", f.tendon_tension_before_n, f.tendon_tension_n),
+             io::fmt("%.3f → %.3f", f.servo_torque_before_nm, f.servo_torque_nm), f.status});
       }
       d.table({"finger", "dorsal rates (N/mm)", "pulley radius (mm)", "tension (N)",
                "servo torque (N·m)", "status"},
@@ -576,18 +577,18 @@ OptimizationOutputs write_optimization_outputs(const std::string& dir, const Opt
   ReportDocument d;
   d.heading(1, "Design optimisation");
   d.paragraph(
-      format("Spec `%s` (sha256 %.12s…), start hand %s (sha256 %.12s…), foldhand %s. "
-             "Optimised hand: `optimized_hand.yaml` (sha256 %.12s…).",
-             spec.source.c_str(), spec.text_sha256.c_str(), hand_source.c_str(),
-             hand_sha256.c_str(), kVersion, model::canonical_hand_sha256(r.best_hand).c_str()));
+      io::fmt("Spec `%s` (sha256 %.12s…), start hand %s (sha256 %.12s…), foldhand %s. "
+              "Optimised hand: `optimized_hand.yaml` (sha256 %.12s…).",
+              spec.source.c_str(), spec.text_sha256.c_str(), hand_source.c_str(),
+              hand_sha256.c_str(), kVersion, model::canonical_hand_sha256(r.best_hand).c_str()));
   d.paragraph(
-      format("%s then %s; %d evaluations (%d from the journal), best at evaluation %d; %.1f s; "
-             "stopped by: %s. Objective: fixed scrambled-Sobol point set of %llu postures per "
-             "configuration, seed %llu (common random numbers).",
-             spec.algorithm.global.c_str(), spec.algorithm.local.c_str(), r.evaluations, r.replayed,
-             r.best.index, r.wall_s, r.stop_reason.c_str(),
-             static_cast<unsigned long long>(spec.sampling.samples),
-             static_cast<unsigned long long>(spec.sampling.seed)));
+      io::fmt("%s then %s; %d evaluations (%d from the journal), best at evaluation %d; %.1f s; "
+              "stopped by: %s. Objective: fixed scrambled-Sobol point set of %llu postures per "
+              "configuration, seed %llu (common random numbers).",
+              spec.algorithm.global.c_str(), spec.algorithm.local.c_str(), r.evaluations,
+              r.replayed, r.best.index, r.wall_s, r.stop_reason.c_str(),
+              static_cast<unsigned long long>(spec.sampling.samples),
+              static_cast<unsigned long long>(spec.sampling.seed)));
   report_parameters_and_metrics(d, spec, r);
   report_holdout(d, spec, r);
   if (!o.convergence_png.empty())

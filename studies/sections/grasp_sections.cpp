@@ -4,6 +4,7 @@
 
 #include "model/grasp/grasp_configuration.hpp"
 #include "model/grasp/grasp_workspace.hpp"
+#include "model/io/text_format.hpp"
 #include "model/plot/hand_figure.hpp"
 #include "studies/sections/section.hpp"
 #include "studies/table1/table1.hpp"
@@ -37,7 +38,7 @@ class Table1Section : public Section {
               Json& results) const override {
     const Json& j = r[0];
     doc.heading(2, "Grasp capability: Table I");
-    doc.paragraph(format(
+    doc.paragraph(io::fmt(
         "%llu postures per cell (seed %llu), nominal tendon tension 5 N, μ = %.2f; an instance is "
         "a posture where every finger of Ω touches and the wrench balance is achievable in the "
         "friction cones. G in metres. ± is one standard error (η: over %d replicates; MSSV, MVM: "
@@ -78,16 +79,16 @@ class GraspingWorkspace : public Section {
               Json& results) const override {
     const Json& j = r[0];
     doc.heading(2, "Grasping workspace (Fig. 3e)");
-    doc.paragraph(
-        format("Every finger, %s and compliant bases, %llu postures (seed %llu): the contact "
-               "points of the %llu grasp instances, %.1f cm³ by Quickhull against %.1f cm³ for all "
-               "contact candidates (η = %.3f ± %.3f).",
-               ctx.folds ? "folding palm" : "fixed palm",
-               static_cast<unsigned long long>(ctx.grasp_samples),
-               static_cast<unsigned long long>(ctx.opt.seed),
-               static_cast<unsigned long long>(j["instances"].get<uint64_t>()),
-               j["grasp_hull_m3"].get<double>() * 1e6, j["reach_hull_m3"].get<double>() * 1e6,
-               j["eta"].get<double>(), j["eta_se"].get<double>()));
+    doc.paragraph(io::fmt(
+        "Every finger, %s and compliant bases, %llu postures (seed %llu): the contact "
+        "points of the %llu grasp instances, %.1f cm³ by Quickhull against %.1f cm³ for all "
+        "contact candidates (η = %.3f ± %.3f).",
+        ctx.folds ? "folding palm" : "fixed palm",
+        static_cast<unsigned long long>(ctx.grasp_samples),
+        static_cast<unsigned long long>(ctx.opt.seed),
+        static_cast<unsigned long long>(j["instances"].get<uint64_t>()),
+        j["grasp_hull_m3"].get<double>() * 1e6, j["reach_hull_m3"].get<double>() * 1e6,
+        j["eta"].get<double>(), j["eta_se"].get<double>()));
     if (j["points"].get<uint64_t>() > 0)
       doc.image("grasping_workspace.png",
                 "Grasping workspace of the all-finger configuration (Fig. 3e style)");
@@ -114,10 +115,10 @@ class GraspingWorkspace : public Section {
     else
       model::plot::plot_grasp_workspace(
           ctx.in.hand, r.grasp_points, ctx.file(png),
-          format("Grasping workspace P (Eq. 2), all fingers, %s palm: %llu instances, hull %.1f "
-                 "cm^3, eta = %.3f",
-                 ctx.folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
-                 r.grasp_hull_m3 * 1e6, r.eta));
+          io::fmt("Grasping workspace P (Eq. 2), all fingers, %s palm: %llu instances, hull %.1f "
+                  "cm^3, eta = %.3f",
+                  ctx.folds ? "folding" : "fixed", static_cast<unsigned long long>(r.instances),
+                  r.grasp_hull_m3 * 1e6, r.eta));
     return {{"config", cfg.fingers.size()},
             {"instances", r.instances},
             {"points", r.grasp_points.size()},

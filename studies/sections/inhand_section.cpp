@@ -3,6 +3,7 @@
 #include "model/inhand/inhand_applicability.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
+#include "model/io/text_format.hpp"
 #include "studies/sections/section.hpp"
 
 namespace foldhand::studies::sections {
@@ -109,14 +110,14 @@ class InHand : public Section {
     std::vector<std::vector<std::string>> rows;
     for (const auto& row : j) {
       const bool ok = row["simulated"].get<bool>();
-      rows.push_back(
-          {row["object"].get<std::string>(),
-           format("%.0f mm, %.0f g", row["diameter_mm"].get<double>(), row["mass_g"].get<double>()),
-           ok ? format("%.1f", row["rotation_deg"].get<double>()) : "–",
-           format("%.1f", row["paper_rotation_deg"].get<double>()),
-           ok ? format("%.2f", row["translation_mm"].get<double>()) : "–",
-           format("%.2f", row["paper_translation_mm"].get<double>()),
-           row["note"].get<std::string>()});
+      rows.push_back({row["object"].get<std::string>(),
+                      io::fmt("%.0f mm, %.0f g", row["diameter_mm"].get<double>(),
+                              row["mass_g"].get<double>()),
+                      ok ? io::fmt("%.1f", row["rotation_deg"].get<double>()) : "–",
+                      io::fmt("%.1f", row["paper_rotation_deg"].get<double>()),
+                      ok ? io::fmt("%.2f", row["translation_mm"].get<double>()) : "–",
+                      io::fmt("%.2f", row["paper_translation_mm"].get<double>()),
+                      row["note"].get<std::string>()});
     }
     doc.table({"object", "size", "rotation [°]", "paper", "translation [mm]", "paper", "note"},
               rows);

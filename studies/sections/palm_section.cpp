@@ -1,5 +1,6 @@
 // Palm fold table (Sec. II.B, Eq. 9 geometry): an 11-row table of the frames' equilibrium, n/a on
 // a palm that does not fold.
+#include "model/io/text_format.hpp"
 #include "studies/sections/section.hpp"
 
 namespace foldhand::studies::sections {
@@ -51,7 +52,7 @@ class PalmTableSection : public Section {
     const Json& j = r[0];
     const model::Hand& hand = ctx.in.hand;
     doc.heading(2, kHeading);
-    doc.paragraph(format(
+    doc.paragraph(io::fmt(
         "Quasi-static equilibrium of the frames (torsion-spring energy minimised subject to both "
         "tendons' lengths and the stops, Ipopt with Jet derivatives). Full release %.2f mm of "
         "tendon. Angles are each frame's abduction from the adducted pose.",
@@ -63,14 +64,14 @@ class PalmTableSection : public Section {
     header.push_back("servo torque [N·m]");
     std::vector<std::vector<std::string>> rows;
     for (const auto& row_j : j["rows"]) {
-      std::vector<std::string> row = {format("%.1f", row_j["servo_angle_deg"].get<double>()),
-                                      format("%.2f", row_j["tendon_release_mm"].get<double>())};
+      std::vector<std::string> row = {io::fmt("%.1f", row_j["servo_angle_deg"].get<double>()),
+                                      io::fmt("%.2f", row_j["tendon_release_mm"].get<double>())};
       for (const auto& f : hand.palm.frames)
         if (f.side != 0)
-          row.push_back(format("%.1f", row_j["frame_angles_deg"][f.name].get<double>()));
+          row.push_back(io::fmt("%.1f", row_j["frame_angles_deg"][f.name].get<double>()));
       for (const auto& t : hand.palm.tendons)
-        row.push_back(format("%.2f", row_j["tendon_tension_n"][t.name].get<double>()));
-      row.push_back(format("%.4f", row_j["servo_torque_nm"].get<double>()));
+        row.push_back(io::fmt("%.2f", row_j["tendon_tension_n"][t.name].get<double>()));
+      row.push_back(io::fmt("%.4f", row_j["servo_torque_nm"].get<double>()));
       rows.push_back(row);
     }
     doc.table(header, rows);

@@ -1,4 +1,5 @@
 #include "studies/sections/section.hpp"
+#include "model/io/text_format.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -102,7 +103,7 @@ Json run_section(const Section& s, const StudyContext& ctx, const SectionCache& 
       cache.store(step.cache_name, step.key, j);
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      progress(format("%s: done in %.1f s", step.label.c_str(), secs));
+      progress(io::fmt("%s: done in %.1f s", step.label.c_str(), secs));
     }
     entry["steps"].push_back({{"cache", step.cache_name}, {"key", step.key}});
     got.push_back(std::move(j));

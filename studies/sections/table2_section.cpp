@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 #include "studies/benchmark/grasp_benchmark.hpp"
 #include "studies/sections/section.hpp"
@@ -40,7 +41,7 @@ void render_scores(const Json& j, ReportDocument& doc) {
     for (size_t k = 0; k < cells.size(); ++k) {
       const auto& c = cells[k];
       const std::string paper =
-          c["paper"].is_null() ? "/" : format("%.0f", c["paper"].get<double>());
+          c["paper"].is_null() ? "/" : io::fmt("%.0f", c["paper"].get<double>());
       if (c["score"].is_null()) {
         row.push_back("n/a (" + paper + ")");
         const std::string why = c.value("not_applicable", "");
@@ -48,7 +49,7 @@ void render_scores(const Json& j, ReportDocument& doc) {
           reasons.push_back(why);
         continue;
       }
-      row.push_back(format("%.2g (%s)", c["score"].get<double>(), paper.c_str()));
+      row.push_back(io::fmt("%.2g (%s)", c["score"].get<double>(), paper.c_str()));
       if (!c["paper"].is_null()) {
         ++compared;
         within1 += std::abs(c["score"].get<double>() - c["paper"].get<double>()) <= 1.0;
@@ -63,7 +64,7 @@ void render_scores(const Json& j, ReportDocument& doc) {
     rows.push_back(row);
   }
   doc.table(header, rows);
-  std::string note = format(
+  std::string note = io::fmt(
       "%d of %d cells with a published score are within 1 point of it. The paper's claim that "
       "palm extension raises the score: F above U in %d (configuration, object) pairs, below "
       "in %d, equal in the rest.",
@@ -103,7 +104,7 @@ class Table2Section : public Section {
     const bm::GraspBenchmarkOptions bo = benchmark_options(ctx);
     const bool quick = ctx.opt.quick;
     doc.heading(2, "Grasp benchmark: Table II (MuJoCo)");
-    doc.paragraph(format(
+    doc.paragraph(io::fmt(
         "Each configuration grasps each object, lifts it, then the wrist shakes it about x and "
         "about y (Sec. IV.A after Jamone et al.); 2 points a stage held still, 0 dropped or "
         "shaken violently, 1 in between; mean of %d run%s with perturbed start poses (seed "

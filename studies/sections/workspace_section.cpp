@@ -1,6 +1,7 @@
 // Reachable workspace, Fig. 3b–d: one cached step per hand state (fixed, compliant, folding where
 // the palm folds), so a study stopped inside the section resumes at the next state; the volumes
 // table and the paper's growth claim are rendered from the three results.
+#include "model/io/text_format.hpp"
 #include "model/workspace/workspace_export.hpp"
 #include "studies/sections/section.hpp"
 
@@ -8,7 +9,7 @@ namespace foldhand::studies::sections {
 namespace {
 
 std::string cm3(double m3, double se) {
-  return format("%.1f ± %.1f", m3 * 1e6, se * 1e6);
+  return io::fmt("%.1f ± %.1f", m3 * 1e6, se * 1e6);
 }
 
 std::vector<std::string> states(const StudyContext& ctx) {
@@ -66,7 +67,7 @@ class Workspace : public Section {
   void render(const StudyContext& ctx, const std::vector<Json>& r, ReportDocument& doc,
               Json& results) const override {
     doc.heading(2, "Reachable workspace (Fig. 3b–d)");
-    doc.paragraph(format(
+    doc.paragraph(io::fmt(
         "Monte Carlo over every finger's joints (flexion, compliant base, palm-servo angle as the "
         "state allows), %llu scrambled-Sobol' samples per finger in %d independent replicates, "
         "seed %llu. Fingertip positions; the hand's set is the union of the fingers'. Volumes by "

@@ -10,6 +10,7 @@
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 #include "studies/report_document.hpp"
 #include "studies/sweep/sweep_run.hpp"
 
@@ -47,7 +48,7 @@ std::string slug(const std::string& label) {
 }
 
 std::string short_number(double v) {
-  return format("%.5g", v);
+  return io::fmt("%.5g", v);
 }
 
 struct Column {
@@ -76,16 +77,16 @@ void plot_metric(const std::string& png, const std::string& label, size_t m,
   std::string gp =
       "set termoption noenhanced\nset grid\nset key top left horizontal opaque box\n"
       "set offsets 0, 0, graph 0.15, graph 0.06\n";
-  gp += format("set multiplot layout %zu,%zu title %s\n", nrow, ncol,
-               io::gnuplot_quote(label).c_str());
+  gp += io::fmt("set multiplot layout %zu,%zu title %s\n", nrow, ncol,
+                io::gnuplot_quote(label).c_str());
   for (size_t k = 0; k < P; ++k) {
     gp += "set xlabel " + io::gnuplot_quote(cols[k].path) + "\nset ylabel " +
           io::gnuplot_quote(label) + "\n";
     const double pad = 0.04 * (cols[k].max - cols[k].min);
     gp += "set xrange [" + number_text(cols[k].min - pad) + ":" + number_text(cols[k].max + pad) +
           "]\n";
-    gp += format("plot 'points.dat' using %zu:%zu with points pt 7 ps 0.8 title 'points'", k + 1,
-                 P + 1);
+    gp += io::fmt("plot 'points.dat' using %zu:%zu with points pt 7 ps 0.8 title 'points'", k + 1,
+                  P + 1);
     if (cols[k].steps > 1 && P > 1) {
       std::map<double, std::pair<double, int>> mean;
       for (const auto& p : points)
@@ -97,7 +98,7 @@ void plot_metric(const std::string& png, const std::string& label, size_t m,
       std::string eff;
       for (const auto& [x, e] : mean)
         eff += number_text(x) + " " + number_text(e.first / e.second) + "\n";
-      const std::string name = format("effect%zu.dat", k);
+      const std::string name = io::fmt("effect%zu.dat", k);
       data.push_back({name, eff});
       gp +=
           ", '" + name + "' using 1:2 with linespoints lw 2 title 'mean over the other parameters'";
@@ -174,8 +175,8 @@ MergedSweep collect_points(const std::vector<std::string>& dirs) {
         continue;
       }
       if (points[i]) {
-        duplicates.push_back(format("point %llu in %s and %s", static_cast<unsigned long long>(i),
-                                    owner[i].c_str(), dirs[d].c_str()));
+        duplicates.push_back(io::fmt("point %llu in %s and %s", static_cast<unsigned long long>(i),
+                                     owner[i].c_str(), dirs[d].c_str()));
         continue;
       }
       points[i] = std::move(p);
@@ -196,7 +197,7 @@ MergedSweep collect_points(const std::vector<std::string>& dirs) {
       list += (i ? "; " : "") + duplicates[i];
     throw std::runtime_error(
         "study merge: " +
-        format("%zu duplicated point(s) (overlapping shards?): ", duplicates.size()) + list +
+        io::fmt("%zu duplicated point(s) (overlapping shards?): ", duplicates.size()) + list +
         (duplicates.size() > 10 ? "; …" : ""));
   }
   std::vector<uint64_t> missing;
@@ -204,8 +205,8 @@ MergedSweep collect_points(const std::vector<std::string>& dirs) {
     if (!points[i]) missing.push_back(i);
   if (!missing.empty())
     throw std::runtime_error("study merge: " +
-                             format("%zu of %llu points missing: ", missing.size(),
-                                    static_cast<unsigned long long>(total)) +
+                             io::fmt("%zu of %llu points missing: ", missing.size(),
+                                     static_cast<unsigned long long>(total)) +
                              index_ranges(missing) +
                              " (a shard not finished or not given? rerun it: it resumes)");
 
@@ -298,7 +299,7 @@ ReportDocument sweep_report(const MergedSweep& ms, const std::vector<std::string
   const std::string design = spec.at("design").get<std::string>();
   ReportDocument doc;
   doc.heading(1, "Design sweep: " + (m0.spec_file.empty() ? std::string("sweep") : m0.spec_file));
-  doc.paragraph(format(
+  doc.paragraph(io::fmt(
       "%llu points of a %s design over %zu parameter(s) of hand `%s` (canonical "
       "sha256 `%s`); each evaluated with %llu grasp postures (seed %llu, %d "
       "replicates). %llu ok, %llu failed (a variant the hand file refuses, or a "
@@ -317,8 +318,8 @@ ReportDocument sweep_report(const MergedSweep& ms, const std::vector<std::string
     doc.table({"parameter", "min", "max", "grid steps"}, rows);
     if (design == "sobol")
       doc.paragraph(
-          format("Scrambled Sobol' design, design seed %llu.",
-                 static_cast<unsigned long long>(spec.at("design_seed").get<uint64_t>())));
+          io::fmt("Scrambled Sobol' design, design seed %llu.",
+                  static_cast<unsigned long long>(spec.at("design_seed").get<uint64_t>())));
     else
       doc.paragraph("Full grid, row-major: the first parameter varies slowest.");
   }
@@ -371,7 +372,8 @@ ReportDocument sweep_report(const MergedSweep& ms, const std::vector<std::string
     }
     doc.table(header, rows);
     if (all.size() > kMaxRows)
-      doc.paragraph(format("First %zu of %zu points; all in `results.csv`.", kMaxRows, all.size()));
+      doc.paragraph(
+          io::fmt("First %zu of %zu points; all in `results.csv`.", kMaxRows, all.size()));
   }
   if (n_ok < total) {
     doc.heading(2, "Failed points");
@@ -390,7 +392,7 @@ ReportDocument sweep_report(const MergedSweep& ms, const std::vector<std::string
              {"grasp seed", std::to_string(spec.at("seed").get<uint64_t>())},
              {"postures per analysis", std::to_string(spec.at("samples").get<uint64_t>())},
              {"merged from", std::to_string(dirs.size()) + " folder(s)"},
-             {"compute time (sum over points)", format("%.1f s", compute_s)}});
+             {"compute time (sum over points)", io::fmt("%.1f s", compute_s)}});
   return doc;
 }
 

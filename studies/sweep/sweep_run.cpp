@@ -1,6 +1,7 @@
 // Running a sweep shard: one atomic file per finished point, resume by skipping them (see
 // sweep_run.hpp).
 #include "studies/sweep/sweep_run.hpp"
+#include "model/io/text_format.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -21,9 +22,9 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 std::string duration_text(double s) {
-  if (s < 90) return format("%.1f s", s);
-  if (s < 5400) return format("%.1f min", s / 60);
-  return format("%.1f h", s / 3600);
+  if (s < 90) return io::fmt("%.1f s", s);
+  if (s < 5400) return io::fmt("%.1f min", s / 60);
+  return io::fmt("%.1f h", s / 3600);
 }
 
 Manifest make_manifest(const SweepInput& in) {
@@ -149,7 +150,7 @@ SweepRunSummary run_sweep(const SweepInput& in, const SweepRunOptions& opt) {
   const uint64_t total = design_size(in.spec);
   const std::string who =
       "foldhand study sweep" +
-      (opt.shard.n > 1 ? format(" [shard %d/%d]", opt.shard.k, opt.shard.n) : std::string());
+      (opt.shard.n > 1 ? io::fmt(" [shard %d/%d]", opt.shard.k, opt.shard.n) : std::string());
 
   SweepRunSummary sum;
   std::vector<uint64_t> todo;

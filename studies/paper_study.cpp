@@ -2,11 +2,11 @@
 // section checks whether it applies, serves or computes its cached steps, and renders its part of
 // the report and of results.json; the order of the list is the order of the report.
 #include "studies/paper_study.hpp"
-#include "model/io/text_format.hpp"
 
 #include <chrono>
 
 #include "model/io/atomic_file.hpp"
+#include "model/io/text_format.hpp"
 #include "studies/report_document.hpp"
 #include "studies/sections/section.hpp"
 #include "studies/staged_folder.hpp"

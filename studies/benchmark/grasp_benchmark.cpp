@@ -206,6 +206,8 @@ struct StageWatch {
     sr.max_rotation_deg = std::max(sr.max_rotation_deg, rot);
     const double from_grasp = 1e3 * (now.p - lift_ref.p).norm();
     const ContactState cs = contacts(s);
+    // Time since the hand last touched the object (this step included).
+    no_contact_s = cs.hand ? 0.0 : no_contact_s + p.timestep_s;
     if (trace) r.trace.push_back({t, from_grasp, angle_between(lift_ref.R, now.R) / kDeg});
     if (no_contact_s > th.contact_lost_s)
       fall_reason = io::fmt("dropped: no contact with the hand for %.2f s", th.contact_lost_s);

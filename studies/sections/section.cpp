@@ -1,11 +1,11 @@
 #include "studies/sections/section.hpp"
-#include "model/io/text_format.hpp"
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include "model/io/atomic_file.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 #include "model/palm/palm_folds.hpp"
 

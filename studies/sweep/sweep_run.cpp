@@ -1,7 +1,6 @@
 // Running a sweep shard: one atomic file per finished point, resume by skipping them (see
 // sweep_run.hpp).
 #include "studies/sweep/sweep_run.hpp"
-#include "model/io/text_format.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "model/hand/hand_yaml.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 #include "studies/report_document.hpp"
 

@@ -163,6 +163,16 @@ std::string torsion_text(const sp::TorsionSpringDesign& s, const sp::TorsionAnal
   return t;
 }
 
+// The tuner's envelope, torsion and extension alike: the largest outer diameter and coil count.
+template <typename Opts, typename Space>
+void set_envelope(const Opts& o, Space& space) {
+  space.max_outer_diameter_m = o.max_od.value * 1e-3;
+  space.max_coils = o.max_coils.value;
+  if (!(space.max_outer_diameter_m > 0))
+    throw InputError("command line", 0, "--max-od-mm", "must be > 0");
+  if (!(space.max_coils > 0)) throw InputError("command line", 0, "--max-coils", "must be > 0");
+}
+
 void check_torsion_inputs(const TorsionOpts& o) {
   for (auto [opt, name] : {std::pair{&o.wire, "--wire-mm"},
                            {&o.od, "--od-mm"},
@@ -187,11 +197,7 @@ sp::TorsionSpace torsion_space(const TorsionOpts& o, double leg1, double leg2, d
                                std::optional<double> arbor,
                                const foldhand::model::WireMaterial& mat, sp::RateModel rm) {
   sp::TorsionSpace space;
-  space.max_outer_diameter_m = o.max_od.value * 1e-3;
-  space.max_coils = o.max_coils.value;
-  if (!(space.max_outer_diameter_m > 0))
-    throw InputError("command line", 0, "--max-od-mm", "must be > 0");
-  if (!(space.max_coils > 0)) throw InputError("command line", 0, "--max-coils", "must be > 0");
+  set_envelope(o, space);
   if (leg1 < 0) throw InputError("command line", 0, "--leg1-mm", "must be ≥ 0");
   if (leg2 < 0) throw InputError("command line", 0, "--leg2-mm", "must be ≥ 0");
   space.leg1_m = leg1;
@@ -406,11 +412,7 @@ void run_extension(ExtensionOpts& o) {
   require_given(o.max_od, "--max-od-mm", "for the tuner");
   require_given(o.max_coils, "--max-coils", "for the tuner");
   sp::ExtensionSpace space;
-  space.max_outer_diameter_m = o.max_od.value * 1e-3;
-  space.max_coils = o.max_coils.value;
-  if (!(space.max_outer_diameter_m > 0))
-    throw InputError("command line", 0, "--max-od-mm", "must be > 0");
-  if (!(space.max_coils > 0)) throw InputError("command line", 0, "--max-coils", "must be > 0");
+  set_envelope(o, space);
   space.working_extension_m = y;
   space.initial_tension_n = o.initial_tension_n;
   if (o.max_free_length.given()) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "model/hand/hand.hpp"
+#include "model/util/angle.hpp"
 
 namespace foldhand::model::inline hand::schema {
 
@@ -25,7 +26,7 @@ struct Unit {
   const char* name;  // for messages and hand-file.md ("" for none)
 };
 inline constexpr Unit kMm{1e-3, "mm"};
-inline constexpr Unit kDeg{M_PI / 180.0, "deg"};
+inline constexpr Unit kDeg{util::kDeg, "deg"};  // the one π/180 (model/util/angle.hpp)
 inline constexpr Unit kNmmPerRad{1e-3, "N·mm/rad"};
 inline constexpr Unit kNPerMm{1e3, "N/mm"};
 inline constexpr Unit kNmm{1e-3, "N·mm"};

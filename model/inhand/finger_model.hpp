@@ -10,10 +10,9 @@
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/kinematics/jacobian.hpp"
+#include "model/util/angle.hpp"
 
 namespace foldhand::model::inhand {
-
-inline constexpr double kDeg = M_PI / 180.0;
 
 // Everything the equilibrium of one instant needs that does not change within a solve.
 struct FingerModel {

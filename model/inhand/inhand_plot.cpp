@@ -7,10 +7,10 @@
 
 #include "model/io/gnuplot.hpp"
 #include "model/io/number_text.hpp"
+#include "model/util/angle.hpp"
 
 namespace foldhand::model::inhand {
 namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr const char* kColours[] = {"#0077bb", "#cc3311", "#009988",
                                     "#ee7733", "#33bbee", "#ee3377"};
 constexpr const char* kFingers[kInHandFingers] = {"thumb", "index", "middle"};

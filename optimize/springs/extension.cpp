@@ -27,16 +27,7 @@ double g_over_e(model::WireMaterial m) {
 
 void validate(const ExtensionSpringDesign& s, const ExtensionKeys& k, double min_index) {
   const double d = s.wire_diameter_m, od = s.outer_diameter_m;
-  require(std::isfinite(d) && d > 0, k.wire,
-          "wire diameter must be > 0 (got " + fmt(d * 1e3) + " mm)");
-  require(std::isfinite(od) && od > d, k.od,
-          "outer diameter must exceed the wire diameter (got OD " + fmt(od * 1e3) + " mm, d " +
-              fmt(d * 1e3) + " mm)");
-  // C = 1 makes the Wahl factor singular; no coiler winds below C ≈ 4 (torsion.hpp).
-  require_spring_index(d, od, min_index, k.od);
-  require(std::isfinite(s.body_coils) && s.body_coils > 0, k.coils,
-          "coil count must be > 0 (got " + fmt(s.body_coils) + ")");
-  detail::require_spring_size(d, od, s.body_coils, k.wire, k.od, k.coils);
+  detail::require_coil_body(d, od, s.body_coils, min_index, k.wire, k.od, k.coils);
   require(std::isfinite(s.initial_tension_n) && s.initial_tension_n >= 0, k.initial_tension,
           "initial tension must be ≥ 0 N");
   require(std::isfinite(s.hook_bend_radius_m) && s.hook_bend_radius_m >= 0 &&

@@ -1,11 +1,13 @@
 #pragma once
 // Option checks shared by the torsion and extension spring calculators: a refused value names the
 // command-line option it came from.
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "model/io/input_error.hpp"
 #include "model/io/text_format.hpp"
+#include "optimize/springs/torsion.hpp"
 
 namespace foldhand::optimize::springs::detail {
 
@@ -27,6 +29,22 @@ inline void require_spring_size(double d, double od, double coils, const char* w
   require(od <= kMaxOuterDiameterM, od_key,
           "outer diameter must be ≤ 1000 mm (got " + fmt(od * 1e3) + " mm)");
   require(coils <= kMaxCoils, coils_key, "coil count must be ≤ 10000 (got " + fmt(coils) + ")");
+}
+
+// The wound body of any helical spring: wire d > 0, outer diameter above d, a spring index a
+// coiler can wind (require_spring_index, torsion.hpp), a positive coil count, within the caps.
+inline void require_coil_body(double d, double od, double coils, double min_index,
+                              const char* wire_key, const char* od_key, const char* coils_key) {
+  require(std::isfinite(d) && d > 0, wire_key,
+          "wire diameter must be > 0 (got " + fmt(d * 1e3) + " mm)");
+  require(std::isfinite(od) && od > d, od_key,
+          "outer diameter must exceed the wire diameter (got OD " + fmt(od * 1e3) + " mm, d " +
+              fmt(d * 1e3) + " mm)");
+  // C = 1 makes the Wahl factor singular; no coiler winds below C ≈ 4 (torsion.hpp).
+  require_spring_index(d, od, min_index, od_key);
+  require(std::isfinite(coils) && coils > 0, coils_key,
+          "coil count must be > 0 (got " + fmt(coils) + ")");
+  require_spring_size(d, od, coils, wire_key, od_key, coils_key);
 }
 
 }  // namespace foldhand::optimize::springs::detail

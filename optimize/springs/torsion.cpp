@@ -49,15 +49,7 @@ void require_spring_index(double d, double od, double min_index, const char* key
 
 void validate(const TorsionSpringDesign& s, const TorsionKeys& k, double min_index) {
   const double d = s.wire_diameter_m, od = s.outer_diameter_m;
-  require(std::isfinite(d) && d > 0, k.wire,
-          "wire diameter must be > 0 (got " + fmt(d * 1e3) + " mm)");
-  require(std::isfinite(od) && od > d, k.od,
-          "outer diameter must exceed the wire diameter (got OD " + fmt(od * 1e3) + " mm, d " +
-              fmt(d * 1e3) + " mm)");
-  require_spring_index(d, od, min_index, k.od);
-  require(std::isfinite(s.body_coils) && s.body_coils > 0, k.coils,
-          "coil count must be > 0 (got " + fmt(s.body_coils) + ")");
-  detail::require_spring_size(d, od, s.body_coils, k.wire, k.od, k.coils);
+  detail::require_coil_body(d, od, s.body_coils, min_index, k.wire, k.od, k.coils);
   require(std::isfinite(s.leg1_m) && s.leg1_m >= 0, k.leg1,
           "leg length must be ≥ 0 (got " + fmt(s.leg1_m * 1e3) + " mm)");
   require(std::isfinite(s.leg2_m) && s.leg2_m >= 0, k.leg2,

@@ -481,40 +481,79 @@ void add_counts(const BlockResult& blk, GraspResult& res, QualityAccumulator& al
   res.prefilter_false_rejections += blk.prefilter_false_rejections;
 }
 
-// η per replicate (hull of its grasp points over hull of its V_r) and over all replicates, the
-// voxel estimates beside them, the quality summary over every instance.
-void reduce_blocks(std::vector<BlockResult>& blocks, std::vector<std::vector<BlockResult>>& rounds,
-                   const GraspOptions& opt, const SampleSplit& split, GraspResult& res) {
-  QualityAccumulator all;
-  std::vector<Eigen::Vector3d> grasp_all, reach_all;
-  std::vector<std::vector<uint64_t>> grasp_vox, reach_vox;
-  for (int r = 0; r < split.replicates; ++r) {
-    std::vector<Eigen::Vector3d> gp, rp;
-    std::vector<std::vector<uint64_t>> rv;
-    for (uint64_t k = 0; k < split.blocks; ++k) {
-      BlockResult& blk = blocks[static_cast<size_t>(static_cast<uint64_t>(r) * split.blocks + k)];
+// One replicate's points, reduced: its η (hull of its grasp points over hull of its V_r), its
+// voxel sets, its grasp points as sampled (when kept) and both point sets cut to hull vertices.
+struct ReplicateReduction {
+  double eta = 0;
+  std::vector<uint64_t> grasp_voxels, reach_voxels;
+  std::vector<Eigen::Vector3d> grasp_points;  // all of them, only with keep_points
+  std::vector<Eigen::Vector3d> grasp_hull, reach_hull;
+};
+
+ReplicateReduction reduce_replicate(std::vector<BlockResult>& blocks,
+                                    std::vector<std::vector<BlockResult>>& rounds,
+                                    const GraspOptions& opt, const SampleSplit& split, int r) {
+  ReplicateReduction out;
+  std::vector<Eigen::Vector3d> gp, rp;
+  std::vector<std::vector<uint64_t>> rv;
+  for (uint64_t k = 0; k < split.blocks; ++k) {
+    BlockResult& blk = blocks[static_cast<size_t>(static_cast<uint64_t>(r) * split.blocks + k)];
+    gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
+    rp.insert(rp.end(), blk.reach_points.begin(), blk.reach_points.end());
+    rv.push_back(std::move(blk.reach_voxels));
+  }
+  for (auto& rb : rounds) {
+    const size_t round_blocks = rb.size() / static_cast<size_t>(split.replicates);
+    for (size_t k = 0; k < round_blocks; ++k) {
+      const BlockResult& blk = rb[static_cast<size_t>(r) * round_blocks + k];
       gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
-      rp.insert(rp.end(), blk.reach_points.begin(), blk.reach_points.end());
-      rv.push_back(std::move(blk.reach_voxels));
-      add_counts(blk, res, all);
     }
+  }
+  out.grasp_voxels = voxel_keys(gp, opt.voxel_size_m);
+  out.reach_voxels = voxel_union(rv);
+  const double vr = hull_volume(rp);
+  out.eta = vr > 0 ? hull_volume(gp) / vr : 0.0;
+  if (opt.keep_points) out.grasp_points = gp;
+  reduce_to_hull(gp);
+  reduce_to_hull(rp);
+  out.grasp_hull = std::move(gp);
+  out.reach_hull = std::move(rp);
+  return out;
+}
+
+// η per replicate and over all replicates, the voxel estimates beside them, the quality summary
+// over every instance. The replicates are reduced in parallel (their hulls are most of the
+// serial time left after sampling); everything that sums is merged afterwards in replicate order,
+// so the result does not depend on the thread count.
+void reduce_blocks(std::vector<BlockResult>& blocks, std::vector<std::vector<BlockResult>>& rounds,
+                   const GraspOptions& opt, const SampleSplit& split, int threads,
+                   GraspResult& res) {
+  QualityAccumulator all;
+  for (int r = 0; r < split.replicates; ++r) {
+    for (uint64_t k = 0; k < split.blocks; ++k)
+      add_counts(blocks[static_cast<size_t>(static_cast<uint64_t>(r) * split.blocks + k)], res,
+                 all);
     for (auto& rb : rounds) {
       const size_t round_blocks = rb.size() / static_cast<size_t>(split.replicates);
-      for (size_t k = 0; k < round_blocks; ++k) {
-        BlockResult& blk = rb[static_cast<size_t>(r) * round_blocks + k];
-        gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
-        add_counts(blk, res, all);
-      }
+      for (size_t k = 0; k < round_blocks; ++k)
+        add_counts(rb[static_cast<size_t>(r) * round_blocks + k], res, all);
     }
-    grasp_vox.push_back(voxel_keys(gp, opt.voxel_size_m));
-    reach_vox.push_back(voxel_union(rv));
-    const double vr = hull_volume(rp);
-    res.eta_replicates.push_back(vr > 0 ? hull_volume(gp) / vr : 0.0);
-    if (opt.keep_points) res.grasp_points.insert(res.grasp_points.end(), gp.begin(), gp.end());
-    reduce_to_hull(gp);
-    reduce_to_hull(rp);
-    grasp_all.insert(grasp_all.end(), gp.begin(), gp.end());
-    reach_all.insert(reach_all.end(), rp.begin(), rp.end());
+  }
+  std::vector<ReplicateReduction> reps(static_cast<size_t>(split.replicates));
+  parallel_for(split.replicates, threads, [&](int r) {
+    reps[static_cast<size_t>(r)] = reduce_replicate(blocks, rounds, opt, split, r);
+  });
+  std::vector<Eigen::Vector3d> grasp_all, reach_all;
+  std::vector<std::vector<uint64_t>> grasp_vox, reach_vox;
+  for (ReplicateReduction& rr : reps) {
+    grasp_vox.push_back(std::move(rr.grasp_voxels));
+    reach_vox.push_back(std::move(rr.reach_voxels));
+    res.eta_replicates.push_back(rr.eta);
+    if (opt.keep_points)
+      res.grasp_points.insert(res.grasp_points.end(), rr.grasp_points.begin(),
+                              rr.grasp_points.end());
+    grasp_all.insert(grasp_all.end(), rr.grasp_hull.begin(), rr.grasp_hull.end());
+    reach_all.insert(reach_all.end(), rr.reach_hull.begin(), rr.reach_hull.end());
   }
   res.grasp_hull_m3 = hull_volume(grasp_all);
   res.reach_hull_m3 = hull_volume(reach_all);
@@ -546,7 +585,7 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   res.options = opt;
   res.samples = split.per_rep * static_cast<uint64_t>(split.replicates);
   res.tested = tested_per_rep * static_cast<uint64_t>(split.replicates);
-  reduce_blocks(blocks, rounds, opt, split, res);
+  reduce_blocks(blocks, rounds, opt, split, threads, res);
   return res;
 }
 

@@ -18,16 +18,22 @@ inline double dorsal_contact_angle(const DorsalSpring& s) {
          std::acos(s.bearing_radius_m / s.anchor_distal_m) - s.alpha0_rad;
 }
 
-// l_{n,s}(γ) of Eq. 3.
+// l_{n,s}(γ) of Eq. 3, with the contact angle γ_c = dorsal_contact_angle(s) given (the torque
+// below needs it twice; computing it once saves two acos per call in the statics' hot loop).
 template <typename T>
-T dorsal_spring_length(const DorsalSpring& s, const T& gamma) {
+T dorsal_spring_length(const DorsalSpring& s, const T& gamma, double gamma_c) {
   using std::cos;
   using std::sqrt;
   const double l1 = s.anchor_proximal_m, l2 = s.anchor_distal_m, r = s.bearing_radius_m;
-  const double gamma_c = dorsal_contact_angle(s);
   if (gamma <= T(gamma_c))
     return sqrt(T(l1 * l1 + l2 * l2) - T(2 * l1 * l2) * cos(T(s.alpha0_rad) + gamma));
   return T(std::sqrt(l1 * l1 - r * r) + std::sqrt(l2 * l2 - r * r)) + (gamma - T(gamma_c)) * T(r);
+}
+
+// l_{n,s}(γ) of Eq. 3.
+template <typename T>
+T dorsal_spring_length(const DorsalSpring& s, const T& gamma) {
+  return dorsal_spring_length(s, gamma, dorsal_contact_angle(s));
 }
 
 // Spring tension T_n = k_n (l − l0), zero while slack (an extension spring cannot push).
@@ -38,15 +44,20 @@ T dorsal_spring_tension(const DorsalSpring& s, const T& gamma) {
 }
 
 namespace detail {
+// One length, one γ_c: the same operations as dorsal_spring_tension(s, γ) · dl/dγ, so the same
+// doubles, without computing the length and the contact angle three times over.
 template <typename T>
 T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
   using std::sin;
   if (s.rate_n_per_m <= 0) return T(0);
-  const T len = dorsal_spring_length(s, gamma);
-  const T dl = gamma <= T(dorsal_contact_angle(s))
+  const double gamma_c = dorsal_contact_angle(s);
+  const T len = dorsal_spring_length(s, gamma, gamma_c);
+  const T dl = gamma <= T(gamma_c)
                    ? T(s.anchor_proximal_m * s.anchor_distal_m) * sin(T(s.alpha0_rad) + gamma) / len
                    : T(s.bearing_radius_m);
-  return -dorsal_spring_tension(s, gamma) * dl;
+  const T stretch = len - T(s.free_length_m);
+  const T tension = stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
+  return -tension * dl;
 }
 }  // namespace detail
 

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 
 #include "model/grasp/grasp_configuration.hpp"
 #include "model/palm/palm_folds.hpp"
+#include "model/util/parallel_for.hpp"
 
 namespace foldhand::studies {
 namespace {
@@ -230,20 +233,52 @@ Table1 compute_table1(const model::Hand& hand, const Table1Options& o,
   t.options = o.grasp;
   t.min_instances = o.min_instances;
   t.rows = table1_rows(hand, o.extra_configs);
-  std::optional<model::PalmTable> own;
+  struct Job {
+    const Table1Row* row;
+    Table1Cell* cell;
+  };
+  std::vector<Job> jobs;
+  bool folding = false;
   for (auto& r : t.rows)
-    for (Table1Cell* c : {&r.u, &r.f}) {
-      if (!c->computed()) continue;
-      if (c->palm == PalmMode::kFolding && !fold_table) {
-        own = model::palm_fold_table(hand, o.grasp.palm_table_rows);
-        fold_table = &*own;
+    for (Table1Cell* c : {&r.u, &r.f})
+      if (c->computed()) {
+        jobs.push_back({&r, c});
+        folding = folding || c->palm == PalmMode::kFolding;
       }
-      if (o.progress) o.progress(names_text(r.names) + " " + model::grasp::palm_mode_name(c->palm));
+  std::optional<model::PalmTable> own;
+  if (folding && !fold_table) {
+    own = model::palm_fold_table(hand, o.grasp.palm_table_rows);
+    fold_table = &*own;
+  }
+  // The cells run side by side, one thread each, when there are more cells than threads: a
+  // cell's reduction (its hulls) is serial, so running cells one after the other on all threads
+  // left a core idle for a fifth of the time. A cell's result does not depend on its thread
+  // count (grasp_workspace.hpp), so the table is the same either way.
+  const int threads = model::resolve_threads(o.grasp.threads);
+  const bool side_by_side = threads > 1 && static_cast<int>(jobs.size()) > threads;
+  model::grasp::GraspOptions per_cell = o.grasp;
+  if (side_by_side) per_cell.threads = 1;
+  std::vector<std::exception_ptr> failed(jobs.size());
+  std::mutex progress_mutex;
+  auto run = [&](int i) {
+    const Job& job = jobs[static_cast<size_t>(i)];
+    try {
+      if (o.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        o.progress(names_text(job.row->names) + " " + model::grasp::palm_mode_name(job.cell->palm));
+      }
       model::grasp::GraspConfiguration cfg;
-      cfg.fingers = r.fingers;
-      cfg.palm = c->palm;
-      c->result = model::grasp::grasp_analysis(hand, cfg, o.grasp, fold_table);
+      cfg.fingers = job.row->fingers;
+      cfg.palm = job.cell->palm;
+      job.cell->result = model::grasp::grasp_analysis(hand, cfg, per_cell, fold_table);
+      job.cell->result.options.threads = o.grasp.threads;  // what was asked for the table
+    } catch (...) {
+      failed[static_cast<size_t>(i)] = std::current_exception();
     }
+  };
+  model::parallel_for(static_cast<int>(jobs.size()), side_by_side ? threads : 1, run);
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   t.trends = table1_trends(t.rows, o.min_instances);
   return t;
 }

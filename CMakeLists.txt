@@ -104,7 +104,8 @@ endfunction()
 #   export   URDF and MJCF
 set(FOLDHAND_MODEL_LIBRARIES core solvers io plot export)
 set(FOLDHAND_MODEL_core_FOLDERS hand kinematics statics palm grasp util control)
-set(FOLDHAND_MODEL_core_FILES io/input_error io/number_text io/utf8 io/text_format)
+set(FOLDHAND_MODEL_core_FILES io/input_error io/number_text io/utf8 io/text_format
+  io/namespace_alias)
 set(FOLDHAND_MODEL_core_DEPENDS Eigen3::Eigen)
 set(FOLDHAND_MODEL_solvers_FOLDERS solvers geometry sampling workspace inhand)
 set(FOLDHAND_MODEL_solvers_FILES hand/hand_extent palm/palm_equilibrium palm/palm_table

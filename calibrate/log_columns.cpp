@@ -12,22 +12,14 @@
 namespace foldhand::calibrate {
 namespace {
 
-std::string trim(const std::string& s) {
-  return io::ascii_trim(s);
-}
-
-std::string lower(std::string s) {
-  return io::ascii_lower(std::move(s));
-}
-
 bool contains(const std::string& hay, const char* needle) {
   return hay.find(needle) != std::string::npos;
 }
 
 int find_named(const Table& t, const std::string& want, const std::string& role) {
-  const std::string w = lower(trim(want));
+  const std::string w = io::ascii_lower(io::ascii_trim(want));
   for (size_t c = 0; c < t.columns.size(); ++c)
-    if (lower(t.columns[c].name) == w || lower(t.columns[c].header) == w)
+    if (io::ascii_lower(t.columns[c].name) == w || io::ascii_lower(t.columns[c].header) == w)
       return static_cast<int>(c);
   std::string have;
   for (const auto& c : t.columns) have += (have.empty() ? "" : ", ") + ("'" + c.header + "'");
@@ -47,7 +39,8 @@ int time_column(const Table& t, const ColumnChoice& choice) {
   if (!choice.time.empty()) return find_named(t, choice.time, "time");
   std::vector<int> cand;
   for (int c = 0; c < static_cast<int>(t.columns.size()); ++c) {
-    const std::string n = lower(t.columns[c].name), u = lower(t.columns[c].unit);
+    const std::string n = io::ascii_lower(t.columns[c].name),
+                      u = io::ascii_lower(t.columns[c].unit);
     if (u == "s" || u == "ms" || u == "min" || u == "sec" || contains(n, "time") ||
         contains(n, "zeit") || n == "t")
       cand.push_back(c);
@@ -63,7 +56,7 @@ int force_column(const Table& t, const ColumnChoice& choice, int time_col) {
   if (!choice.force.empty()) return find_named(t, choice.force, "force");
   std::vector<int> cand;
   for (int c = 0; c < static_cast<int>(t.columns.size()); ++c) {
-    const std::string n = lower(t.columns[c].name);
+    const std::string n = io::ascii_lower(t.columns[c].name);
     if (c != time_col && (is_force_unit(t.columns[c].unit) || contains(n, "force") ||
                           contains(n, "load") || contains(n, "kraft")))
       cand.push_back(c);
@@ -86,11 +79,12 @@ std::vector<int> adc_columns(const Table& t, const ColumnChoice& choice, int tim
   }
   for (int c = 0; c < static_cast<int>(t.columns.size()); ++c) {
     if (c == time_col || c == force_col) continue;
-    const std::string n = lower(t.columns[c].name), u = lower(t.columns[c].unit);
+    const std::string n = io::ascii_lower(t.columns[c].name),
+                      u = io::ascii_lower(t.columns[c].unit);
     bool adc = contains(n, "adc") || contains(n, "raw") || contains(n, "count") ||
                contains(n, "code") || u == "counts" || u == "count" || u == "lsb";
     for (const auto& s : sensor_names)
-      if (lower(s) == n) adc = true;
+      if (io::ascii_lower(s) == n) adc = true;
     if (adc) adc_cols.push_back(c);
   }
   return adc_cols;
@@ -200,24 +194,24 @@ int sensor_column(const LogStream& ls, const std::string& sensor, int header_lin
                      "several ADC columns (" + have +
                          "): choose the sensor with --sensor, --log SENSOR=FILE or --adc-col");
   }
-  const std::string want = lower(sensor);
+  const std::string want = io::ascii_lower(sensor);
   if (n == 1) {
     // The one column is this sensor's whatever it is called, but a column named after another
     // sensor of the hand is most likely the wrong log.
-    const std::string col = lower(ls.adc_names[0]);
+    const std::string col = io::ascii_lower(ls.adc_names[0]);
     if (col != want)
       for (const auto& h : hand_sensors)
-        if (lower(h) == col && col != want)
+        if (io::ascii_lower(h) == col && col != want)
           throw InputError(ls.source, header_line, sensor,
                            "the only ADC column, '" + ls.adc_names[0] +
                                "', is another sensor of the hand: is this the right log?");
     return 0;
   }
   for (int c = 0; c < n; ++c)
-    if (lower(ls.adc_names[c]) == want) return c;
+    if (io::ascii_lower(ls.adc_names[c]) == want) return c;
   std::vector<int> cand;
   for (int c = 0; c < n; ++c)
-    if (lower(ls.adc_names[c]).find(want) != std::string::npos) cand.push_back(c);
+    if (io::ascii_lower(ls.adc_names[c]).find(want) != std::string::npos) cand.push_back(c);
   if (cand.size() == 1) return cand[0];
   if (cand.empty())
     throw InputError(ls.source, header_line, sensor,

@@ -19,18 +19,6 @@ namespace foldhand::calibrate {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  return io::ascii_trim(s);
-}
-
-std::string_view trim_view(std::string_view s) {
-  return io::ascii_trim_view(s);
-}
-
-std::string lower(std::string s) {
-  return io::ascii_lower(std::move(s));
-}
-
 // A line of the log: a view into the text (a 200 MB log is not copied line by line).
 struct Line {
   int number;
@@ -114,17 +102,17 @@ bool split_fields(std::string_view line, char delim, std::vector<std::string>& f
     } else if (c == '"') {
       quoted = true;
     } else if (c == delim) {
-      fields.push_back(trim(cur));
+      fields.push_back(io::ascii_trim(cur));
       cur.clear();
     } else {
       cur += c;
     }
   }
   if (quoted) return false;
-  fields.push_back(trim(cur));
+  fields.push_back(io::ascii_trim(cur));
   // A trailing delimiter (common in exports) leaves one empty field; drop it.
   // (The trimmed line can be empty when the delimiter is a tab: "\t" alone.)
-  const std::string_view trimmed = trim_view(line);
+  const std::string_view trimmed = io::ascii_trim_view(line);
   if (fields.size() > 1 && fields.back().empty() && !trimmed.empty() && trimmed.back() == delim)
     fields.pop_back();
   return true;
@@ -160,13 +148,13 @@ bool looks_numeric(const std::string& f, bool decimal_comma) {
 
 // A unit in parentheses or brackets at the end of a header, or a whole units-row field.
 bool split_unit(const std::string& header, std::string& name, std::string& unit) {
-  const std::string h = trim(header);
+  const std::string h = io::ascii_trim(header);
   if (h.size() >= 2 && (h.back() == ')' || h.back() == ']')) {
     const char open = h.back() == ')' ? '(' : '[';
     const size_t p = h.rfind(open);
     if (p != std::string::npos) {
-      name = trim(h.substr(0, p));
-      unit = trim(h.substr(p + 1, h.size() - p - 2));
+      name = io::ascii_trim(h.substr(0, p));
+      unit = io::ascii_trim(h.substr(p + 1, h.size() - p - 2));
       return true;
     }
   }
@@ -178,7 +166,7 @@ bool split_unit(const std::string& header, std::string& name, std::string& unit)
 // A unit word as labs and pandas exports append it to a column name. Time: s, sec, ms, min;
 // counts: counts, count, lsb; force: every unit force_unit_to_n knows.
 bool is_unit_word(const std::string& u) {
-  const std::string l = lower(u);
+  const std::string l = io::ascii_lower(u);
   return l == "s" || l == "sec" || l == "ms" || l == "min" || l == "counts" || l == "count" ||
          l == "lsb" || is_force_unit(l);
 }
@@ -188,10 +176,10 @@ bool is_unit_word(const std::string& u) {
 // is an unambiguous force unit of two or more letters (`lbs`, `kgf`; a lone `N` could be a sample
 // count and is not taken as one).
 bool unit_from_name(const std::string& header, std::string& name, std::string& unit) {
-  const std::string h = trim(header);
+  const std::string h = io::ascii_trim(header);
   const size_t us = h.find_last_of("_-");
   if (us != std::string::npos && us > 0 && us + 1 < h.size() && is_unit_word(h.substr(us + 1))) {
-    name = trim(h.substr(0, us));
+    name = io::ascii_trim(h.substr(0, us));
     unit = h.substr(us + 1);
     return !name.empty();
   }
@@ -207,7 +195,7 @@ bool unit_from_name(const std::string& header, std::string& name, std::string& u
       break;
     }
   }
-  if (h.size() >= 2 && is_force_unit(h) && lower(h) != "mn") {
+  if (h.size() >= 2 && is_force_unit(h) && io::ascii_lower(h) != "mn") {
     name = h;
     unit = h;
     return true;
@@ -236,7 +224,7 @@ struct Layout {
 };
 
 size_t next_content(Lines& lines, size_t i) {
-  while (lines.has(i) && is_comment(trim_view(lines[i].text))) ++i;
+  while (lines.has(i) && is_comment(io::ascii_trim_view(lines[i].text))) ++i;
   return i;
 }
 
@@ -282,7 +270,7 @@ std::string delim_name(char d) {
 }  // namespace
 
 double force_unit_to_n(const std::string& unit) {
-  const std::string u = lower(trim(unit));
+  const std::string u = io::ascii_lower(io::ascii_trim(unit));
   if (u == "n") return 1.0;
   if (u == "mn") return 1e-3;
   if (u == "kn") return 1e3;
@@ -303,7 +291,7 @@ bool is_force_unit(const std::string& u) {
 }
 
 double time_unit_to_s(const std::string& unit) {
-  const std::string u = lower(trim(unit));
+  const std::string u = io::ascii_lower(io::ascii_trim(unit));
   if (u.empty() || u == "s" || u == "sec") return 1.0;
   if (u == "ms") return 1e-3;
   if (u == "min") return 60.0;
@@ -336,17 +324,17 @@ Table parse_table(const std::string& text, const std::string& source, const Pars
       split_unit(unit_fields[c], n, u);
       // A unit read from the name is a guess; an explicit units row overrides it.
       if (col.unit_from_name) {
-        col.name = trim(f[c]);
+        col.name = io::ascii_trim(f[c]);
         col.unit.clear();
         col.unit_from_name = false;
       }
-      if (!col.unit.empty() && lower(col.unit) != lower(u))
+      if (!col.unit.empty() && io::ascii_lower(col.unit) != io::ascii_lower(u))
         throw InputError(source, lines[lay.units].number, col.name,
                          "units row says '" + u + "' but the header says '" + col.unit + "'");
       col.unit = u;
     }
     for (const auto& other : t.columns)
-      if (lower(other.name) == lower(col.name))
+      if (io::ascii_lower(other.name) == io::ascii_lower(col.name))
         throw InputError(source, t.header_line, col.name, "duplicate column name");
     t.columns.push_back(col);
   }
@@ -358,7 +346,7 @@ Table parse_table(const std::string& text, const std::string& source, const Pars
   t.lines.reserve(most_rows);
   lines.rewind_to(lay.first_data);
   for (Line l; lines.next(l);) {
-    if (is_comment(trim_view(l.text))) continue;
+    if (is_comment(io::ascii_trim_view(l.text))) continue;
     // A malformed line is refused (default) or, with skip_bad_lines, recorded and skipped.
     auto bad = [&](const std::string& key, const std::string& msg) {
       if (!opt.skip_bad_lines)

@@ -13,10 +13,6 @@ namespace foldhand::firmware {
 
 namespace {
 
-std::string lower(std::string s) {
-  return io::ascii_lower(std::move(s));
-}
-
 // Fixed-point decimal text for comments (the same on every host).
 std::string decimal(double v, int digits) {
   char b[64];
@@ -162,7 +158,8 @@ void emit_sensor(Text& t, size_t i, const SensorParams& s) {
     nodes.push_back("HAND_FT_" + s.id + "_" + pad2(k) + "_MN");
     t.define(nodes.back(), ft.values_mn[k]);
   }
-  t.array("int32_t", "hand_force_table_" + lower(s.id) + "_mn", nodes, "HAND_FORCE_TABLE_POINTS");
+  t.array("int32_t", "hand_force_table_" + io::ascii_lower(s.id) + "_mn", nodes,
+          "HAND_FORCE_TABLE_POINTS");
   t.assert_(P + "_ADC_MIN_COUNTS < " + P + "_ADC_MAX_COUNTS && " + P + "_ADC_MAX_COUNTS < " + P +
                 "_ADC_SATURATION_COUNTS && " + P + "_ADC_SATURATION_COUNTS <= 65535",
             "sensor " + s.id + ": ADC_MIN < ADC_MAX < ADC_SATURATION");
@@ -194,7 +191,7 @@ void emit_sensors(Text& t, const FirmwareParams& p) {
   const auto& S = p.sensors;
   const std::string n = "HAND_SENSOR_COUNT";
   std::vector<std::string> tables;
-  for (const auto& s : S) tables.push_back("hand_force_table_" + lower(s.id) + "_mn");
+  for (const auto& s : S) tables.push_back("hand_force_table_" + io::ascii_lower(s.id) + "_mn");
   t.array("int32_t* const", "hand_force_tables_mn", tables, n);
   t.macro_array("uint16_t", "hand_sensor_adc_min_counts", S, sensor_prefix, "_ADC_MIN_COUNTS", n);
   t.macro_array("uint16_t", "hand_sensor_adc_max_counts", S, sensor_prefix, "_ADC_MAX_COUNTS", n);

@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 inline bool ascii_space(char c) {
@@ -27,8 +29,3 @@ inline std::string ascii_trim(const std::string& s) {
 }
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name this foldhand::io.
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

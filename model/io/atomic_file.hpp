@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 // Writes `content` to `path` atomically (same-directory temporary + rename). Throws
@@ -25,8 +27,3 @@ std::string read_file(const std::string& path);
 void make_directories(const std::string& path);
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 struct GnuplotData {
@@ -22,8 +24,3 @@ void render_png(const std::string& png_path, const std::string& script,
                 const std::vector<GnuplotData>& data, int width = 1000, int height = 750);
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

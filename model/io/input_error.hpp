@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 class InputError : public std::runtime_error {
@@ -36,8 +38,7 @@ class InputError : public std::runtime_error {
 
 }  // namespace foldhand::model::io
 
-// The stages above the model name this foldhand::io, and the error foldhand::InputError.
+// The stages above the model name the error foldhand::InputError.
 namespace foldhand {
-namespace io = model::io;
 using model::io::InputError;
 }  // namespace foldhand

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <string>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 inline std::string number_text(double v) {
@@ -13,8 +15,3 @@ inline std::string number_text(double v) {
 }
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

@@ -9,6 +9,8 @@
 // (io::remove_staging_leftovers): no live writer can own them.
 #include <string>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 class OutputLock {
@@ -31,8 +33,3 @@ class OutputLock {
 };
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

@@ -3,14 +3,11 @@
 #include <string>
 #include <string_view>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 // Lower-case hex digest of `data`.
 std::string sha256_hex(std::string_view data);
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

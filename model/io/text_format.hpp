@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 inline std::string vfmt(const char* format, std::va_list ap) {
@@ -36,8 +38,3 @@ inline std::string fmt(const char* format, ...) {
 }
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

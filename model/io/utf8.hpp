@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "model/io/input_error.hpp"
+#include "model/io/namespace_alias.hpp"
 
 namespace foldhand::model::io {
 
@@ -133,8 +134,3 @@ inline void require_utf8_text(std::string_view s, const std::string& file, int l
 }
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

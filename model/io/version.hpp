@@ -1,5 +1,7 @@
 #pragma once
 // The tool version recorded in every output (set by CMake from the project version).
+#include "model/io/namespace_alias.hpp"
+
 #ifndef FOLDHAND_VERSION
 #define FOLDHAND_VERSION "0.0.0-unknown"
 #endif
@@ -8,8 +10,7 @@ namespace foldhand::model::io {
 inline constexpr const char* kVersion = FOLDHAND_VERSION;
 }  // namespace foldhand::model::io
 
-// The stages above the model name this foldhand::io, and the version foldhand::kVersion.
+// The stages above the model name the version foldhand::kVersion.
 namespace foldhand {
-namespace io = model::io;
 using model::io::kVersion;
 }  // namespace foldhand

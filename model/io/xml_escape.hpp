@@ -3,6 +3,8 @@
 // alike). Used by the report's HTML and the URDF/MJCF exports.
 #include <string>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 inline std::string xml_escape(const std::string& s) {
@@ -30,8 +32,3 @@ inline std::string xml_escape(const std::string& s) {
 }
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

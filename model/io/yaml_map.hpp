@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "model/io/namespace_alias.hpp"
+
 namespace foldhand::model::io {
 
 // 1-based line of a node; 0 when yaml-cpp has no mark (a node built in code, a missing key).
@@ -105,8 +107,3 @@ class YamlMap {
 };
 
 }  // namespace foldhand::model::io
-
-// The stages above the model name these foldhand::io (and use them as io::…).
-namespace foldhand {
-namespace io = model::io;
-}  // namespace foldhand

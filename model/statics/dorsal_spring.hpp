@@ -36,11 +36,18 @@ T dorsal_spring_length(const DorsalSpring& s, const T& gamma) {
   return dorsal_spring_length(s, gamma, dorsal_contact_angle(s));
 }
 
-// Spring tension T_n = k_n (l − l0), zero while slack (an extension spring cannot push).
+// Spring tension T_n = k_n (l − l0) at length l, zero while slack (an extension spring cannot
+// push).
+template <typename T>
+T dorsal_spring_tension_at_length(const DorsalSpring& s, const T& length) {
+  const T stretch = length - T(s.free_length_m);
+  return stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
+}
+
+// The same at joint angle γ.
 template <typename T>
 T dorsal_spring_tension(const DorsalSpring& s, const T& gamma) {
-  const T stretch = dorsal_spring_length(s, gamma) - T(s.free_length_m);
-  return stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
+  return dorsal_spring_tension_at_length(s, dorsal_spring_length(s, gamma));
 }
 
 namespace detail {
@@ -55,9 +62,7 @@ T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
   const T dl = gamma <= T(gamma_c)
                    ? T(s.anchor_proximal_m * s.anchor_distal_m) * sin(T(s.alpha0_rad) + gamma) / len
                    : T(s.bearing_radius_m);
-  const T stretch = len - T(s.free_length_m);
-  const T tension = stretch > T(0) ? T(s.rate_n_per_m) * stretch : T(0);
-  return -tension * dl;
+  return -dorsal_spring_tension_at_length(s, len) * dl;
 }
 }  // namespace detail
 

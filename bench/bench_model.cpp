@@ -4,11 +4,14 @@
 
 #include <random>
 
+#include "model/geometry/convex_hull_3d.hpp"
+#include "model/geometry/hull_prefilter.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/kinematics/analytic_jacobian.hpp"
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/workspace/posture_sampler.hpp"
 #include "model/workspace/reachable_workspace.hpp"
 
 using namespace foldhand::model;
@@ -95,6 +98,34 @@ void workspace_compliant(benchmark::State& state) {
                           static_cast<int64_t>(h.fingers.size()));
 }
 
+// One workspace block's hull: range(0) compliant index fingertips, uniform postures; range(1) 0 =
+// Qhull on every point, 1 = the first-stage filter then Qhull, 2 = hull_candidates (both stages
+// from 2^17 points) then Qhull. The same polytope each way (tests/model/hull_prefilter_test.cpp).
+void block_hull(benchmark::State& state) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index("index"));
+  const PostureSampler ps{
+      &c, HandState::kCompliant, nullptr,
+      closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01;
+  std::vector<Eigen::Vector3d> pts(static_cast<size_t>(state.range(0)));
+  double u[kMaxDofs], q[kMaxDofs];
+  for (auto& p : pts) {
+    for (int d = 0; d < ps.dims(); ++d) u[d] = u01(rng);
+    ps.posture(u, q);
+    p = fingertip_position(c, q);
+  }
+  const int64_t how = state.range(1);
+  for (auto _ : state) {
+    const ConvexHull3 hull = convex_hull_3d(how == 0   ? pts
+                                            : how == 1 ? coarse_hull_candidates(pts)
+                                                       : hull_candidates(pts));
+    benchmark::DoNotOptimize(hull.volume_m3);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
 // One cold equilibrium (mid-travel start) at half the release: the dense SQP (the default) and
 // Ipopt at its pre-issue-18 tolerance, the same problem in one run.
 void palm_equilibrium(benchmark::State& state) {
@@ -153,6 +184,9 @@ BENCHMARK(workspace_compliant)
     ->Args({1 << 18, 2})
     ->Args({1 << 20, 1})
     ->Args({1 << 20, 2})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(block_hull)
+    ->ArgsProduct({{1 << 16, 1 << 17, 1 << 18}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);
 BENCHMARK(palm_equilibrium_ipopt)->Unit(benchmark::kMicrosecond);

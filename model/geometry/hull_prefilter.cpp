@@ -1,5 +1,7 @@
 #include "model/geometry/hull_prefilter.hpp"
 
+#include "model/geometry/star_interior.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -91,16 +93,15 @@ __attribute__((target_clones("avx2", "default"))) void mark_outside(
   }
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points) {
-  if (points.size() < 256) return points;
+// Flags of the points not strictly inside the hull P0 of the extremes of every 8th point along
+// the 50 directions; empty when P0 is flat (nothing can be dropped).
+std::vector<unsigned char> outside_coarse_hull(const std::vector<Eigen::Vector3d>& points) {
   static const std::vector<Eigen::Vector3d> dirs = directions();
   const size_t nd = dirs.size();
   std::vector<double> hi(nd, -INFINITY), lo(nd, INFINITY);
   std::vector<size_t> ihi(nd, 0), ilo(nd, 0);
   // Extremes of every 8th point: any subset's hull lies inside the hull of all (the argument of
-  // the header needs no true extremes), and 1/8 of them keep P nearly as large for 1/8 the cost.
+  // the header needs no true extremes), and 1/8 of them keep P0 nearly as large for 1/8 the cost.
   constexpr size_t kStride = 8;
   for (size_t i = 0; i < points.size(); i += kStride) {
     const Eigen::Vector3d& p = points[i];
@@ -120,11 +121,11 @@ std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>&
   idx.insert(idx.end(), ilo.begin(), ilo.end());
   std::sort(idx.begin(), idx.end());
   idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
-  if (idx.size() < 4) return points;
+  if (idx.size() < 4) return {};
   std::vector<Eigen::Vector3d> ext;
   for (size_t i : idx) ext.push_back(points[i]);
   const std::vector<Plane> planes = hull_planes(ext);
-  if (planes.size() < 4) return points;
+  if (planes.size() < 4) return {};
   // Margin: 1e-9 of the extent, ~1e6 times the planes' rounding (a few ulps of the extent).
   double extent = 0;
   for (size_t k = 0; k < nd; ++k) extent = std::max(extent, hi[k] - lo[k]);
@@ -138,15 +139,67 @@ std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>&
     nz[f] = planes[f].normal.z();
     off[f] = planes[f].offset + margin;
   }
-  std::vector<Eigen::Vector3d> kept;
-  kept.reserve(points.size() / 4);
   std::vector<unsigned char> outside(points.size());
   mark_outside(points.front().data(), points.size(), nx.data(), ny.data(), nz.data(), off.data(),
                np, outside.data());
+  // P0's vertices lie on its facets (worst ≈ +margin), so they are flagged: P0 ⊂ hull(flagged).
+  return outside;
+}
+
+bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+// Large blocks, second stage: the flagged points certified inside P1 = hull(every 16th point)
+// are unflagged (star_interior.hpp), and P1's vertices, points of the block, are flagged (the
+// first stage may have dropped some). Then P0's vertices are flagged or inside P1, so P0 and P1
+// both lie inside the hull of the flagged points, and so does every point either stage dropped.
+void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
+                                std::vector<unsigned char>& keep) {
+  constexpr size_t kStride = 16;
+  std::vector<Eigen::Vector3d> sub;
+  sub.reserve(points.size() / kStride + 1);
+  for (size_t i = 0; i < points.size(); i += kStride) sub.push_back(points[i]);
+  const StarInterior star(hull_candidates(sub));
+  if (star.empty()) return;
   for (size_t i = 0; i < points.size(); ++i)
-    if (outside[i]) kept.push_back(points[i]);
-  // P's vertices lie on its facets (worst ≈ +margin), so they are kept: P ⊂ hull(kept).
+    if (keep[i] && star.certified_interior(points[i])) keep[i] = 0;
+  std::vector<Eigen::Vector3d> verts = star.vertices();
+  std::sort(verts.begin(), verts.end(), lexicographic_less);
+  for (size_t i = 0; i < points.size(); i += kStride)
+    if (!keep[i] && std::binary_search(verts.begin(), verts.end(), points[i], lexicographic_less))
+      keep[i] = 1;
+}
+
+// From this many points on, the second stage pays: it costs ≈ 40 ns a first-stage survivor and
+// the hull of a 16th of the points, and saves Qhull ≈ 1 µs a point it drops. On 2^16-point
+// workspace blocks it breaks even (bench/bench_model.cpp, hull_candidates_*).
+constexpr size_t kStarMinPoints = size_t(1) << 17;
+
+}  // namespace
+
+namespace {
+
+std::vector<Eigen::Vector3d> candidates(const std::vector<Eigen::Vector3d>& points, bool second) {
+  if (points.size() < 256) return points;
+  std::vector<unsigned char> keep = outside_coarse_hull(points);
+  if (keep.empty()) return points;
+  if (second && points.size() >= kStarMinPoints) drop_inside_subsample_hull(points, keep);
+  std::vector<Eigen::Vector3d> kept;
+  kept.reserve(points.size() / 4);
+  for (size_t i = 0; i < points.size(); ++i)
+    if (keep[i]) kept.push_back(points[i]);
   return kept;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points) {
+  return candidates(points, true);
+}
+
+std::vector<Eigen::Vector3d> coarse_hull_candidates(const std::vector<Eigen::Vector3d>& points) {
+  return candidates(points, false);
 }
 
 }  // namespace foldhand::model::inline geometry

@@ -98,7 +98,8 @@ endfunction()
 #            palm geometry and its dense solver, grasp matrix and its metrics: Eigen and Ceres'
 #            header-only Jet (in the system include path; no Ceres library), nothing else
 #   solvers  what needs a solver, a hull or a sampler: Ceres' solver (in-hand), Ipopt (the palm's
-#            fallback), Qhull (hulls, ε), Boost's Sobol' (workspaces), the fold table
+#            fallback), Qhull (hulls, ε), Boost's Sobol' (workspaces), the fold table; glibc's
+#            libmvec (libc6-dev) for the workspace's batched fingertips
 #   io       files: the YAML and JSON readers and writers, atomic files, locks, sha256
 #   plot     gnuplot figures and the workspace's exports
 #   export   URDF and MJCF
@@ -112,7 +113,7 @@ set(FOLDHAND_MODEL_solvers_FILES hand/hand_extent palm/palm_equilibrium palm/pal
   palm/palm_interpolator grasp/grasp_workspace grasp/convex_hull_6d grasp/grasp_wrench_space
   grasp/grasp_instance_quality grasp/quality_aggregate)
 set(FOLDHAND_MODEL_solvers_DEPENDS foldhand_core Ceres::ceres PkgConfig::IPOPT qhull_r_c
-  Boost::headers Threads::Threads)
+  Boost::headers Threads::Threads mvec)
 set(FOLDHAND_MODEL_io_FOLDERS io)
 set(FOLDHAND_MODEL_io_FILES hand/hand_read hand/hand_write hand/hand_yaml grasp/contact_csv)
 set(FOLDHAND_MODEL_io_DEPENDS foldhand_core yaml-cpp nlohmann_json::nlohmann_json)

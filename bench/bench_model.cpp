@@ -11,6 +11,7 @@
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/workspace/fingertip_batch.hpp"
 #include "model/workspace/posture_sampler.hpp"
 #include "model/workspace/reachable_workspace.hpp"
 
@@ -36,6 +37,23 @@ void chain_double(benchmark::State& state, const char* finger) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_position(c, &q[i * kMaxDofs]));
   }
   state.SetItemsProcessed(state.iterations() * kN);
+}
+
+// The workspace's batched fingertips (AVX2 + libmvec where the CPU has them) on the same postures
+// as chain_double.
+void chain_batch(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 4096;
+  static_assert(kPostureStride == kMaxDofs);
+  const auto q = random_postures(c, kN);
+  std::vector<Eigen::Vector3d> out(kN);
+  for (auto _ : state) {
+    fingertip_positions(c, q.data(), kN, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+  state.SetLabel(fingertip_batch_vectorised() ? "avx2+libmvec" : "scalar");
 }
 
 void chain_pose_double(benchmark::State& state, const char* finger) {
@@ -167,6 +185,8 @@ void palm_table_65_ipopt(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(chain_double, thumb_tip, "thumb");
 BENCHMARK_CAPTURE(chain_double, index_tip, "index");
+BENCHMARK_CAPTURE(chain_batch, thumb_tip, "thumb");
+BENCHMARK_CAPTURE(chain_batch, index_tip, "index");
 BENCHMARK_CAPTURE(chain_pose_double, thumb_full_pose, "thumb");
 BENCHMARK_CAPTURE(chain_jet, thumb_tip_jacobian, "thumb");
 BENCHMARK_CAPTURE(chain_jet, index_tip_jacobian, "index");

@@ -16,6 +16,7 @@
 #include "model/palm/palm_interpolator.hpp"
 #include "model/util/parallel_for.hpp"
 #include "model/util/standard_error.hpp"
+#include "model/workspace/fingertip_batch.hpp"
 #include "model/workspace/posture_sampler.hpp"
 
 namespace foldhand::model::inline workspace {
@@ -70,7 +71,7 @@ void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
   const int dims = ps.dims();
   constexpr uint64_t kChunk = 4096;
   std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
-  double q[kMaxPhalanges + 2];
+  std::vector<double> q(kChunk * kPostureStride);
   const uint64_t piece = std::min(per_rep, opt.stream_block);
   std::vector<Eigen::Vector3d> carry;  // extreme points of the pieces drawn so far
   for (uint64_t p0 = 0; p0 < per_rep; p0 += piece) {
@@ -79,10 +80,9 @@ void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
     for (uint64_t start = 0; start < n; start += kChunk) {
       const uint64_t count = std::min(kChunk, n - start);
       sampler.fill(p0 + start, count, u.data());
-      for (uint64_t i = 0; i < count; ++i) {
-        ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], q);
-        points[start + i] = fingertip_position(chain, q);
-      }
+      for (uint64_t i = 0; i < count; ++i)
+        ps.posture(&u[i * static_cast<uint64_t>(std::max(dims, 1))], &q[i * kPostureStride]);
+      fingertip_positions(chain, q.data(), count, &points[start]);
     }
     for (const auto& p : points) {
       blk.min_m = blk.min_m.cwiseMin(p);

@@ -88,15 +88,59 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
   return keys;
 }
 
-std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets) {
-  std::vector<uint64_t> out;
+std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_t>>& sets) {
+  size_t total = 0;
+  for (const auto& s : sets) total += s.size();
+  // Two buffers of the total size, merged into in turn: no allocation (and no fresh pages) per
+  // set.
+  std::vector<uint64_t> out, merged;
+  out.reserve(total);
+  merged.reserve(total);
   for (const auto& s : sets) {
-    std::vector<uint64_t> merged;
-    merged.reserve(out.size() + s.size());
+    merged.clear();
     std::set_union(out.begin(), out.end(), s.begin(), s.end(), std::back_inserter(merged));
     out.swap(merged);
   }
   return out;
+}
+
+std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets) {
+  // The keys' three 21-bit fields, read back from the keys themselves (so wrapped keys of the
+  // sort path take part as they are): a bitmap over their bounding grid, read in order, is the
+  // sorted union, O(keys + cells) instead of a merge per set.
+  uint64_t lo[3] = {kMask, kMask, kMask}, hi[3] = {0, 0, 0};
+  size_t total = 0;
+  for (const auto& s : sets) {
+    total += s.size();
+    for (const uint64_t k : s) {
+      const uint64_t f[3] = {k >> 42, (k >> 21) & kMask, k & kMask};
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], f[a]), hi[a] = std::max(hi[a], f[a]);
+    }
+  }
+  if (total == 0) return {};
+  const uint64_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  const double grid = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
+  if (grid > static_cast<double>(kMaxBitmapCells) || grid > 64.0 * static_cast<double>(total))
+    return voxel_union_by_merge(sets);
+  std::vector<uint64_t> bits((nx * ny * nz + 63) / 64, 0);
+  for (const auto& s : sets)
+    for (const uint64_t k : s) {
+      const uint64_t idx =
+          (((k >> 42) - lo[0]) * ny + (((k >> 21) & kMask) - lo[1])) * nz + ((k & kMask) - lo[2]);
+      bits[idx >> 6] |= uint64_t(1) << (idx & 63);
+    }
+  std::vector<uint64_t> keys;
+  keys.reserve(total);
+  for (size_t w = 0; w < bits.size(); ++w) {
+    uint64_t word = bits[w];
+    while (word != 0) {
+      const uint64_t idx = w * 64 + static_cast<uint64_t>(__builtin_ctzll(word));
+      word &= word - 1;
+      const uint64_t z = idx % nz, xy = idx / nz;
+      keys.push_back((lo[0] + xy / ny) << 42 | (lo[1] + xy % ny) << 21 | (lo[2] + z));
+    }
+  }
+  return keys;
 }
 
 }  // namespace foldhand::model::inline geometry

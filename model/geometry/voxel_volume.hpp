@@ -20,6 +20,9 @@ std::vector<uint64_t> voxel_keys_by_sort(const std::vector<Eigen::Vector3d>& poi
 
 // Union of sorted key sets.
 std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets);
+// The same union by merging the sets in turn (voxel_union's fallback for sparse grids, and its
+// test oracle).
+std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_t>>& sets);
 
 inline double voxel_volume(size_t cells, double h) {
   return static_cast<double>(cells) * h * h * h;

@@ -65,6 +65,30 @@ TEST(VoxelKeysFastPath, FarApartSparseAndOutOfRangePointsFallBackToTheSort) {
   EXPECT_TRUE(voxel_keys({}, 1e-3).empty());
 }
 
+TEST(VoxelUnionFastPath, EqualsTheMergeOnOverlappingSparseAndWrappedSets) {
+  std::mt19937 rng(13);
+  // Overlapping clusters (the bitmap path), one set empty, duplicates across sets.
+  std::vector<std::vector<uint64_t>> sets;
+  for (int k = 0; k < 6; ++k)
+    sets.push_back(
+        voxel_keys(random_points(3000, 0.02, Eigen::Vector3d(0.01 * k, 0, -0.05), rng), 2e-3));
+  sets.push_back({});
+  sets.push_back(sets[2]);
+  EXPECT_EQ(voxel_union(sets), voxel_union_by_merge(sets));
+  EXPECT_GT(voxel_union(sets).size(), sets[0].size());
+  // A set far away (the grid too sparse for a bitmap: the merge), and keys that wrapped.
+  sets.push_back(voxel_keys(random_points(200, 0.01, Eigen::Vector3d(100, -50, 3), rng), 1e-3));
+  sets.push_back(voxel_keys({Eigen::Vector3d(5000.0, -7000.0, 0.0)}, 1e-3));
+  EXPECT_EQ(voxel_union(sets), voxel_union_by_merge(sets));
+  // Wrapped keys within a bitmap-sized grid: the fields are read back from the keys.
+  const std::vector<std::vector<uint64_t>> wrapped{
+      voxel_keys({Eigen::Vector3d(2097.151, 0, 0), Eigen::Vector3d(2097.153, 0, 0)}, 1e-3),
+      voxel_keys({Eigen::Vector3d(2097.152, 0.001, 0)}, 1e-3)};
+  EXPECT_EQ(voxel_union(wrapped), voxel_union_by_merge(wrapped));
+  EXPECT_TRUE(voxel_union({}).empty());
+  EXPECT_TRUE(voxel_union({{}, {}}).empty());
+}
+
 TEST(WorkspaceFastPath, VolumesEqualQhullAndSortedVoxelsOnAllSamplesOnVariantHands) {
   const std::vector<std::pair<std::string, Hand>> hands = {
       {"default", default_hand()},

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "model/geometry/convex_hull_3d.hpp"
+#include "model/geometry/hull_prefilter.hpp"
 #include "model/geometry/voxel_volume.hpp"
 #include "model/grasp/grasp_instance_quality.hpp"
 #include "model/grasp/radix_voxel_keys.hpp"
@@ -34,93 +35,12 @@ struct BlockResult {
   uint64_t prefilter_rejected = 0, prefilter_false_rejections = 0;
 };
 
-// Akl–Toussaint pre-filter for Quickhull: the extreme points along 26 directions span a polytope
-// Q inside the hull H of the set. A point strictly inside Q is strictly inside H, so it is no
-// vertex of H and dropping it changes neither H nor its vertices. Q's facets come from a brute
-// force over the ≤ 26 extreme points (≤ 2600 triples); the margin keeps points within rounding of
-// a facet of Q. Most contact candidates of a block fall inside Q, and Qhull's cost follows the
-// points it is given (it was the largest cost of the workspace loop after the wrench balance).
-void drop_interior_points(std::vector<Eigen::Vector3d>& pts) {
-  // The 26 directions come in pairs d, −d, and (−d)·p = −(d·p) exactly (negation is exact and
-  // rounding symmetric), so one pass over the points with the 13 directions of the first half,
-  // tracking the first strict maximum and the first strict minimum, finds the same extreme points
-  // as 26 passes (the argmax along −d is the first strict argmin along d).
-  std::array<Eigen::Vector3d, 13> dirs;
-  int nd = 0;
-  for (int a = -1; a <= 1 && nd < 13; ++a)
-    for (int b = -1; b <= 1 && nd < 13; ++b)
-      for (int c = -1; c <= 1 && nd < 13; ++c)
-        dirs[static_cast<size_t>(nd++)] = {double(a), double(b), double(c)};
-  std::array<size_t, 13> imax{}, imin{};
-  std::array<double, 13> vmax, vmin;
-  for (int k = 0; k < 13; ++k)
-    vmax[static_cast<size_t>(k)] = vmin[static_cast<size_t>(k)] =
-        dirs[static_cast<size_t>(k)].dot(pts[0]);
-  for (size_t i = 1; i < pts.size(); ++i)
-    for (size_t k = 0; k < 13; ++k) {
-      const double v = dirs[k].dot(pts[i]);
-      if (v > vmax[k]) vmax[k] = v, imax[k] = i;
-      if (v < vmin[k]) vmin[k] = v, imin[k] = i;
-    }
-  std::vector<Eigen::Vector3d> ext;
-  for (int j = 0; j < 26; ++j) {  // the original direction order: d_0 … d_12, then −d_12 … −d_0
-    const size_t best = j < 13 ? imax[static_cast<size_t>(j)] : imin[static_cast<size_t>(25 - j)];
-    if (std::find(ext.begin(), ext.end(), pts[best]) == ext.end()) ext.push_back(pts[best]);
-  }
-  double scale = 0;
-  for (const auto& p : ext) scale = std::max(scale, (p - ext[0]).norm());
-  if (!(scale > 0)) return;
-  const double eps = 1e-9 * scale;
-  std::vector<std::pair<Eigen::Vector3d, double>> planes;  // outward unit normal, offset
-  const size_t m = ext.size();
-  for (size_t i = 0; i < m; ++i)
-    for (size_t j = i + 1; j < m; ++j)
-      for (size_t k = j + 1; k < m; ++k) {
-        Eigen::Vector3d nrm = (ext[j] - ext[i]).cross(ext[k] - ext[i]);
-        const double len = nrm.norm();
-        if (!(len > 1e-6 * scale * scale)) continue;
-        nrm /= len;
-        bool above = false, below = false;
-        for (size_t l = 0; l < m && !(above && below); ++l) {
-          const double v = nrm.dot(ext[l] - ext[i]);
-          above = above || v > eps;
-          below = below || v < -eps;
-        }
-        if (above && below) continue;  // not a supporting plane
-        if (above) nrm = -nrm;
-        planes.emplace_back(nrm, nrm.dot(ext[i]));
-      }
-  if (planes.size() < 4) return;  // Q flat: keep everything
-  // Shortcut, same verdicts: a ball about the extremes' centroid c whose radius is the smallest
-  // plane clearance lies inside Q. A point within it, less a margin of 1e-6·scale (far above the
-  // rounding of the plane test, ~1e-15·scale), passes every plane test below with room to spare,
-  // so it is dropped without testing the planes one by one (most candidates are deep inside).
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : ext) c += p;
-  c /= static_cast<double>(ext.size());
-  double clearance = std::numeric_limits<double>::infinity();
-  for (const auto& [nrm, off] : planes) clearance = std::min(clearance, off - eps - nrm.dot(c));
-  const double ball = clearance - 1e-6 * scale;
-  const double ball2 = ball > 0 ? ball * ball : -1.0;
-  size_t kept = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    if ((pts[i] - c).squaredNorm() < ball2) continue;
-    bool inside = true;
-    for (const auto& [nrm, off] : planes)
-      if (nrm.dot(pts[i]) > off - eps) {
-        inside = false;
-        break;
-      }
-    if (!inside) pts[kept++] = pts[i];
-  }
-  pts.resize(kept);
-}
-
 // Hull vertices only: the hull of a union is the hull of its parts' hull vertices.
+// Qhull on the points not certified interior (model/geometry/hull_prefilter.hpp), the workspace's
+// filter: the same hull.
 void reduce_to_hull(std::vector<Eigen::Vector3d>& pts) {
   if (pts.size() < 64) return;
-  std::vector<Eigen::Vector3d> candidates = pts;
-  drop_interior_points(candidates);
+  const std::vector<Eigen::Vector3d> candidates = hull_candidates(pts);
   const ConvexHull3 h = convex_hull_3d(candidates.size() >= 4 ? candidates : pts);
   if (!h.degenerate) pts = h.vertices;
 }

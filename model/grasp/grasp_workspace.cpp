@@ -35,14 +35,17 @@ struct BlockResult {
   uint64_t prefilter_rejected = 0, prefilter_false_rejections = 0;
 };
 
-// Hull vertices only: the hull of a union is the hull of its parts' hull vertices.
-// Qhull on the points not certified interior (model/geometry/hull_prefilter.hpp), the workspace's
-// filter: the same hull.
-void reduce_to_hull(std::vector<Eigen::Vector3d>& pts) {
-  if (pts.size() < 64) return;
-  const std::vector<Eigen::Vector3d> candidates = hull_candidates(pts);
+// Hull vertices only: the hull of a union is the hull of its parts' hull vertices. Qhull runs on
+// the points not certified interior (model/geometry/hull_prefilter.hpp, the workspace's filter):
+// the same hull. Returns its volume (0 when flat or under 4 points), so a caller that needs both
+// runs Qhull once.
+double reduce_to_hull(std::vector<Eigen::Vector3d>& pts) {
+  if (pts.size() < 4) return 0.0;
+  const bool reduce = pts.size() >= 64;
+  const std::vector<Eigen::Vector3d> candidates = reduce ? hull_candidates(pts) : pts;
   const ConvexHull3 h = convex_hull_3d(candidates.size() >= 4 ? candidates : pts);
-  if (!h.degenerate) pts = h.vertices;
+  if (reduce && !h.degenerate) pts = h.vertices;
+  return h.volume_m3;
 }
 
 double hull_volume(const std::vector<Eigen::Vector3d>& pts) {
@@ -431,11 +434,11 @@ ReplicateReduction reduce_replicate(std::vector<BlockResult>& blocks,
   }
   out.grasp_voxels = voxel_keys(gp, opt.voxel_size_m);
   out.reach_voxels = voxel_union(rv);
-  const double vr = hull_volume(rp);
-  out.eta = vr > 0 ? hull_volume(gp) / vr : 0.0;
   if (opt.keep_points) out.grasp_points = gp;
-  reduce_to_hull(gp);
-  reduce_to_hull(rp);
+  // One Qhull run each for the replicate's volumes and the vertices the merge over replicates
+  // takes (it ran twice, once on all points for the volume).
+  const double vg = reduce_to_hull(gp), vr = reduce_to_hull(rp);
+  out.eta = vr > 0 ? vg / vr : 0.0;
   out.grasp_hull = std::move(gp);
   out.reach_hull = std::move(rp);
   return out;

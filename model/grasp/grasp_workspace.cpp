@@ -12,6 +12,7 @@
 
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/hull_prefilter.hpp"
+#include "model/geometry/star_interior.hpp"
 #include "model/geometry/voxel_volume.hpp"
 #include "model/grasp/grasp_instance_quality.hpp"
 #include "model/grasp/radix_voxel_keys.hpp"
@@ -297,28 +298,54 @@ SampleSplit split_samples(const GraspOptions& opt) {
 
 // The uniform postures (Sobol' or random, one stream per replicate), block by block: V_r's
 // candidates of every posture, the instances among the tested ones.
+//
+// Each replicate's block 0 runs first. Its reduced candidates (V_r's hull vertices over that
+// block) are points of the replicate and stay in the merge, so a later block's candidates
+// certified strictly inside their hull (model/geometry/star_interior.hpp) are inside V_r's hull
+// and can go before Qhull: the same hull, Qhull on a fraction of the points. The voxel estimate
+// still counts every candidate. The certificate depends on block 0 only, not on the threads.
 std::vector<BlockResult> uniform_blocks(const PostureTest& test, const GraspOptions& opt,
                                         const SampleSplit& split, int threads) {
   const int dims = test.dims();
-  const int n_blocks = static_cast<int>(split.blocks * static_cast<uint64_t>(split.replicates));
-  std::vector<BlockResult> blocks(static_cast<size_t>(n_blocks));
+  const int R = split.replicates;
+  const auto per_rep = static_cast<int>(split.blocks);
+  std::vector<BlockResult> blocks(static_cast<size_t>(R * per_rep));
   const auto unit_weight = [](const double*) { return 1.0; };
-  parallel_for(n_blocks, threads, [&](int b) {
-    const int r = static_cast<int>(static_cast<uint64_t>(b) / split.blocks);
-    const uint64_t begin = (static_cast<uint64_t>(b) % split.blocks) * kBlock;
+  std::vector<std::unique_ptr<StarInterior>> inner(static_cast<size_t>(R));
+  const auto run_block = [&](int r, int k) {
+    const uint64_t begin = static_cast<uint64_t>(k) * kBlock;
     const uint64_t count = std::min(kBlock, split.per_rep - begin);
     const UnitCubeSampler sampler(opt.sampler, dims, opt.seed, 0x6700u + static_cast<uint64_t>(r));
     std::vector<double> u(count * static_cast<uint64_t>(dims));
     sampler.fill(begin, count, u.data());
-    BlockResult& out = blocks[static_cast<size_t>(b)];
+    BlockResult& out = blocks[static_cast<size_t>(r * per_rep + k)];
     PostureTest::Scratch sc = test.scratch();
     for (uint64_t i = 0; i < count; ++i)
       test(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < split.explore,
            out, unit_weight);
     // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
     out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
+    if (const StarInterior* in = inner[static_cast<size_t>(r)].get()) {
+      // The cheap first stage, then the certificate on the quarter or so that is left.
+      std::vector<Eigen::Vector3d> pts = coarse_hull_candidates(out.reach_points);
+      pts.erase(
+          std::remove_if(pts.begin(), pts.end(),
+                         [in](const Eigen::Vector3d& p) { return in->certified_interior(p); }),
+          pts.end());
+      out.reach_points = std::move(pts);
+    }
     reduce_to_hull(out.reach_points);
+  };
+  parallel_for(R, threads, [&](int r) {
+    run_block(r, 0);
+    if (per_rep > 1 && opt.reach_pilot_filter) {
+      auto star =
+          std::make_unique<StarInterior>(blocks[static_cast<size_t>(r * per_rep)].reach_points);
+      if (!star->empty()) inner[static_cast<size_t>(r)] = std::move(star);
+    }
   });
+  parallel_for(R * (per_rep - 1), threads,
+               [&](int i) { run_block(i / (per_rep - 1), 1 + i % (per_rep - 1)); });
   return blocks;
 }
 

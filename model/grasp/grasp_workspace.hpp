@@ -61,6 +61,10 @@ struct GraspOptions {
   // Dual-search steps of the certified pre-filter before each wrench balance (< 0: off). It
   // rejects only postures wrench_balance rejects, so the results do not depend on it.
   int prefilter_iterations = 20;
+  // Before Qhull, drop the contact candidates of a replicate's later blocks that are certified
+  // inside the hull of its block 0's (which stay in the merge): the same V_r hull, Qhull on a
+  // fraction of the points. false: Qhull on every block's candidates (the tests' reference).
+  bool reach_pilot_filter = true;
   // Audit (tests): also run wrench_balance on every posture the pre-filter rejects and count
   // those it would have accepted (GraspResult::prefilter_false_rejections; must stay 0).
   bool audit_prefilter = false;

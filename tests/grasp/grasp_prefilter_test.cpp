@@ -182,3 +182,38 @@ TEST(GraspVoxelKeys, RadixEqualsSortedKeys) {
     EXPECT_EQ(radix_voxel_keys(p, 2e-3), voxel_keys(p, 2e-3)) << "trial " << trial;
   }
 }
+
+// The reach pilot filter (grasp_workspace.cpp, uniform_blocks): the candidates of a replicate's
+// later blocks certified inside the hull of block 0's go before Qhull. V_r's hull must be the
+// one Qhull gives on every block's candidates, on the default and variant hands, adducted and
+// folding, with 4 blocks per replicate; instances, voxels and qualities are untouched.
+TEST(GraspReachFilter, SameHullsAsQhullOnEveryCandidate) {
+  struct Case {
+    Hand hand;
+    std::vector<int> fingers;
+  };
+  const std::vector<Case> cases = {{default_hand(), {0, 1, 2, 3, 4}},
+                                   {default_hand(), {0, 1}},
+                                   {foldhand::testing::variant_three_phalanges(), {0, 1, 2}},
+                                   {foldhand::testing::variant_six_fingers(), {0, 2, 5}}};
+  for (const auto& c : cases)
+    for (PalmMode pm : {PalmMode::kAdducted, PalmMode::kFolding}) {
+      if (pm == PalmMode::kFolding && !palm_folds(c.hand)) continue;
+      GraspOptions o;
+      o.samples = 1 << 15;  // 4 replicates of 4 blocks
+      GraspOptions off = o;
+      off.reach_pilot_filter = false;
+      const GraspResult with = grasp_analysis(c.hand, {c.fingers, pm}, o);
+      const GraspResult without = grasp_analysis(c.hand, {c.fingers, pm}, off);
+      ASSERT_GT(without.reach_hull_m3, 0);
+      EXPECT_NEAR(with.reach_hull_m3, without.reach_hull_m3, 1e-12 * without.reach_hull_m3);
+      EXPECT_NEAR(with.grasp_hull_m3, without.grasp_hull_m3, 1e-12 * without.reach_hull_m3);
+      EXPECT_NEAR(with.eta, without.eta, 1e-12);
+      ASSERT_EQ(with.eta_replicates.size(), without.eta_replicates.size());
+      for (size_t r = 0; r < with.eta_replicates.size(); ++r)
+        EXPECT_NEAR(with.eta_replicates[r], without.eta_replicates[r], 1e-12) << "replicate " << r;
+      EXPECT_EQ(with.instances, without.instances);
+      EXPECT_EQ(with.reach_voxel_m3, without.reach_voxel_m3);
+      EXPECT_EQ(with.quality.ssv.mean, without.quality.ssv.mean);
+    }
+}

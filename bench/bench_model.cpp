@@ -118,7 +118,7 @@ void workspace_compliant(benchmark::State& state) {
 
 // One workspace block's hull: range(0) compliant index fingertips, uniform postures; range(1) 0 =
 // Qhull on every point, 1 = the first-stage filter then Qhull, 2 = hull_candidates (both stages
-// from 2^17 points) then Qhull. The same polytope each way (tests/model/hull_prefilter_test.cpp).
+// from 2^16 points) then Qhull. The same polytope each way (tests/model/hull_prefilter_test.cpp).
 void block_hull(benchmark::State& state) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index("index"));
@@ -206,7 +206,7 @@ BENCHMARK(workspace_compliant)
     ->Args({1 << 20, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(block_hull)
-    ->ArgsProduct({{1 << 16, 1 << 17, 1 << 18}, {0, 1, 2}})
+    ->ArgsProduct({{1 << 15, 1 << 16, 1 << 17, 1 << 18}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);
 BENCHMARK(palm_equilibrium_ipopt)->Unit(benchmark::kMicrosecond);

@@ -172,9 +172,10 @@ void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
 }
 
 // From this many points on, the second stage pays: it costs ≈ 40 ns a first-stage survivor and
-// the hull of a 16th of the points, and saves Qhull ≈ 1 µs a point it drops. On 2^16-point
-// workspace blocks it breaks even (bench/bench_model.cpp, hull_candidates_*).
-constexpr size_t kStarMinPoints = size_t(1) << 17;
+// the hull of a 16th of the points, and saves Qhull ≈ 1 µs a point it drops. bench_model
+// block_hull (index fingertips, filter + Qhull, first stage alone / both): 2^15 points 5.20 /
+// 5.10 ms (even), 2^16 9.42 / 8.32 ms, 2^17 17.5 / 15.3 ms, 2^18 35.2 / 25.6 ms.
+constexpr size_t kStarMinPoints = size_t(1) << 16;
 
 }  // namespace
 

@@ -124,8 +124,8 @@ TEST(StarInterior, FlatOrTinySetsCertifyNothing) {
 }
 
 TEST(HullPrefilter, TwoStagesGiveQhullsHullOnLargeBlocks) {
-  // From 2^17 points the second stage runs: the same polytope as Qhull on all points and as the
-  // first stage alone, with fewer candidates than the first stage.
+  // From 2^16 points the second stage runs (here 2^17): the same polytope as Qhull on all points
+  // and as the first stage alone, with fewer candidates than the first stage.
   std::mt19937 rng(14);
   for (int kind = 0; kind < 4; ++kind) {
     const auto p = cloud(kind, 1 << 17, rng);

@@ -20,6 +20,18 @@ uint64_t pack(int64_t ix, int64_t iy, int64_t iz) {
 // cells (16 MB of bits) and at most 64 cells per point: O(N + cells) instead of O(N log N).
 constexpr uint64_t kMaxBitmapCells = uint64_t(1) << 27;
 
+// Calls f(i) for every set bit i of the bitmap, in increasing order.
+template <typename F>
+void for_each_set_bit(const std::vector<uint64_t>& bits, F f) {
+  for (size_t w = 0; w < bits.size(); ++w) {
+    uint64_t word = bits[w];
+    while (word != 0) {
+      f(w * 64 + static_cast<uint64_t>(__builtin_ctzll(word)));
+      word &= word - 1;
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<uint64_t> voxel_keys_by_sort(const std::vector<Eigen::Vector3d>& points, double h) {
@@ -75,16 +87,11 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
     bits[idx >> 6] |= uint64_t(1) << (idx & 63);
   }
   std::vector<uint64_t> keys;
-  for (size_t w = 0; w < bits.size(); ++w) {
-    uint64_t word = bits[w];
-    while (word != 0) {
-      const uint64_t idx = w * 64 + static_cast<uint64_t>(__builtin_ctzll(word));
-      word &= word - 1;
-      const uint64_t z = idx % nz, xy = idx / nz;
-      keys.push_back(pack(x0 + static_cast<int64_t>(xy / ny), y0 + static_cast<int64_t>(xy % ny),
-                          z0 + static_cast<int64_t>(z)));
-    }
-  }
+  for_each_set_bit(bits, [&](uint64_t idx) {
+    const uint64_t z = idx % nz, xy = idx / nz;
+    keys.push_back(pack(x0 + static_cast<int64_t>(xy / ny), y0 + static_cast<int64_t>(xy % ny),
+                        z0 + static_cast<int64_t>(z)));
+  });
   return keys;
 }
 
@@ -131,15 +138,10 @@ std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets
     }
   std::vector<uint64_t> keys;
   keys.reserve(total);
-  for (size_t w = 0; w < bits.size(); ++w) {
-    uint64_t word = bits[w];
-    while (word != 0) {
-      const uint64_t idx = w * 64 + static_cast<uint64_t>(__builtin_ctzll(word));
-      word &= word - 1;
-      const uint64_t z = idx % nz, xy = idx / nz;
-      keys.push_back((lo[0] + xy / ny) << 42 | (lo[1] + xy % ny) << 21 | (lo[2] + z));
-    }
-  }
+  for_each_set_bit(bits, [&](uint64_t idx) {
+    const uint64_t z = idx % nz, xy = idx / nz;
+    keys.push_back((lo[0] + xy / ny) << 42 | (lo[1] + xy % ny) << 21 | (lo[2] + z));
+  });
   return keys;
 }
 

@@ -9,22 +9,14 @@
 #include "model/geometry/hull_prefilter.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/workspace/reachable_workspace.hpp"
+#include "tests/support/point_clouds.hpp"
 
 using namespace foldhand::model;
 
 namespace {
+using foldhand::testing::Cloud;
 std::vector<Eigen::Vector3d> cloud(int kind, int n, std::mt19937& rng) {
-  std::normal_distribution<double> nd(0, 1);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Eigen::Vector3d> p;
-  while (static_cast<int>(p.size()) < n) {
-    Eigen::Vector3d v(u(rng), u(rng), u(rng));
-    if (kind == 0 && v.norm() > 1) continue;                        // solid ball
-    if (kind == 2) v = Eigen::Vector3d(nd(rng), nd(rng), nd(rng));  // Gaussian: long tails
-    if (kind == 3) v.z() = 0.3 * v.x() - 0.2 * v.y();               // flat
-    p.push_back(0.05 * v + Eigen::Vector3d(0.01, 0.1, 0.02));       // workspace-sized, off-origin
-  }
-  return p;
+  return foldhand::testing::point_cloud(static_cast<Cloud>(kind), n, rng);  // 0..3: ball … flat
 }
 }  // namespace
 

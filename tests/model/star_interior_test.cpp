@@ -11,6 +11,7 @@
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/hull_prefilter.hpp"
 #include "model/geometry/star_interior.hpp"
+#include "tests/support/point_clouds.hpp"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -48,20 +49,11 @@ double worst_plane(const std::vector<std::array<double, 4>>& planes, const Eigen
   return w;
 }
 
-// kind 0: solid ball; 1: box; 2: Gaussian (long tails); 3: a thin slab (nearly flat, elongated);
-// workspace-sized and off the origin, like fingertip samples.
+// Ball, box, Gaussian and thin slab (tests/support/point_clouds.hpp).
 std::vector<Eigen::Vector3d> cloud(int kind, int n, std::mt19937& rng) {
-  std::normal_distribution<double> nd(0, 1);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Eigen::Vector3d> p;
-  while (static_cast<int>(p.size()) < n) {
-    Eigen::Vector3d v(u(rng), u(rng), u(rng));
-    if (kind == 0 && v.norm() > 1) continue;
-    if (kind == 2) v = Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
-    if (kind == 3) v = Eigen::Vector3d(3 * v.x(), v.y(), 0.01 * v.z());
-    p.push_back(0.05 * v + Eigen::Vector3d(0.01, 0.1, 0.02));
-  }
-  return p;
+  using foldhand::testing::Cloud;
+  const Cloud kinds[] = {Cloud::kBall, Cloud::kBox, Cloud::kGaussian, Cloud::kThinSlab};
+  return foldhand::testing::point_cloud(kinds[kind], n, rng);
 }
 
 }  // namespace

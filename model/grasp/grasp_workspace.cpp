@@ -145,7 +145,10 @@ class PostureTest {
               const PalmTable* palm_table)
       : hand_(hand), cfg_(cfg), opt_(opt), closed_(closed_palm(make_palm_geometry(hand))) {
     const double mu = opt.friction_mu >= 0 ? opt.friction_mu : hand.contact.friction_mu;
-    for (int f : cfg.fingers) chains_.push_back(make_finger_chain(hand, f));
+    for (int f : cfg.fingers) {
+      chains_.push_back(make_finger_chain(hand, f));
+      gamma_c_.push_back(dorsal_contact_angles(hand.fingers[static_cast<size_t>(f)]));
+    }
     if (cfg.palm == PalmMode::kFolding)
       interp_ = std::make_unique<PalmInterpolator>(
           palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
@@ -222,7 +225,8 @@ class PostureTest {
       const Finger& finger = hand_.fingers[static_cast<size_t>(cfg_.fingers[fi])];
       const double* q = sc.qs[fi].data();
       const FingerPose<double>& pose = sc.poses[fi];
-      const FingerStatics st = finger_statics(finger, c, q, pose, opt_.tendon_tension_n);
+      const FingerStatics st =
+          finger_statics(finger, c, q, pose, gamma_c_[fi], opt_.tendon_tension_n);
       bool touches = false;
       for (int k = 0; k < c.n; ++k) {
         if (st.solvable && st.in_contact[k]) {
@@ -268,6 +272,7 @@ class PostureTest {
   const GraspConfiguration& cfg_;
   const GraspOptions& opt_;
   std::vector<FingerChain> chains_;
+  std::vector<DorsalContactAngles> gamma_c_;  // per finger of Ω: constants of its dorsal springs
   PalmState closed_;
   std::unique_ptr<PalmInterpolator> interp_;
   int dims_ = 0;

@@ -54,10 +54,9 @@ namespace detail {
 // One length, one γ_c: the same operations as dorsal_spring_tension(s, γ) · dl/dγ, so the same
 // doubles, without computing the length and the contact angle three times over.
 template <typename T>
-T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
+T dorsal_spring_torque(const DorsalSpring& s, const T& gamma, double gamma_c) {
   using std::sin;
   if (s.rate_n_per_m <= 0) return T(0);
-  const double gamma_c = dorsal_contact_angle(s);
   const T len = dorsal_spring_length(s, gamma, gamma_c);
   const T dl = gamma <= T(gamma_c)
                    ? T(s.anchor_proximal_m * s.anchor_distal_m) * sin(T(s.alpha0_rad) + gamma) / len
@@ -68,14 +67,20 @@ T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
 
 // Torque of the spring about the joint, positive in flexion: −dE/dγ = −T_n · dl/dγ.
 inline double dorsal_spring_torque(const DorsalSpring& s, double gamma) {
-  return detail::dorsal_spring_torque(s, gamma);
+  return detail::dorsal_spring_torque(s, gamma, dorsal_contact_angle(s));
+}
+
+// The same with γ_c = dorsal_contact_angle(s) given (a constant of the spring: callers that
+// evaluate one spring many times compute it once).
+inline double dorsal_spring_torque(const DorsalSpring& s, double gamma, double gamma_c) {
+  return detail::dorsal_spring_torque(s, gamma, gamma_c);
 }
 
 // The same for a non-arithmetic scalar (ceres::Jet: the in-hand equilibrium differentiates it).
 // One implementation for both; arithmetic arguments (int, float) go to the double overload.
 template <typename T>
 requires(!std::is_arithmetic_v<T>) T dorsal_spring_torque(const DorsalSpring& s, const T& gamma) {
-  return detail::dorsal_spring_torque(s, gamma);
+  return detail::dorsal_spring_torque(s, gamma, dorsal_contact_angle(s));
 }
 
 }  // namespace foldhand::model::inline statics

@@ -6,9 +6,23 @@
 
 namespace foldhand::model::inline statics {
 
+DorsalContactAngles dorsal_contact_angles(const Finger& finger) {
+  DorsalContactAngles out{};
+  for (size_t k = 0; k < finger.phalanges.size() && k < out.size(); ++k)
+    out[k] = dorsal_contact_angle(finger.phalanges[k].dorsal);
+  return out;
+}
+
 FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, const double* q,
                              const FingerPose<double>& pose, double tendon_tension_n,
                              double min_force_n) {
+  return finger_statics(finger, chain, q, pose, dorsal_contact_angles(finger), tendon_tension_n,
+                        min_force_n);
+}
+
+FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, const double* q,
+                             const FingerPose<double>& pose, const DorsalContactAngles& gamma_c,
+                             double tendon_tension_n, double min_force_n) {
   FingerStatics s;
   const int n = chain.n;
   s.n = n;
@@ -25,7 +39,8 @@ FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, con
   double det = 1;
   for (int k = 0; k < n; ++k) {
     const Phalanx& p = finger.phalanges[static_cast<size_t>(k)];
-    tau[k] = tendon_tension_n * p.tendon_moment_arm_m + dorsal_spring_torque(p.dorsal, q[2 + k]);
+    tau[k] = tendon_tension_n * p.tendon_moment_arm_m +
+             dorsal_spring_torque(p.dorsal, q[2 + k], gamma_c[static_cast<size_t>(k)]);
     s.joint_torque[k] = tau[k];
     const Eigen::Vector3d along = pose.rotation[k].col(1);
     for (int j = 0; j <= k; ++j) jc[k][j] = along.dot(pose.contact[k] - pose.joint[j]);

@@ -26,6 +26,16 @@ FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, con
                              const FingerPose<double>& pose, double tendon_tension_n,
                              double min_force_n = 1e-6);
 
+// γ_c of each phalanx's dorsal spring (dorsal_spring.hpp: two acos each, constant for a finger).
+using DorsalContactAngles = std::array<double, kMaxPhalanges>;
+DorsalContactAngles dorsal_contact_angles(const Finger& finger);
+
+// The same statics with the contact angles computed once per finger by the caller (the grasp
+// analysis' posture loop): the same operations, so the same doubles.
+FingerStatics finger_statics(const Finger& finger, const FingerChain& chain, const double* q,
+                             const FingerPose<double>& pose, const DorsalContactAngles& gamma_c,
+                             double tendon_tension_n, double min_force_n = 1e-6);
+
 // Distribution of the base-spring torque over the contacts (Sec. III.A):
 //   λ_n = ‖F_n × R_n‖ / Σ_j ‖F_j × R_j‖, R_n = contact − object centre.
 // Returns zeros where no contact carries a moment.

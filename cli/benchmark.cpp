@@ -23,6 +23,7 @@ struct BenchmarkCli {
   int repeats = 3;
   uint64_t seed = 1;
   double palm_release = 0.5;
+  int threads = 0;
   bool quick = false, no_files = false;
 };
 
@@ -41,6 +42,8 @@ void run(const BenchmarkCli& o) {
   opt.palm_release_fraction = o.palm_release;
   if (o.quick) opt.protocol = bm::GraspProtocol::quick();
   opt.keep_traces = !o.no_files;
+  if (o.threads < 0) throw InputError("", 0, "--threads", "expected 0 (all cores) or more");
+  opt.threads = o.threads;
   opt.progress = [](const std::string& cell) {
     std::cerr << "foldhand benchmark grasp: " << cell << " ..." << std::endl;
   };
@@ -86,6 +89,10 @@ cli::Command reg("benchmark", 56, [](CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--quick", o->quick,
               "Short protocol (1 s stage windows instead of the paper's 2 s): a smoke run");
+  c->add_option("--threads", o->threads,
+                "Objects simulated side by side, one thread each (0: all cores); the results do "
+                "not depend on it")
+      ->capture_default_str();
   c->add_flag("--no-run-files", o->no_files, "Write the tables only (no plots, traces, scenes)");
   c->add_option("--out", o->out, "Output folder")->required();
   c->callback([o] { run(*o); });

@@ -3,12 +3,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <sstream>
 
 #include "model/io/atomic_file.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/io/text_format.hpp"
+#include "model/util/parallel_for.hpp"
 #include "studies/benchmark/grasp_benchmark.hpp"
 
 namespace foldhand::studies::benchmark {
@@ -238,8 +240,9 @@ std::string benchmark_markdown(const GraspBenchmarkResult& r) {
 
 std::string timing_markdown(const GraspBenchmarkResult& r) {
   std::ostringstream s;
-  s << "# Grasp benchmark wall time\n\nSingle-threaded MuJoCo, " << r.options.repeats
-    << " run(s) a cell; total " << fmt("%.1f", r.wall_s) << " s (including the hand's export).\n\n"
+  s << "# Grasp benchmark wall time\n\nMuJoCo, each object on one thread (objects side by side), "
+    << r.options.repeats << " run(s) a cell; total " << fmt("%.1f", r.wall_s)
+    << " s (including the hand's export).\n\n"
     << "| object | configuration | palm | runs | wall s | s per run |\n|---|---|---|---|---|---|\n";
   for (const auto& c : r.cells) {
     if (!c.not_applicable.empty()) continue;
@@ -248,6 +251,42 @@ std::string timing_markdown(const GraspBenchmarkResult& r) {
       << fmt("%.2f", c.wall_s / std::max<size_t>(1, c.runs.size())) << " |\n";
   }
   return s.str();
+}
+
+// One run's scene, trace and displacement plot.
+void write_run_files(const BenchmarkCell& c, const RunResult& run, const std::string& dir,
+                     double fall_mm) {
+  const std::string id = run_id(c, run.repeat);
+  if (!run.scene_xml.empty()) io::write_file_atomic(dir + "/scenes/" + id + ".xml", run.scene_xml);
+  if (run.trace.empty()) return;
+  std::string dat =
+      "# t_s displacement_mm rotation_deg (object in the hand frame, from its "
+      "pose at the lift)\n";
+  for (const auto& tp : run.trace)
+    dat += fmt("%.3f", tp.t_s) + " " + fmt("%.4f", tp.displacement_mm) + " " +
+           fmt("%.4f", tp.rotation_deg) + "\n";
+  io::write_file_atomic(dir + "/traces/" + id + ".dat", dat);
+  std::string script =
+      "set title " +
+      io::gnuplot_quote(c.object + " " + c.config_label + " " + palm_letter(c.palm) + ", repeat " +
+                        std::to_string(run.repeat) + ": " + std::to_string(run.total) + " points") +
+      "\nset xlabel 'time (s)'\nset ylabel 'object displacement in the "
+      "hand (mm)'\nset y2label 'object rotation in the hand (deg)'\n"
+      "set ytics nomirror\nset y2tics\nset key top left\nset grid\n";
+  const char* names[3] = {"grasp", "shake x", "shake y"};
+  for (int k = 0; k < 3; ++k) {
+    const double ts = run.stage_start_s[static_cast<size_t>(k)];
+    script += "set arrow from " + fmt("%.3f", ts) + ", graph 0 to " + fmt("%.3f", ts) +
+              ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label " +
+              io::gnuplot_quote(std::string(names[k]) + ": " +
+                                std::to_string(run.stages[static_cast<size_t>(k)].score)) +
+              " at " + fmt("%.3f", ts + 0.05) + ", graph 0.95\n";
+  }
+  script +=
+      "plot 'trace.dat' using 1:2 with lines lw 2 title 'displacement (mm)', "
+      "'trace.dat' using 1:3 axes x1y2 with lines lw 1 title 'rotation (deg)', " +
+      fmt("%g", fall_mm) + " with lines dt 3 lc rgb 'red' title 'dropped beyond'\n";
+  io::render_png(dir + "/plots/" + id + ".png", script, {{"trace.dat", dat}}, 900, 560);
 }
 
 void write_benchmark(const GraspBenchmarkResult& r, const std::string& dir,
@@ -259,47 +298,29 @@ void write_benchmark(const GraspBenchmarkResult& r, const std::string& dir,
     return j.dump(2) + "\n";
   };
   // Plots first: a failing gnuplot stops the command before the tables claim a complete run.
-  const double fall_mm = r.options.thresholds.fall_mm;
+  // One gnuplot process a run, side by side on the benchmark's threads (each run writes its own
+  // files; the first failure in run order is the one reported).
+  std::vector<std::pair<const BenchmarkCell*, const RunResult*>> runs;
   for (const auto& c : r.cells)
-    for (const auto& run : c.runs) {
-      const std::string id = run_id(c, run.repeat);
-      if (!run.scene_xml.empty()) {
-        io::make_directories(dir + "/scenes");
-        io::write_file_atomic(dir + "/scenes/" + id + ".xml", run.scene_xml);
-      }
-      if (run.trace.empty()) continue;
-      std::string dat =
-          "# t_s displacement_mm rotation_deg (object in the hand frame, from its "
-          "pose at the lift)\n";
-      for (const auto& tp : run.trace)
-        dat += fmt("%.3f", tp.t_s) + " " + fmt("%.4f", tp.displacement_mm) + " " +
-               fmt("%.4f", tp.rotation_deg) + "\n";
-      io::make_directories(dir + "/traces");
-      io::make_directories(dir + "/plots");
-      io::write_file_atomic(dir + "/traces/" + id + ".dat", dat);
-      std::string script =
-          "set title " +
-          io::gnuplot_quote(c.object + " " + c.config_label + " " + palm_letter(c.palm) +
-                            ", repeat " + std::to_string(run.repeat) + ": " +
-                            std::to_string(run.total) + " points") +
-          "\nset xlabel 'time (s)'\nset ylabel 'object displacement in the "
-          "hand (mm)'\nset y2label 'object rotation in the hand (deg)'\n"
-          "set ytics nomirror\nset y2tics\nset key top left\nset grid\n";
-      const char* names[3] = {"grasp", "shake x", "shake y"};
-      for (int k = 0; k < 3; ++k) {
-        const double ts = run.stage_start_s[static_cast<size_t>(k)];
-        script += "set arrow from " + fmt("%.3f", ts) + ", graph 0 to " + fmt("%.3f", ts) +
-                  ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label " +
-                  io::gnuplot_quote(std::string(names[k]) + ": " +
-                                    std::to_string(run.stages[static_cast<size_t>(k)].score)) +
-                  " at " + fmt("%.3f", ts + 0.05) + ", graph 0.95\n";
-      }
-      script +=
-          "plot 'trace.dat' using 1:2 with lines lw 2 title 'displacement (mm)', "
-          "'trace.dat' using 1:3 axes x1y2 with lines lw 1 title 'rotation (deg)', " +
-          fmt("%g", fall_mm) + " with lines dt 3 lc rgb 'red' title 'dropped beyond'\n";
-      io::render_png(dir + "/plots/" + id + ".png", script, {{"trace.dat", dat}}, 900, 560);
-    }
+    for (const auto& run : c.runs) runs.emplace_back(&c, &run);
+  bool scenes = false, traces = false;  // the folders only when something goes in them
+  for (const auto& [c, run] : runs)
+    scenes = scenes || !run->scene_xml.empty(), traces = traces || !run->trace.empty();
+  if (scenes) io::make_directories(dir + "/scenes");
+  if (traces) io::make_directories(dir + "/traces");
+  if (traces) io::make_directories(dir + "/plots");
+  std::vector<std::exception_ptr> failed(runs.size());
+  model::parallel_for(
+      static_cast<int>(runs.size()), model::resolve_threads(r.options.threads), [&](int i) {
+        try {
+          write_run_files(*runs[static_cast<size_t>(i)].first, *runs[static_cast<size_t>(i)].second,
+                          dir, r.options.thresholds.fall_mm);
+        } catch (...) {
+          failed[static_cast<size_t>(i)] = std::current_exception();
+        }
+      });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   io::write_file_atomic(dir + "/benchmark.json", with_provenance(benchmark_json(r)));
   io::write_file_atomic(dir + "/table2.json", with_provenance(score_table_json(r)));
   io::write_file_atomic(dir + "/table2.md", benchmark_markdown(r));

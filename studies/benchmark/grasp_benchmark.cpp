@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include "model/export/export_hand.hpp"
@@ -20,6 +22,7 @@
 #include "model/io/text_format.hpp"
 #include "model/palm/palm_folds.hpp"
 #include "model/util/angle.hpp"
+#include "model/util/parallel_for.hpp"
 #include "studies/benchmark/benchmark_scene.hpp"
 #include "studies/benchmark/mujoco_sim.hpp"
 
@@ -338,6 +341,66 @@ std::optional<double> paper_score(const std::string& object, const std::vector<s
   return std::nullopt;
 }
 
+// A column of the score table: a configuration, or why the hand cannot take it.
+struct Column {
+  std::string label;
+  std::vector<int> fingers;
+  std::vector<std::string> names;
+  std::string not_applicable;
+};
+
+// Object oi's cells (every column, U then F, its repeats) on its own simulation, in order.
+std::vector<BenchmarkCell> object_cells_of(size_t oi, const std::vector<Column>& cols, Sim& sim,
+                                           const std::vector<FingerIds>& fids,
+                                           const model::Hand& hand, const HandParts& hp, double mu,
+                                           const GraspBenchmarkOptions& options,
+                                           std::mutex& progress_mutex) {
+  using model::grasp::PalmMode;
+  std::vector<BenchmarkCell> out;
+  const BenchmarkObject& obj = options.objects[oi];
+  for (size_t ci = 0; ci < cols.size(); ++ci) {
+    const Column& col = cols[ci];
+    for (PalmMode pm : {PalmMode::kAdducted, PalmMode::kFolding}) {
+      BenchmarkCell cell;
+      cell.object = obj.name;
+      cell.config_label = col.label;
+      cell.fingers = col.fingers;
+      cell.palm = pm;
+      cell.paper_score = paper_score(obj.name, col.names, pm);
+      cell.not_applicable = col.not_applicable;
+      if (cell.not_applicable.empty())
+        cell.not_applicable = model::grasp::configuration_not_applicable({col.fingers, pm}, hand);
+      const char* pl = pm == PalmMode::kAdducted ? "U" : "F";
+      if (!cell.not_applicable.empty()) {
+        out.push_back(cell);
+        continue;
+      }
+      if (options.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(obj.name + " " + col.label + " " + pl);
+      }
+      const auto t0 = Clock::now();
+      double sum = 0;
+      for (int rep = 1; rep <= options.repeats; ++rep) {
+        // The same perturbations for U and F: the pair differs in the palm only.
+        const uint64_t key = splitmix(oi * 1000003ull + ci);
+        const std::string comment = "Object " + obj.name + ", configuration " + col.label +
+                                    ", palm " + pl + ", repeat " + std::to_string(rep) + ", seed " +
+                                    std::to_string(options.seed) +
+                                    "; keyframe 'start' is this run's start pose.";
+        RunResult run =
+            simulate_run(sim, fids, col.fingers, pm, obj, options, rep, key, hp, mu, comment);
+        sum += run.total;
+        cell.runs.push_back(std::move(run));
+      }
+      cell.mean_score = sum / options.repeats;
+      cell.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      out.push_back(std::move(cell));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 GraspProtocol GraspProtocol::quick() {
@@ -366,12 +429,6 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
   res.options.progress = nullptr;
 
   // Columns: the paper's set by finger name (n/a when the hand lacks one), or the caller's.
-  struct Column {
-    std::string label;
-    std::vector<int> fingers;
-    std::vector<std::string> names;
-    std::string not_applicable;
-  };
   std::vector<Column> cols;
   if (options.configs.empty()) {
     for (size_t c = 0; c < paper_configs().size(); ++c) {
@@ -415,50 +472,35 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
   const HandParts hp = split_hand_mjcf(exported.text);
   const double mu = hand.contact.friction_mu;
 
-  for (size_t oi = 0; oi < options.objects.size(); ++oi) {
-    const BenchmarkObject& obj = options.objects[oi];
+  // One MuJoCo model and data per object, loaded here one after the other (the XML compiler is
+  // not known to be thread-safe); stepping separate models in parallel is.
+  const size_t n_objects = options.objects.size();
+  std::vector<Sim> sims;
+  std::vector<std::vector<FingerIds>> object_fids;
+  for (const BenchmarkObject& obj : options.objects) {
     const Eigen::Vector3d o(0, 0, half_height(obj) + 5e-4);
-    Sim sim =
-        make_sim(scene_xml(hp, obj, mu, options.protocol, o, object_rest_quat(obj, 0), "", {}));
-    const std::vector<FingerIds> fids = finger_ids(sim, hand);
-    for (size_t ci = 0; ci < cols.size(); ++ci) {
-      const Column& col = cols[ci];
-      for (PalmMode pm : {PalmMode::kAdducted, PalmMode::kFolding}) {
-        BenchmarkCell cell;
-        cell.object = obj.name;
-        cell.config_label = col.label;
-        cell.fingers = col.fingers;
-        cell.palm = pm;
-        cell.paper_score = paper_score(obj.name, col.names, pm);
-        cell.not_applicable = col.not_applicable;
-        if (cell.not_applicable.empty())
-          cell.not_applicable = model::grasp::configuration_not_applicable({col.fingers, pm}, hand);
-        const char* pl = pm == PalmMode::kAdducted ? "U" : "F";
-        if (!cell.not_applicable.empty()) {
-          res.cells.push_back(cell);
-          continue;
-        }
-        if (options.progress) options.progress(obj.name + " " + col.label + " " + pl);
-        const auto t0 = Clock::now();
-        double sum = 0;
-        for (int rep = 1; rep <= options.repeats; ++rep) {
-          // The same perturbations for U and F: the pair differs in the palm only.
-          const uint64_t key = splitmix(oi * 1000003ull + ci);
-          const std::string comment = "Object " + obj.name + ", configuration " + col.label +
-                                      ", palm " + pl + ", repeat " + std::to_string(rep) +
-                                      ", seed " + std::to_string(options.seed) +
-                                      "; keyframe 'start' is this run's start pose.";
-          RunResult run =
-              simulate_run(sim, fids, col.fingers, pm, obj, options, rep, key, hp, mu, comment);
-          sum += run.total;
-          cell.runs.push_back(std::move(run));
-        }
-        cell.mean_score = sum / options.repeats;
-        cell.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-        res.cells.push_back(std::move(cell));
-      }
-    }
+    sims.push_back(
+        make_sim(scene_xml(hp, obj, mu, options.protocol, o, object_rest_quat(obj, 0), "", {})));
+    object_fids.push_back(finger_ids(sims.back(), hand));
   }
+  std::vector<std::vector<BenchmarkCell>> object_cells(n_objects);
+  std::vector<std::exception_ptr> failed(n_objects);
+  std::mutex progress_mutex;
+  const auto run_object = [&](int index) {
+    const auto oi = static_cast<size_t>(index);
+    try {
+      object_cells[oi] = object_cells_of(oi, cols, sims[oi], object_fids[oi], hand, hp, mu, options,
+                                         progress_mutex);
+    } catch (...) {
+      failed[oi] = std::current_exception();
+    }
+  };
+  model::parallel_for(static_cast<int>(n_objects), model::resolve_threads(options.threads),
+                      run_object);
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  for (auto& cells : object_cells)
+    for (auto& cell : cells) res.cells.push_back(std::move(cell));
   res.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;
 }

@@ -105,6 +105,9 @@ struct GraspBenchmarkOptions {
   double perturb_mm = 3;
   double perturb_yaw_deg = 10;
   bool keep_traces = true;  // the displacement traces (plots) and scene files of every run
+  // Objects run side by side, one thread each (0: all cores). Each has its own MuJoCo model and
+  // data and runs its cells in the same order, so the results do not depend on it.
+  int threads = 0;
   std::function<void(const std::string&)> progress;  // called before each cell
 };
 

@@ -1,16 +1,11 @@
 #include "model/geometry/hull_prefilter.hpp"
 
-#include "model/geometry/star_interior.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <memory>
 
-extern "C" {
-#include <libqhull_r/qhull_ra.h>
-}
+#include "model/geometry/qhull_run.hpp"
+#include "model/geometry/star_interior.hpp"
 
 namespace foldhand::model::inline geometry {
 namespace {
@@ -41,25 +36,16 @@ struct Plane {
 };
 
 // Facet planes of the hull of `pts` by Qhull; empty when the hull is flat.
-std::vector<Plane> hull_planes(std::vector<Eigen::Vector3d> pts) {
+std::vector<Plane> hull_planes(const std::vector<Eigen::Vector3d>& pts) {
   std::vector<Plane> planes;
-  std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, devnull.get());
-  char options[] = "qhull Qt";
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(pts.size()), pts.front().data(), False,
-                                options, nullptr, devnull.get());
-  if (code == 0) {
-    facetT* facet;
-    FORALLfacets {
-      planes.push_back(
-          {Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]), facet->offset});
-    }
+  QhullRun run(pts, "qhull Qt");
+  if (!run.ok()) return planes;
+  qhT* qh = run.qh();
+  facetT* facet;
+  FORALLfacets {
+    planes.push_back(
+        {Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]), facet->offset});
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
   return planes;
 }
 

@@ -4,13 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <memory>
 #include <utility>
 
-extern "C" {
-#include <libqhull_r/qhull_ra.h>
-}
+#include "model/geometry/qhull_run.hpp"
 
 namespace foldhand::model::inline geometry {
 namespace {
@@ -34,42 +30,27 @@ struct QhullFacets {
 QhullFacets triangulated_hull(const std::vector<Eigen::Vector3d>& points) {
   QhullFacets out;
   if (points.size() < 4) return out;
-  std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, devnull.get());
-  char options[] = "qhull Qt";
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(points.size()),
-                                const_cast<coordT*>(points.front().data()), False, options, nullptr,
-                                devnull.get());
-  if (code == 0) {
-    facetT* facet;
-    vertexT* vertex;
-    vertexT** vertexp;
-    FORALLfacets {
-      std::array<Eigen::Vector3d, 3> t;
-      int k = 0;
-      FOREACHvertex_(facet->vertices) {
-        if (k < 3) t[static_cast<size_t>(k)] = Eigen::Map<const Eigen::Vector3d>(vertex->point);
-        ++k;
-      }
-      if (k != 3) {  // "Qt" makes every facet simplicial; anything else is not used
-        out = {};
-        break;
-      }
-      out.triangles.push_back(t);
-      out.planes.emplace_back(Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]),
-                              facet->offset);
+  QhullRun run(points, "qhull Qt");
+  if (!run.ok()) return out;
+  qhT* qh = run.qh();
+  facetT* facet;
+  vertexT* vertex;
+  vertexT** vertexp;
+  FORALLfacets {
+    std::array<Eigen::Vector3d, 3> t;
+    int k = 0;
+    FOREACHvertex_(facet->vertices) {
+      if (k < 3) t[static_cast<size_t>(k)] = Eigen::Map<const Eigen::Vector3d>(vertex->point);
+      ++k;
     }
-    if (!out.triangles.empty()) {
-      FORALLvertices {
-        out.vertices.emplace_back(Eigen::Map<const Eigen::Vector3d>(vertex->point));
-      }
-    }
+    if (k != 3) return {};  // "Qt" makes every facet simplicial; anything else is not used
+    out.triangles.push_back(t);
+    out.planes.emplace_back(Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]),
+                            facet->offset);
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
+  FORALLvertices {
+    out.vertices.emplace_back(Eigen::Map<const Eigen::Vector3d>(vertex->point));
+  }
   return out;
 }
 

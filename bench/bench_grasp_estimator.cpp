@@ -27,6 +27,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <vector>
 
@@ -53,7 +54,9 @@ const PalmTable& table() {
 void table1_1e5(benchmark::State& state) {
   studies::Table1Options o;
   o.grasp.samples = 100000;
-  o.grasp.estimator = state.range(0) == 2 ? GraspEstimator::kAdaptive : GraspEstimator::kPlain;
+  o.grasp.estimator = state.range(0) == 2   ? GraspEstimator::kAdaptive
+                      : state.range(0) == 3 ? GraspEstimator::kRefined
+                                            : GraspEstimator::kPlain;
   if (state.range(0) == 0) o.grasp.prefilter_iterations = -1;
   o.grasp.threads = static_cast<int>(state.range(1));
   table();
@@ -73,6 +76,7 @@ BENCHMARK(table1_1e5)
     ->Args({0, 2})
     ->Args({1, 2})
     ->Args({2, 2})
+    ->Args({3, 2})
     ->Args({0, 1})
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond)
@@ -97,9 +101,11 @@ void estimator_efficiency(benchmark::State& state, std::vector<int> fingers, Pal
   const int mode = static_cast<int>(state.range(0));
   const int seeds = static_cast<int>(state.range(1));
   GraspOptions o;
-  o.samples = 100000;
+  o.samples = state.range(2) > 0 ? static_cast<uint64_t>(state.range(2)) * 1000 : 100000;
   o.threads = 1;
-  o.estimator = mode == 2 ? GraspEstimator::kAdaptive : GraspEstimator::kPlain;
+  o.estimator = mode == 2   ? GraspEstimator::kAdaptive
+                : mode == 3 ? GraspEstimator::kRefined
+                            : GraspEstimator::kPlain;
   if (mode == 0) o.prefilter_iterations = -1;
   table();
   Moments eta, mssv, mvm, inst;
@@ -132,25 +138,37 @@ void estimator_efficiency(benchmark::State& state, std::vector<int> fingers, Pal
 }  // namespace
 
 BENCHMARK_CAPTURE(estimator_efficiency, five_F, std::vector<int>{0, 1, 2, 3, 4}, PalmMode::kFolding)
-    ->ArgNames({"mode", "seeds"})
-    ->Args({0, 8})
-    ->Args({1, 8})
-    ->Args({2, 8})
+    ->ArgNames({"mode", "seeds", "ksamples"})
+    ->Args({0, 8, 100})
+    ->Args({1, 8, 100})
+    ->Args({2, 8, 100})
+    ->Args({3, 8, 100})
+    ->Args({1, 8, 400})
+    ->Args({3, 8, 400})
+    ->Args({1, 8, 1600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(estimator_efficiency, thumb_index_middle_U, std::vector<int>{0, 1, 2},
                   PalmMode::kAdducted)
-    ->ArgNames({"mode", "seeds"})
-    ->Args({0, 8})
-    ->Args({1, 8})
-    ->Args({2, 8})
+    ->ArgNames({"mode", "seeds", "ksamples"})
+    ->Args({0, 8, 100})
+    ->Args({1, 8, 100})
+    ->Args({2, 8, 100})
+    ->Args({3, 8, 100})
+    ->Args({1, 8, 400})
+    ->Args({3, 8, 400})
+    ->Args({1, 8, 1600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(estimator_efficiency, thumb_little_F, std::vector<int>{0, 4}, PalmMode::kFolding)
-    ->ArgNames({"mode", "seeds"})
-    ->Args({0, 8})
-    ->Args({1, 8})
-    ->Args({2, 8})
+    ->ArgNames({"mode", "seeds", "ksamples"})
+    ->Args({0, 8, 100})
+    ->Args({1, 8, 100})
+    ->Args({2, 8, 100})
+    ->Args({3, 8, 100})
+    ->Args({1, 8, 400})
+    ->Args({3, 8, 400})
+    ->Args({1, 8, 1600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

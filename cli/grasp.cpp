@@ -11,7 +11,7 @@ namespace {
 using namespace foldhand;
 
 struct GraspCli {
-  std::string hand, config = "1,2,3", palm = "adducted", sampler = "sobol";
+  std::string hand, config = "1,2,3", palm = "adducted", sampler = "sobol", estimator = "plain";
   model::grasp::GraspOptions options;
   bool json = false;
 };
@@ -23,6 +23,7 @@ void run(const GraspCli& o) {
   cfg.palm = model::grasp::parse_palm_mode(o.palm);
   model::grasp::GraspOptions opt = o.options;
   opt.sampler = model::parse_sampler_kind(o.sampler);
+  opt.estimator = model::grasp::parse_grasp_estimator(o.estimator);
   const auto r = model::grasp::grasp_analysis(in.hand, cfg, opt);
   if (o.json) {
     auto j = cli::grasp_result_json(r);
@@ -45,7 +46,15 @@ void run(const GraspCli& o) {
       r.grasp_hull_m3 * 1e6, r.reach_hull_m3 * 1e6, r.quality.ssv.mean, r.quality.ssv.p10,
       r.quality.ssv.p50, r.quality.ssv.p90, r.quality.vm.mean, r.quality.vm.p10, r.quality.vm.p50,
       r.quality.vm.p90);
-  cli::emit(std::string(buf) + "  (G in metres; ± one standard error over replicates)\n");
+  std::string text(buf);
+  if (opt.estimator == model::grasp::GraspEstimator::kRefined) {
+    std::snprintf(buf, sizeof buf,
+                  "  refined    %llu more postures tested near P's hull, %llu more grasps in P\n",
+                  static_cast<unsigned long long>(r.tested - r.samples),
+                  static_cast<unsigned long long>(r.refined_instances));
+    text += buf;
+  }
+  cli::emit(text + "  (G in metres; ± one standard error over replicates)\n");
 }
 
 cli::Command reg("grasp", 50, [](CLI::App& app) {
@@ -63,6 +72,12 @@ cli::Command reg("grasp", 50, [](CLI::App& app) {
   c->add_option("--seed", o->options.seed, "Seed")->capture_default_str();
   c->add_option("--sampler", o->sampler)->check(CLI::IsMember({"sobol", "random"}));
   c->add_option("--replicates", o->options.replicates)->check(CLI::Range(1, 64));
+  c->add_option("--estimator", o->estimator,
+                "plain: every posture uniform; refined: the same, then more postures near the "
+                "grasping workspace's hull for eta (MSSV and MVM from the uniform ones); "
+                "adaptive: importance sampling")
+      ->check(CLI::IsMember({"plain", "refined", "adaptive"}))
+      ->capture_default_str();
   c->add_option("--tendon-tension-n", o->options.tendon_tension_n, "Nominal flexor tension")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

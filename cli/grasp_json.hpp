@@ -26,6 +26,12 @@ inline nlohmann::ordered_json grasp_result_json(const model::grasp::GraspResult&
   j["replicates"] = r.options.replicates;
   j["tendon_tension_n"] = r.options.tendon_tension_n;
   j["instances"] = r.instances;
+  if (r.options.estimator != model::grasp::GraspEstimator::kPlain) {
+    j["estimator"] = model::grasp::grasp_estimator_name(r.options.estimator);
+    j["tested"] = r.tested;
+  }
+  if (r.options.estimator == model::grasp::GraspEstimator::kRefined)
+    j["refined_instances"] = r.refined_instances;
   j["eta"] = r.eta;
   j["eta_se"] = r.eta_se;
   j["eta_voxel"] = r.eta_voxel;

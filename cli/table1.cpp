@@ -20,12 +20,14 @@ struct Table1Cli {
   std::string hand, out;
   std::vector<std::string> configs;
   studies::Table1Options options;
+  std::string estimator = "plain";
   bool json = false;
 };
 
 void run(const Table1Cli& o) {
   const cli::HandInput in = cli::load_hand_input(o.hand);
   studies::Table1Options opt = o.options;
+  opt.grasp.estimator = model::grasp::parse_grasp_estimator(o.estimator);
   for (const auto& c : o.configs)
     opt.extra_configs.push_back(model::grasp::parse_finger_list(c, in.hand, "--config"));
   opt.progress = [](const std::string& cell) {
@@ -41,6 +43,8 @@ void run(const Table1Cli& o) {
   j["samples"] = opt.grasp.samples;
   j["seed"] = opt.grasp.seed;
   j["tendon_tension_n"] = opt.grasp.tendon_tension_n;
+  if (opt.grasp.estimator != model::grasp::GraspEstimator::kPlain)
+    j["estimator"] = model::grasp::grasp_estimator_name(opt.grasp.estimator);
   j["units"] = "grasp matrix in metres";
   const auto body = studies::table1_json(t);
   for (const auto& [k, v] : body.items()) j[k] = v;
@@ -68,6 +72,11 @@ cli::Command reg("table1", 51, [](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   c->add_option("--min-instances", o->options.min_instances,
                 "Grasp instances a cell needs before its trend comparisons count")
+      ->capture_default_str();
+  c->add_option("--estimator", o->estimator,
+                "eta's estimator: plain, or refined (more postures near the grasping "
+                "workspace's hull; MSSV and MVM unchanged); see `grasp --help`")
+      ->check(CLI::IsMember({"plain", "refined", "adaptive"}))
       ->capture_default_str();
   c->add_option("--threads", o->options.grasp.threads)->check(CLI::Range(0, 256));
   c->add_option("--out", o->out, "Also write table1.json and table1.md here");

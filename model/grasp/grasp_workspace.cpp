@@ -29,9 +29,12 @@ namespace {
 struct BlockResult {
   std::vector<Eigen::Vector3d> grasp_points, reach_points;
   std::vector<uint64_t> reach_voxels;  // of every contact candidate, before the hull reduction
-  std::vector<double> found_u;         // unit-cube coordinates of the grasps (adaptive centres)
+  std::vector<double>
+      found_u;  // unit-cube coordinates of the grasps (adaptive, refined estimators)
+  std::vector<uint32_t> found_points_end;  // per grasp: end of its contacts in grasp_points
   QualityAccumulator quality;
   uint64_t instances = 0;
+  uint64_t refined_instances = 0;  // grasps of the refined estimator's rounds (P only)
   uint64_t prefilter_rejected = 0, prefilter_false_rejections = 0;
 };
 
@@ -57,12 +60,21 @@ double hull_volume(const std::vector<Eigen::Vector3d>& pts) {
 GraspEstimator parse_grasp_estimator(const std::string& name) {
   if (name == "plain") return GraspEstimator::kPlain;
   if (name == "adaptive") return GraspEstimator::kAdaptive;
+  if (name == "refined") return GraspEstimator::kRefined;
   throw std::invalid_argument("unknown grasp estimator '" + name +
-                              "' (expected plain or adaptive)");
+                              "' (expected plain, adaptive or refined)");
 }
 
 const char* grasp_estimator_name(GraspEstimator e) {
-  return e == GraspEstimator::kPlain ? "plain" : "adaptive";
+  switch (e) {
+    case GraspEstimator::kPlain:
+      return "plain";
+    case GraspEstimator::kAdaptive:
+      return "adaptive";
+    case GraspEstimator::kRefined:
+      return "refined";
+  }
+  return "plain";
 }
 
 namespace {
@@ -125,11 +137,18 @@ void check_grasp_options(const Hand& hand, const GraspConfiguration& cfg, const 
     throw std::invalid_argument(
         "grasp: adaptive estimator needs explore_fraction in (0, 1], adaptive_fraction >= 0, "
         "adaptive_rounds >= 1, kernel_half_width > 0 and defensive_fraction in (0, 1]");
+  if (opt.estimator == GraspEstimator::kRefined &&
+      (!(opt.refine_fraction >= 0) || opt.refine_rounds < 1 ||
+       !(opt.refine_half_width > 0 && opt.refine_half_width <= 1)))
+    throw std::invalid_argument(
+        "grasp: refined estimator needs refine_fraction >= 0, refine_rounds >= 1 and "
+        "refine_half_width in (0, 1]");
 }
 
 // One posture u ∈ [0,1)^dims: its contact candidates go to `reach` (when given, V_r); with `test`
 // the statics and the wrench balance decide whether it is a grasp instance, which is then
-// recorded in `out` with importance weight `weight(u)`.
+// recorded in `out`: its contacts always (P), with `counted` also as an instance with importance
+// weight `weight(u)` (the refined estimator's rounds add to P only).
 class PostureTest {
  public:
   struct Scratch {
@@ -171,24 +190,28 @@ class PostureTest {
 
   template <typename Weight>
   void operator()(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach, bool test,
-                  BlockResult& out, Weight&& weight) const {
+                  BlockResult& out, Weight&& weight, bool counted = true) const {
     pose_fingers(sc, ui, reach);
     if (!test) return;
     Eigen::Vector3d center;
     if (!balanced(sc, center, out)) return;
+    for (const auto& lc : sc.contacts) out.grasp_points.push_back(lc.position_m);
+    if (opt_.estimator != GraspEstimator::kPlain) {
+      out.found_u.insert(out.found_u.end(), ui, ui + dims_);
+      out.found_points_end.push_back(static_cast<uint32_t>(out.grasp_points.size()));
+    }
+    if (!counted) {
+      ++out.refined_instances;
+      return;
+    }
     ++out.instances;
     sc.cs.clear();
-    for (const auto& lc : sc.contacts) {
-      sc.cs.push_back({lc.position_m, lc.normal});
-      out.grasp_points.push_back(lc.position_m);
-    }
+    for (const auto& lc : sc.contacts) sc.cs.push_back({lc.position_m, lc.normal});
     const double w = weight(ui);
     if (opt_.compute_epsilon)
       out.quality.add(evaluate_grasp_quality(sc.cs, center, qopt_), w);
     else
       out.quality.add(grasp_matrix_metrics(sc.cs, center), w);
-    if (opt_.estimator == GraspEstimator::kAdaptive)
-      out.found_u.insert(out.found_u.end(), ui, ui + dims_);
   }
 
  private:
@@ -428,11 +451,111 @@ std::vector<std::vector<BlockResult>> adaptive_rounds(const PostureTest& test,
   return rounds;
 }
 
+// The refined estimator's seeds in replicate r: the grasps found so far (uniform blocks, then
+// earlier rounds) with a contact point among the vertices of the hull of the replicate's grasp
+// points, as unit-cube coordinates. Those are the grasps whose neighbourhoods can push P's hull
+// outwards; a grasp all of whose contacts are inside the hull cannot move it by a small step as
+// much. When the points span no volume every grasp is a seed.
+std::vector<double> boundary_seeds(const std::vector<const BlockResult*>& parts, int dims) {
+  std::vector<Eigen::Vector3d> pts;
+  for (const BlockResult* b : parts)
+    pts.insert(pts.end(), b->grasp_points.begin(), b->grasp_points.end());
+  std::vector<std::array<double, 3>> vertices;
+  if (pts.size() >= 4) {
+    const ConvexHull3 h = convex_hull_3d(pts);
+    if (!h.degenerate)
+      for (const auto& v : h.vertices) vertices.push_back({v.x(), v.y(), v.z()});
+  }
+  std::sort(vertices.begin(), vertices.end());
+  const auto on_hull = [&](const Eigen::Vector3d& p) {
+    return std::binary_search(vertices.begin(), vertices.end(),
+                              std::array<double, 3>{p.x(), p.y(), p.z()});
+  };
+  std::vector<double> seeds;
+  const auto d = static_cast<size_t>(dims);
+  for (const BlockResult* b : parts) {
+    uint32_t begin = 0;
+    for (size_t g = 0; g < b->found_points_end.size(); ++g) {
+      const uint32_t end = b->found_points_end[g];
+      bool seed = vertices.empty();
+      for (uint32_t i = begin; i < end && !seed; ++i) seed = on_hull(b->grasp_points[i]);
+      if (seed)
+        seeds.insert(seeds.end(), b->found_u.begin() + static_cast<std::ptrdiff_t>(g * d),
+                     b->found_u.begin() + static_cast<std::ptrdiff_t>((g + 1) * d));
+      begin = end;
+    }
+  }
+  return seeds;
+}
+
+// Refined estimator's rounds (grasp_workspace.hpp): each round tests postures drawn uniformly in
+// the box of half-width h about a seed (boundary_seeds of everything before the round), clipped
+// to the unit cube. Their grasps join P only (no weights: η needs points of P, not a density).
+// Per replicate and round one independent stream, so the result does not depend on the threads.
+std::vector<std::vector<BlockResult>> refine_rounds(const PostureTest& test,
+                                                    const GraspOptions& opt,
+                                                    const SampleSplit& split, int threads,
+                                                    const std::vector<BlockResult>& uniform,
+                                                    uint64_t& tested_per_rep) {
+  const int dims = test.dims();
+  const auto d = static_cast<size_t>(dims);
+  const int R = split.replicates;
+  const uint64_t total =
+      static_cast<uint64_t>(std::llround(opt.refine_fraction * static_cast<double>(split.per_rep)));
+  const uint64_t per_round = (total + static_cast<uint64_t>(opt.refine_rounds) - 1) /
+                             static_cast<uint64_t>(opt.refine_rounds);
+  const uint64_t round_blocks = (per_round + kBlock - 1) / kBlock;
+  std::vector<std::vector<BlockResult>> rounds;
+  for (int round = 0; round < opt.refine_rounds && per_round > 0; ++round) {
+    std::vector<std::vector<double>> seeds(static_cast<size_t>(R));
+    parallel_for(R, threads, [&](int r) {
+      std::vector<const BlockResult*> parts;
+      for (uint64_t k = 0; k < split.blocks; ++k)
+        parts.push_back(&uniform[static_cast<size_t>(static_cast<uint64_t>(r) * split.blocks + k)]);
+      for (const auto& rb : rounds)
+        for (uint64_t k = 0; k < round_blocks; ++k)
+          parts.push_back(&rb[static_cast<size_t>(static_cast<uint64_t>(r) * round_blocks + k)]);
+      seeds[static_cast<size_t>(r)] = boundary_seeds(parts, dims);
+    });
+    std::vector<BlockResult> rb(static_cast<size_t>(round_blocks) * static_cast<size_t>(R));
+    parallel_for(static_cast<int>(rb.size()), threads, [&](int b) {
+      const int r = static_cast<int>(static_cast<uint64_t>(b) / round_blocks);
+      const std::vector<double>& sd = seeds[static_cast<size_t>(r)];
+      const size_t n_seeds = sd.size() / d;
+      if (n_seeds == 0) return;  // no grasp in this replicate yet: nothing to refine
+      const uint64_t begin = (static_cast<uint64_t>(b) % round_blocks) * kBlock;
+      const uint64_t count = std::min(kBlock, per_round - begin);
+      const UnitCubeSampler sampler(
+          SamplerKind::kRandom, dims + 1, opt.seed,
+          0x6900u + static_cast<uint64_t>(r) * 4096u + static_cast<uint64_t>(round));
+      std::vector<double> v(count * static_cast<uint64_t>(dims + 1));
+      sampler.fill(begin, count, v.data());
+      std::vector<double> x(d);
+      BlockResult& out = rb[static_cast<size_t>(b)];
+      PostureTest::Scratch sc = test.scratch();
+      const auto no_weight = [](const double*) { return 1.0; };
+      const double h = opt.refine_half_width;
+      for (uint64_t i = 0; i < count; ++i) {
+        const double* vi = &v[i * static_cast<uint64_t>(dims + 1)];
+        const size_t k =
+            std::min(n_seeds - 1, static_cast<size_t>(vi[0] * static_cast<double>(n_seeds)));
+        const double* c = &sd[k * d];
+        for (size_t j = 0; j < d; ++j) x[j] = std::clamp(c[j] + h * (2 * vi[1 + j] - 1), 0.0, 1.0);
+        test(sc, x.data(), nullptr, true, out, no_weight, /*counted=*/false);
+      }
+    });
+    rounds.push_back(std::move(rb));
+  }
+  tested_per_rep += per_round * static_cast<uint64_t>(rounds.size());
+  return rounds;
+}
+
 void add_counts(const BlockResult& blk, GraspResult& res, QualityAccumulator& all) {
   all.merge(blk.quality);
   res.instances += blk.instances;
   res.prefilter_rejected += blk.prefilter_rejected;
   res.prefilter_false_rejections += blk.prefilter_false_rejections;
+  res.refined_instances += blk.refined_instances;
 }
 
 // One replicate's points, reduced: its η (hull of its grasp points over hull of its V_r), its
@@ -461,6 +584,12 @@ ReplicateReduction reduce_replicate(std::vector<BlockResult>& blocks,
     for (size_t k = 0; k < round_blocks; ++k) {
       const BlockResult& blk = rb[static_cast<size_t>(r) * round_blocks + k];
       gp.insert(gp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
+      // A refined grasp's contacts are contact candidates of a tested posture, so they are
+      // points of V_r too: with them V_r's estimate still contains P's, and η stays ≤ 1.
+      if (opt.estimator == GraspEstimator::kRefined) {
+        rp.insert(rp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
+        rv.push_back(voxel_keys(blk.grasp_points, opt.voxel_size_m));
+      }
     }
   }
   out.grasp_voxels = voxel_keys(gp, opt.voxel_size_m);
@@ -534,6 +663,8 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   std::vector<std::vector<BlockResult>> rounds;
   if (opt.estimator == GraspEstimator::kAdaptive)
     rounds = adaptive_rounds(test, opt, split, threads, blocks, tested_per_rep);
+  else if (opt.estimator == GraspEstimator::kRefined)
+    rounds = refine_rounds(test, opt, split, threads, blocks, tested_per_rep);
   GraspResult res;
   res.config = cfg;
   res.options = opt;

@@ -41,8 +41,9 @@
 
 namespace foldhand::model::grasp {
 
-enum class GraspEstimator { kPlain, kAdaptive };
-GraspEstimator parse_grasp_estimator(const std::string& name);  // "plain" | "adaptive"
+enum class GraspEstimator { kPlain, kAdaptive, kRefined };
+// "plain" | "adaptive" | "refined"
+GraspEstimator parse_grasp_estimator(const std::string& name);
 const char* grasp_estimator_name(GraspEstimator e);
 
 struct GraspOptions {
@@ -78,13 +79,21 @@ struct GraspOptions {
   double kernel_half_width = 0.1;
   double defensive_fraction = 0.2;
   int max_kernel_centres = 256;
+  // kRefined's budget: refine_fraction of a replicate's postures more, in refine_rounds rounds,
+  // each posture uniform in the box of half-width refine_half_width (unit-cube coordinates, so a
+  // fraction of every joint's range) about a grasp on P's hull. Chosen on the default hand
+  // (bench/bench_grasp_estimator.cpp).
+  double refine_fraction = 0.1;
+  int refine_rounds = 4;
+  double refine_half_width = 0.3;
 };
 
 struct GraspResult {
   GraspConfiguration config;
   GraspOptions options;
   uint64_t samples = 0;
-  uint64_t instances = 0;           // feasible grasps
+  uint64_t instances = 0;           // feasible grasps (of the uniform postures for kRefined)
+  uint64_t refined_instances = 0;   // kRefined: the grasps its rounds added to P
   uint64_t tested = 0;              // postures given the full grasp test (= samples for kPlain)
   uint64_t prefilter_rejected = 0;  // postures the dual pre-filter proved infeasible
   uint64_t prefilter_false_rejections = 0;  // with audit_prefilter: of those, balance-feasible

@@ -187,8 +187,9 @@ std::vector<Trend> table1_trends(const std::vector<Table1Row>& rows, uint64_t mi
   const auto stat = [](const Table1Cell& c, const char* m) {
     const auto& r = c.result;
     // Importance-weighted instances (the adaptive estimator) count as their effective number;
-    // plain instances have unit weights, so this is r.instances there.
-    const uint64_t n = r.options.estimator == model::grasp::GraspEstimator::kPlain
+    // plain instances have unit weights, so this is r.instances there (the refined estimator's
+    // means are the plain ones).
+    const uint64_t n = r.options.estimator != model::grasp::GraspEstimator::kAdaptive
                            ? r.instances
                            : static_cast<uint64_t>(r.quality.effective_instances);
     if (std::string(m) == "eta") return Stat{r.eta, r.eta_se, n};
@@ -312,7 +313,10 @@ Json table1_json(const Table1& t) {
         if (g.options.estimator != model::grasp::GraspEstimator::kPlain) {
           cell["estimator"] = model::grasp::grasp_estimator_name(g.options.estimator);
           cell["tested"] = g.tested;
-          cell["effective_instances"] = g.quality.effective_instances;
+          if (g.options.estimator == model::grasp::GraspEstimator::kRefined)
+            cell["refined_instances"] = g.refined_instances;
+          else
+            cell["effective_instances"] = g.quality.effective_instances;
         }
       }
       if (r.paper_config)

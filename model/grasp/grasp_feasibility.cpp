@@ -131,65 +131,72 @@ double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
   return std::sqrt(sq);
 }
 
-double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
-                         const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
-                         const FeasibilityOptions& opt, int iterations) {
-  constexpr int kMaxRows = 16, kMaxCols = 128;
+namespace {
+
+// wrench_dual_bound on R rows (R ≥ 6 + bases, a compile-time size): A and w padded with zero
+// rows, so every vector of the iteration is a fixed-size Eigen vector and A's products are sums
+// of fixed-size columns — for these 8–16 × 6–30 problems the generic matrix-vector kernels'
+// set-up cost more than the arithmetic. Zero rows change no norm, product or step, so this is the
+// unpadded iteration up to the summation order of the products.
+template <int R>
+double dual_bound_rows(const std::vector<LoadedContact>& contacts,
+                       const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                       const FeasibilityOptions& opt, int iterations, double inv_l, double total) {
+  constexpr int kMaxCols = 128;
   const int nc = static_cast<int>(contacts.size());
-  const int rows = 6 + static_cast<int>(bases.size());
-  if (nc == 0 || rows > kMaxRows || 2 * nc > kMaxCols) return 0;
-  double L = 0, total = 0;
-  for (const auto& c : contacts) {
-    total += c.normal_force_n;
-    L = std::max(L, (c.position_m - center).norm());
-  }
-  if (!(L > 0)) return 0;
-  const double inv_l = 1.0 / L;
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxCols>;
-  using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+  const int cols = 2 * nc;
+  using Mat = Eigen::Matrix<double, R, Eigen::Dynamic, Eigen::ColMajor, R, kMaxCols>;
+  using VecR = Eigen::Matrix<double, R, 1>;
   using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCols, 1>;
   // A and w exactly as wrench_balance builds them (the bound is about the same problem).
-  Mat A = Mat::Zero(rows, 2 * nc);
-  VecR w = VecR::Zero(rows);
+  Mat A = Mat::Zero(R, cols);
+  VecR w = VecR::Zero();
   assemble_balance(contacts, bases, center, inv_l, A, w, nullptr, nullptr);
   std::array<double, kMaxCols / 2> cap{};
   for (int k = 0; k < nc; ++k)
     cap[static_cast<size_t>(k)] =
         opt.friction_mu * std::max(0.0, contacts[static_cast<size_t>(k)].normal_force_n);
+  const auto times = [&](const VecC& x) {  // A x
+    VecR out = VecR::Zero();
+    for (int j = 0; j < cols; ++j) out += A.col(j) * x(j);
+    return out;
+  };
   const double target = opt.tolerance * total;
   double best = 0;
-  VecC g(2 * nc);
-  // Weak-duality bound at λ (any λ ≠ 0 gives a valid bound).
+  // Weak-duality bound at λ (any λ ≠ 0 gives a valid bound): (λ·w − Σ cap_k ‖(Aᵀλ)_k‖) / ‖λ‖.
   auto bound = [&](const VecR& lambda) {
     const double ln = lambda.norm();
     if (!(ln > 0)) return 0.0;
-    g.noalias() = A.transpose() * lambda;
     double v = lambda.dot(w);
-    for (int k = 0; k < nc; ++k) v -= cap[static_cast<size_t>(k)] * g.segment<2>(2 * k).norm();
+    for (int k = 0; k < nc; ++k) {
+      const double g0 = A.col(2 * k).dot(lambda), g1 = A.col(2 * k + 1).dot(lambda);
+      v -= cap[static_cast<size_t>(k)] * std::sqrt(g0 * g0 + g1 * g1);
+    }
     return v / ln;
   };
   best = std::max(best, bound(w));
   if (best > target * (1 + 1e-9) || iterations <= 0) return best;
   // Step 1/λ_max(AAᵀ) estimated by power iteration (an estimate suffices, see the header).
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows> aat =
-      A * A.transpose();
-  VecR v = VecR::Ones(rows);
+  Eigen::Matrix<double, R, R> aat = Eigen::Matrix<double, R, R>::Zero();
+  for (int j = 0; j < cols; ++j) aat.noalias() += A.col(j) * A.col(j).transpose();
+  const int rows = 6 + static_cast<int>(bases.size());
+  VecR v = VecR::Zero();
+  v.head(rows).setOnes();
   double lip = 0;
   for (int i = 0; i < 8; ++i) {
-    const VecR next = aat * v;
+    VecR next = VecR::Zero();  // aat · v by columns (R×R products go to the gemv kernel)
+    for (int j = 0; j < rows; ++j) next += aat.col(j) * v(j);
     lip = next.norm() / v.norm();
     if (!(lip > 0)) return best;
     v = next / next.norm();
   }
   lip *= 1.05;
-  VecC t = VecC::Zero(2 * nc), y = t, t_prev = t;
-  VecR res(rows);
+  VecC t = VecC::Zero(cols), y = t, t_prev = t;
   double momentum = 1;
   for (int it = 0; it < iterations; ++it) {
     t_prev = t;
-    res.noalias() = A * y;
-    res -= w;
-    t = y - A.transpose() * res / lip;
+    const VecR res_y = times(y) - w;
+    for (int j = 0; j < cols; ++j) t(j) = y(j) - A.col(j).dot(res_y) / lip;
     for (int k = 0; k < nc; ++k) {
       const double nrm = t.segment<2>(2 * k).norm();
       const double c = cap[static_cast<size_t>(k)];
@@ -198,13 +205,33 @@ double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
     const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
     y = t + ((momentum - 1) / next) * (t - t_prev);
     momentum = next;
-    res.noalias() = A * t;
-    res -= w;
+    const VecR res = times(t) - w;
     if (res.norm() <= target) return best;  // a feasible-looking t: leave it to wrench_balance
     best = std::max(best, bound(-res));
     if (best > target * (1 + 1e-9)) return best;
   }
   return best;
+}
+
+}  // namespace
+
+double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
+                         const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                         const FeasibilityOptions& opt, int iterations) {
+  const int nc = static_cast<int>(contacts.size());
+  const int rows = 6 + static_cast<int>(bases.size());
+  if (nc == 0 || rows > 16 || 2 * nc > 128) return 0;
+  double L = 0, total = 0;
+  for (const auto& c : contacts) {
+    total += c.normal_force_n;
+    L = std::max(L, (c.position_m - center).norm());
+  }
+  if (!(L > 0)) return 0;
+  const double inv_l = 1.0 / L;
+  if (rows <= 8) return dual_bound_rows<8>(contacts, bases, center, opt, iterations, inv_l, total);
+  if (rows <= 12)
+    return dual_bound_rows<12>(contacts, bases, center, opt, iterations, inv_l, total);
+  return dual_bound_rows<16>(contacts, bases, center, opt, iterations, inv_l, total);
 }
 
 Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,

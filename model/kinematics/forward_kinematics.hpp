@@ -60,11 +60,16 @@ FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
   T theta = T(0);
   for (int k = 0; k < chain.n; ++k) {
     theta = theta + q[2 + k];
-    const Mat3<T> r = base * rot_x(theta);
+    // base · Rx(θ) with Rx's zeros and ones not multiplied out: the same sums the 3×3 product
+    // forms, less the terms that are exactly 0 (this runs for every finger of every posture).
+    const T c = cos(theta), s = sin(theta);
+    Mat3<T>& r = out.rotation[k];
+    r.col(0) = base.col(0);
+    r.col(1) = base.col(1) * c + base.col(2) * s;
+    r.col(2) = base.col(1) * (-s) + base.col(2) * c;
     const Vec3<T> along = r.col(1);
     const Vec3<T> palmar = r.col(2);
     out.joint[k] = joint;
-    out.rotation[k] = r;
     out.contact[k] = joint + along * T(chain.contact_at[k] * chain.length[k]) +
                      palmar * T(0.5 * chain.thickness[k]);
     out.contact_normal[k] = palmar;

@@ -73,7 +73,8 @@ void assemble_balance(const std::vector<LoadedContact>& contacts,
 // FISTA's iterates are projected) whose residual is ≤ tolerance·Σ f_n: bound > that ⇒ infeasible.
 double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
                                    const std::vector<BaseJoint>& bases,
-                                   const Eigen::Vector3d& center, const FeasibilityOptions& opt) {
+                                   const Eigen::Vector3d& center, const FeasibilityOptions& opt,
+                                   double stop_above) {
   double L = 0;
   Eigen::Vector3d net = Eigen::Vector3d::Zero();
   for (const auto& c : contacts) {
@@ -95,6 +96,8 @@ double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
     force_gap = std::max(0.0, -h);
   }
   double sq = force_gap * force_gap;
+  const double stop_sq = stop_above * stop_above;
+  if (sq > stop_sq) return std::sqrt(sq);
   // (3) Torque rows, as (2) about the object centre: d · Σ r_n × F_n = Σ F_n · (d × r_n), with d
   //     along the net torque of the normal forces, which friction has to cancel.
   Eigen::Vector3d net_torque = Eigen::Vector3d::Zero();
@@ -112,6 +115,7 @@ double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
     }
     const double gap = std::max(0.0, lo) / L;
     sq += gap * gap;
+    if (sq > stop_sq) return std::sqrt(sq);
   }
   for (int b = 0; b < static_cast<int>(bases.size()); ++b) {
     const BaseJoint& bj = bases[static_cast<size_t>(b)];

@@ -13,6 +13,7 @@
 // than twice the target. Feasible when the residual norm is at most `tolerance` × Σ f_n (default
 // 1e-3: 0.1 % of the total grip force).
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 namespace foldhand::model::grasp {
@@ -63,10 +64,12 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
 //  - base row of finger i: a_i · ((c_n − b_i) × F_n) ranges over an interval per contact, so the
 //    row is at least the distance of τ_base,i from the sum of those intervals (÷ L).
 // Cheap necessary conditions first: the Monte Carlo workspace rejects most postures here.
+// With `stop_above`, the blocks' bound is returned as soon as it exceeds stop_above (still a lower
+// bound, of fewer blocks): a caller that only compares it with stop_above gets the same verdict.
 double wrench_residual_lower_bound(const std::vector<LoadedContact>& contacts,
                                    const std::vector<BaseJoint>& bases,
-                                   const Eigen::Vector3d& center,
-                                   const FeasibilityOptions& options);
+                                   const Eigen::Vector3d& center, const FeasibilityOptions& options,
+                                   double stop_above = std::numeric_limits<double>::infinity());
 
 // A certified lower bound on the same minimum residual, found by a short dual search and no
 // eigen-decomposition (the cheap pre-filter before wrench_balance in the grasp workspace): by weak

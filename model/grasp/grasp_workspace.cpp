@@ -258,10 +258,8 @@ class PostureTest {
         }
       }
       every_finger_touches = touches;
-      // Base joint: mount point and axis in the palm frame at this posture.
-      const double a = c.side == 0 ? 0.0 : -double(c.side) * q[0];
-      const Eigen::Matrix3d rz = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      sc.bases[fi] = {rz * c.mount_position, rz * c.mount_rotation * c.base_axis, st.base_torque};
+      // Base joint: mount point and axis in the palm frame at this posture (finger_pose's).
+      sc.bases[fi] = {pose.joint[0], pose.base_axis, st.base_torque};
     }
     if (!every_finger_touches || sc.contacts.size() < 2) return false;
     center = Eigen::Vector3d::Zero();
@@ -274,8 +272,9 @@ class PostureTest {
     // Necessary condition in closed form (proof in grasp_feasibility.cpp): a residual bound
     // above the target means wrench_balance would reject too. The 1e-9 margin absorbs rounding
     // between the two computations, so no posture wrench_balance accepts is rejected here.
-    if (wrench_residual_lower_bound(sc.contacts, sc.bases, center, fopt_) >
-        fopt_.tolerance * total_normal * (1 + 1e-9))
+    const double reject_above = fopt_.tolerance * total_normal * (1 + 1e-9);
+    if (wrench_residual_lower_bound(sc.contacts, sc.bases, center, fopt_, reject_above) >
+        reject_above)
       return false;
     // Second certified filter: a short dual search (grasp_feasibility.hpp) proves most of the
     // remaining postures infeasible without wrench_balance's eigen-decomposition; same margin.

@@ -21,6 +21,7 @@ struct FingerPose {
   std::array<Vec3<T>, kMaxPhalanges> contact;         // contact candidate on the palmar face
   std::array<Vec3<T>, kMaxPhalanges> contact_normal;  // unit outward palmar normal there
   Vec3<T> tip;                                        // distal end of the last phalanx, on its axis
+  Vec3<T> base_axis;  // the compliant base's axis in b_h (its origin is joint[0])
 };
 
 namespace detail {
@@ -54,8 +55,10 @@ FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
     if (chain.side == 0) return Mat3<T>(Mat3<T>::Identity());
     return rot_z(T(-double(chain.side)) * q[0]);
   }();
-  const Mat3<T> base = palm * chain.mount_rotation.cast<T>() * rot_axis(chain.base_axis, q[1]);
+  const Mat3<T> palm_mount = palm * chain.mount_rotation.cast<T>();
+  const Mat3<T> base = palm_mount * rot_axis(chain.base_axis, q[1]);
   const Vec3<T> origin = palm * chain.mount_position.cast<T>();
+  out.base_axis = palm_mount * chain.base_axis.cast<T>();  // Rodrigues leaves its axis fixed
   Vec3<T> joint = origin;
   T theta = T(0);
   for (int k = 0; k < chain.n; ++k) {

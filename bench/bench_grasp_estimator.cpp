@@ -2,7 +2,8 @@
 // adaptive estimator against the plain one (model/grasp/grasp_workspace.hpp).
 //
 // mode 0: plain estimator without the certified pre-filter (the code before issue 18 aim 4),
-// mode 1: plain with the pre-filter (the default; identical results), mode 2: adaptive (opt-in).
+// mode 1: plain with the pre-filter (the default; identical results), mode 2: adaptive (opt-in),
+// mode 3: refined (opt-in; the plain postures, then 10 % more near P's hull for η only).
 //  - table1_1e5/mode/threads: `compute_table1` on the default hand, every cell at 10^5
 //    postures (the fold table solved once outside the timed loop), wall time.
 //  - estimator_efficiency/<cell>/mode: the same cell run with `seeds` independent seeds
@@ -24,10 +25,18 @@
 //   the error per CPU-second falls by √(CPU ratio): 16-27 %, not the factor 2 issue 18 asks.
 //   The adaptive estimator has 30-45× the instances but a larger spread of η and MSSV/MVM (its
 //   weights are very uneven), so it is worse on every metric and stays opt-in.
+// Refined against plain (18 Dec 02:26, idle, 1 thread, 8 seeds), CPU s per run | η mean ± sd:
+//   cell        plain 1e5              plain 4e5             plain 1.6e6           refined 1e5
+//   (1..5) F    0.350 | 0.546 ± 0.018  1.41 | 0.639 ± 0.017  5.28 | 0.696 ± 0.012  0.611 | 0.775
+//   (1,2,3) U   0.175 | 0.236 ± 0.015  0.66 | 0.323 ± 0.021  2.67 | 0.393 ± 0.014  0.252 | 0.417
+//   (1,5) F     0.157 | 0.250 ± 0.022  0.60 | 0.315 ± 0.020  2.39 | 0.356 ± 0.010  0.239 | 0.359
+//   refined 1e5 sd: 0.011, 0.010, 0.014; refined 4e5: 2.39 | 0.830 ± 0.012, 1.00 | 0.478 ± 0.011,
+//   0.94 | 0.414 ± 0.020. Both are lower bounds of one limit, and the bias dominates the spread:
+//   refined at 1e5 is above plain at 1.6e6 in every cell for a ninth of its CPU, with a smaller
+//   spread (sd·√CPU-s 0.0087, 0.0050, 0.0069 against plain's 0.0104, 0.0061, 0.0086 at 1e5).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <vector>
 

@@ -350,7 +350,7 @@ std::vector<BlockResult> uniform_blocks(const PostureTest& test, const GraspOpti
       test(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < split.explore,
            out, unit_weight);
     // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
-    out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
+    if (opt.voxel_estimate) out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
     if (const StarInterior* in = inner[static_cast<size_t>(r)].get()) {
       // The cheap first stage, then the certificate on the quarter or so that is left.
       std::vector<Eigen::Vector3d> pts = coarse_hull_candidates(out.reach_points);
@@ -587,12 +587,14 @@ ReplicateReduction reduce_replicate(std::vector<BlockResult>& blocks,
       // points of V_r too: with them V_r's estimate still contains P's, and η stays ≤ 1.
       if (opt.estimator == GraspEstimator::kRefined) {
         rp.insert(rp.end(), blk.grasp_points.begin(), blk.grasp_points.end());
-        rv.push_back(voxel_keys(blk.grasp_points, opt.voxel_size_m));
+        if (opt.voxel_estimate) rv.push_back(voxel_keys(blk.grasp_points, opt.voxel_size_m));
       }
     }
   }
-  out.grasp_voxels = voxel_keys(gp, opt.voxel_size_m);
-  out.reach_voxels = voxel_union(rv);
+  if (opt.voxel_estimate) {
+    out.grasp_voxels = voxel_keys(gp, opt.voxel_size_m);
+    out.reach_voxels = voxel_union(rv);
+  }
   if (opt.keep_points) out.grasp_points = gp;
   // One Qhull run each for the replicate's volumes and the vertices the merge over replicates
   // takes (it ran twice, once on all points for the volume).
@@ -642,9 +644,11 @@ void reduce_blocks(std::vector<BlockResult>& blocks, std::vector<std::vector<Blo
   res.eta = res.reach_hull_m3 > 0 ? res.grasp_hull_m3 / res.reach_hull_m3 : 0.0;
   // Voxel η uses all contact candidates too; flat sets are thickened, so it is reported beside
   // the hull estimate, not instead of it.
-  res.grasp_voxel_m3 = voxel_volume(voxel_union(grasp_vox).size(), opt.voxel_size_m);
-  res.reach_voxel_m3 = voxel_volume(voxel_union(reach_vox).size(), opt.voxel_size_m);
-  res.eta_voxel = res.reach_voxel_m3 > 0 ? res.grasp_voxel_m3 / res.reach_voxel_m3 : 0.0;
+  if (opt.voxel_estimate) {
+    res.grasp_voxel_m3 = voxel_volume(voxel_union(grasp_vox).size(), opt.voxel_size_m);
+    res.reach_voxel_m3 = voxel_volume(voxel_union(reach_vox).size(), opt.voxel_size_m);
+    res.eta_voxel = res.reach_voxel_m3 > 0 ? res.grasp_voxel_m3 / res.reach_voxel_m3 : 0.0;
+  }
   res.eta_se = standard_error(res.eta_replicates);
   res.quality = all.summary();
 }

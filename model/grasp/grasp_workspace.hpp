@@ -28,6 +28,17 @@
 // counts), because the boxes cover a tiny part of the grasp region; and its η can fall below
 // kPlain's (0.342 vs 0.399 on a 2^17 cell) when exploration misses a grasp region. So it is not
 // the default; the plain estimator with the certified pre-filter is.
+//
+// kRefined (opt-in) keeps kPlain's uniform stage whole (instances, MSSV, MVM, V_r's samples are
+// kPlain's) and then grows P only: `refine_fraction` more postures per replicate in
+// `refine_rounds` rounds, each uniform in the box of half-width `refine_half_width` (clipped to
+// the cube) about a seed, a grasp found so far with a contact among the vertices of the hull of
+// the replicate's P — the grasps whose neighbourhoods can move that hull. Their grasps' contacts
+// join P and, being contact candidates, V_r, so η ≤ 1 and it is a lower bound of the same limit
+// as kPlain's; no weights are needed, since a hull needs points of P, not a density. Measured
+// (bench/bench_grasp_estimator.cpp): at 10^5 postures η above kPlain's at 1.6·10^6, for 1.5–1.7×
+// kPlain's CPU. Not the default because its rounds follow each design's own grasps, which
+// undoes the optimiser's common random numbers (README, "η converges slowly").
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,6 +67,9 @@ struct GraspOptions {
   double feasibility_tolerance = 1e-3;
   bool compute_epsilon = false;  // Ferrari–Canny ε per instance (6-D hull; slower)
   double voxel_size_m = 2e-3;
+  // The voxel estimates beside the hull ones (eta_voxel, *_voxel_m3); false leaves them 0 and
+  // skips their keys (a caller that reads only the hull η, MSSV and MVM: the optimiser).
+  bool voxel_estimate = true;
   int palm_table_rows = 65;
   int threads = 0;
   bool keep_points = false;  // return the grasping workspace's points (Fig. 3e plots)

@@ -173,6 +173,11 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
   std::optional<model::PalmTable> table;
   std::vector<double> out;
   out.reserve(metrics.size());
+  // The voxel estimate only when a metric reads it (its keys are ~9 % of an analysis).
+  model::grasp::GraspOptions grasp_options = options;
+  grasp_options.voxel_estimate =
+      std::any_of(metrics.begin(), metrics.end(),
+                  [](const MetricSpec& m) { return m.metric == Metric::kEtaVoxel; });
   for (const MetricSpec& m : metrics) {
     if (is_inhand_metric(m.metric)) {
       // One simulation per sphere; no grasp (invalid_argument from the search) is travel 0.
@@ -219,7 +224,7 @@ std::vector<double> evaluate_metrics(const model::Hand& hand,
           t = &*table;
         }
       }
-      it = done.emplace(key, model::grasp::grasp_analysis(hand, m.config, options, t)).first;
+      it = done.emplace(key, model::grasp::grasp_analysis(hand, m.config, grasp_options, t)).first;
     }
     const auto& r = it->second;
     switch (m.metric) {

@@ -5,6 +5,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/io/input_error.hpp"
 #include "model/palm/palm_table.hpp"
+#include "tests/support/variant_hands.hpp"
 
 using namespace foldhand::model;
 using namespace foldhand::model::grasp;
@@ -91,4 +92,28 @@ TEST(GraspWorkspace, VoxelEstimatesCountEveryCandidate) {
   EXPECT_LE(r.eta_voxel, 1.0);
   // Hull vertices alone (a few hundred per block) would occupy far less than this.
   EXPECT_GT(r.reach_voxel_m3, 0.2 * r.reach_hull_m3);
+}
+
+// voxel_estimate = false (the optimiser's setting when no metric reads eta_voxel) skips only the
+// voxel keys: the hull η, its replicates, the instances and the quality means are the same
+// doubles, the voxel fields 0 — on the default hand and on a three-phalanx variant, folding.
+TEST(GraspWorkspace, VoxelEstimateOffChangesNothingElse) {
+  for (const Hand& h : {default_hand(), foldhand::testing::variant_three_phalanges()}) {
+    const GraspConfiguration cfg{{0, 1, 2}, PalmMode::kFolding};
+    GraspOptions o;
+    o.samples = 1 << 14;
+    const GraspResult on = grasp_analysis(h, cfg, o);
+    o.voxel_estimate = false;
+    const GraspResult off = grasp_analysis(h, cfg, o);
+    ASSERT_GT(on.instances, 0u);
+    EXPECT_GT(on.eta_voxel, 0.0);
+    EXPECT_EQ(off.eta_voxel, 0.0);
+    EXPECT_EQ(off.reach_voxel_m3, 0.0);
+    EXPECT_EQ(off.eta, on.eta);
+    EXPECT_EQ(off.eta_replicates, on.eta_replicates);
+    EXPECT_EQ(off.reach_hull_m3, on.reach_hull_m3);
+    EXPECT_EQ(off.instances, on.instances);
+    EXPECT_EQ(off.quality.ssv.mean, on.quality.ssv.mean);
+    EXPECT_EQ(off.quality.vm.mean, on.quality.vm.mean);
+  }
 }

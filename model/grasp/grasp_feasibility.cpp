@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 namespace foldhand::model::grasp {
 namespace {
@@ -238,9 +240,22 @@ double wrench_dual_bound(const std::vector<LoadedContact>& contacts,
   return dual_bound_rows<16>(contacts, bases, center, opt, iterations, inv_l, total);
 }
 
-Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
-                           const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
-                           const FeasibilityOptions& opt) {
+namespace {
+
+// wrench_balance on matrices of at most MaxR rows and MaxC columns (Eigen::Dynamic: unbounded),
+// so that the problems of the grasp analysis (≤ 16 rows, ≤ 64 contacts) run without a heap
+// allocation per product; the same algorithm and the same Eigen operations in both.
+template <int MaxR, int MaxC>
+Feasibility balance_on(const std::vector<LoadedContact>& contacts,
+                       const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                       const FeasibilityOptions& opt) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxR, MaxC>;
+  using MatR = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxR, MaxR>;
+  using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxR, 1>;
+  using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxC, 1>;
+  using Bases = std::conditional_t<
+      MaxC == Eigen::Dynamic, std::vector<Eigen::Vector3d>,
+      std::array<Eigen::Vector3d, static_cast<size_t>(MaxC == Eigen::Dynamic ? 1 : MaxC / 2)>>;
   Feasibility out;
   const int nc = static_cast<int>(contacts.size());
   const int rows = 6 + static_cast<int>(bases.size());
@@ -254,35 +269,40 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
 
   // residual(t) = A t − w with t = (t_1 in basis, t_2, …); w collects minus the normal forces'
   // contributions.
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, 2 * nc);
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(rows);
-  std::vector<Eigen::Vector3d> e1(nc), e2(nc);
+  Mat A = Mat::Zero(rows, 2 * nc);
+  VecR w = VecR::Zero(rows);
+  Bases e1{}, e2{};
+  if constexpr (MaxC == Eigen::Dynamic) {
+    e1.resize(static_cast<size_t>(nc));
+    e2.resize(static_cast<size_t>(nc));
+  }
   assemble_balance(contacts, bases, center, inv_l, A, w, e1.data(), e2.data());
   const double target = opt.tolerance * out.total_normal_n;
-  auto project = [&](Eigen::VectorXd& v) {
+  auto project = [&](VecC& v) {
     for (int k = 0; k < nc; ++k) {
       const double cap = opt.friction_mu * std::max(0.0, contacts[k].normal_force_n);
-      const double nrm = v.segment<2>(2 * k).norm();
-      if (nrm > cap) v.segment<2>(2 * k) *= cap / nrm;
+      const double nrm = v.template segment<2>(2 * k).norm();
+      if (nrm > cap) v.template segment<2>(2 * k) *= cap / nrm;
     }
   };
-  auto inside_cones = [&](const Eigen::VectorXd& v) {
+  auto inside_cones = [&](const VecC& v) {
     for (int k = 0; k < nc; ++k)
-      if (v.segment<2>(2 * k).norm() > opt.friction_mu * std::max(0.0, contacts[k].normal_force_n))
+      if (v.template segment<2>(2 * k).norm() >
+          opt.friction_mu * std::max(0.0, contacts[k].normal_force_n))
         return false;
     return true;
   };
   // The row-space Gram matrix A Aᵀ (at most 6 + fingers square) gives both the step 1/λ_max — the
   // gradient's Lipschitz constant, λ_max(AAᵀ) = λ_max(AᵀA) — and the minimum-norm exact solution
   // t* = Aᵀ(AAᵀ)⁻¹w: when t* already lies in the cones the balance is feasible without iterating.
-  const Eigen::MatrixXd aat = A * A.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(aat, Eigen::EigenvaluesOnly);
+  const MatR aat = A * A.transpose();
+  const Eigen::SelfAdjointEigenSolver<MatR> es(aat, Eigen::EigenvaluesOnly);
   const double lip = es.eigenvalues().maxCoeff();
-  Eigen::VectorXd t = Eigen::VectorXd::Zero(2 * nc);
+  VecC t = VecC::Zero(2 * nc);
   double residual = w.norm();
   int it = 0;
   if (lip > 0 && es.eigenvalues().minCoeff() > 1e-12 * lip) {
-    const Eigen::VectorXd t_star = A.transpose() * aat.ldlt().solve(w);
+    const VecC t_star = A.transpose() * aat.ldlt().solve(w);
     if (inside_cones(t_star)) {
       t = t_star;
       residual = (A * t - w).norm();
@@ -294,21 +314,22 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
   // tends to the minimum residual, so a hopeless balance is proved hopeless within a few steps
   // instead of running to the stall stop. When the bound exceeds the target (with a 1e-9 margin
   // for rounding) the verdict "infeasible" is already final: stopping changes no verdict.
-  Eigen::VectorXd g(2 * nc);
-  auto certified = [&](const Eigen::VectorXd& lambda) {
+  VecC g(2 * nc);
+  auto certified = [&](const VecR& lambda) {
     if (!opt.stop_when_certified_infeasible) return false;
     const double ln = lambda.norm();
     if (!(ln > 0)) return false;
     g.noalias() = A.transpose() * lambda;
     double bound = lambda.dot(w);
     for (int k = 0; k < nc; ++k)
-      bound -=
-          opt.friction_mu * std::max(0.0, contacts[k].normal_force_n) * g.segment<2>(2 * k).norm();
+      bound -= opt.friction_mu * std::max(0.0, contacts[k].normal_force_n) *
+               g.template segment<2>(2 * k).norm();
     return bound / ln > target * (1 + 1e-9);
   };
   if (lip > 0 && residual > target) {
     t.setZero();
-    Eigen::VectorXd y = t, t_prev = t, r(rows), lambda(rows);
+    VecC y = t, t_prev = t;
+    VecR r(rows), lambda(rows);
     double momentum = 1;
     double checkpoint = residual;
     constexpr int kCheckEvery = 5, kStallWindow = 25;
@@ -348,6 +369,16 @@ Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
   out.tangential_n.resize(static_cast<size_t>(nc));
   for (int k = 0; k < nc; ++k) out.tangential_n[k] = t(2 * k) * e1[k] + t(2 * k + 1) * e2[k];
   return out;
+}
+
+}  // namespace
+
+Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
+                           const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
+                           const FeasibilityOptions& opt) {
+  if (6 + bases.size() <= 16 && 2 * contacts.size() <= 128)
+    return balance_on<16, 128>(contacts, bases, center, opt);
+  return balance_on<Eigen::Dynamic, Eigen::Dynamic>(contacts, bases, center, opt);
 }
 
 }  // namespace foldhand::model::grasp

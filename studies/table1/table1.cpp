@@ -259,6 +259,8 @@ Table1 compute_table1(const model::Hand& hand, const Table1Options& o,
   const bool side_by_side = threads > 1 && static_cast<int>(jobs.size()) > threads;
   model::grasp::GraspOptions per_cell = o.grasp;
   if (side_by_side) per_cell.threads = 1;
+  // Table I reads the hull η only: no voxel keys (about 9 % of a cell).
+  per_cell.voxel_estimate = false;
   std::vector<std::exception_ptr> failed(jobs.size());
   std::mutex progress_mutex;
   auto run = [&](int i) {

@@ -22,6 +22,7 @@
 #include "model/statics/finger_statics.hpp"
 #include "model/util/parallel_for.hpp"
 #include "model/util/standard_error.hpp"
+#include "model/workspace/sincos_batch.hpp"
 
 namespace foldhand::model::grasp {
 namespace {
@@ -157,7 +158,14 @@ class PostureTest {
     std::vector<std::array<double, kMaxPhalanges + 2>> qs;
     std::vector<FingerPose<double>> poses;
     ContactSet cs;
+    // pose_batch's postures: q per (posture, finger), the pose angles' sines and cosines per
+    // (posture, finger, slot).
+    std::vector<std::array<double, kMaxPhalanges + 2>> batch_q;
+    std::vector<double> batch_angle, batch_sin, batch_cos;
   };
+
+  // Postures per pose_batch: their trig in one sincos_batch call.
+  static constexpr int kPoseBatch = 32;
 
   PostureTest(const Hand& hand, const GraspConfiguration& cfg, const GraspOptions& opt,
               const PalmTable* palm_table)
@@ -182,16 +190,44 @@ class PostureTest {
 
   Scratch scratch() const {
     Scratch sc;
-    sc.bases.resize(chains_.size());
-    sc.qs.resize(chains_.size());
-    sc.poses.resize(chains_.size());
+    const size_t F = chains_.size();
+    sc.bases.resize(F);
+    sc.qs.resize(F);
+    sc.poses.resize(F);
+    sc.batch_q.resize(kPoseBatch * F);
+    const size_t slots = kPoseBatch * F * static_cast<size_t>(kPoseAngles);
+    sc.batch_angle.assign(slots, 0.0);
+    sc.batch_sin.resize(slots);
+    sc.batch_cos.resize(slots);
     return sc;
   }
 
+  // The joint vectors of the `count` ≤ kPoseBatch postures at u (dims() entries each) and the
+  // sines and cosines of their pose angles, in one batch (model/workspace/sincos_batch.hpp); the
+  // operator() calls with batched = j then pose posture j from them.
+  void pose_batch(Scratch& sc, const double* u, int count) const {
+    const size_t F = chains_.size();
+    for (int j = 0; j < count; ++j) {
+      fill_q(u + static_cast<size_t>(j) * static_cast<size_t>(dims_),
+             &sc.batch_q[static_cast<size_t>(j) * F]);
+      for (size_t fi = 0; fi < F; ++fi) {
+        const size_t row = static_cast<size_t>(j) * F + fi;
+        finger_pose_angles(chains_[fi], sc.batch_q[row].data(),
+                           &sc.batch_angle[row * static_cast<size_t>(kPoseAngles)]);
+      }
+    }
+    sincos_batch(sc.batch_angle.data(), static_cast<size_t>(count) * F * kPoseAngles,
+                 sc.batch_sin.data(), sc.batch_cos.data());
+  }
+
+  // batched ≥ 0: posture `batched` of the last pose_batch (ui is then that posture's u).
   template <typename Weight>
   void operator()(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach, bool test,
-                  BlockResult& out, Weight&& weight, bool counted = true) const {
-    pose_fingers(sc, ui, reach);
+                  BlockResult& out, Weight&& weight, bool counted = true, int batched = -1) const {
+    if (batched >= 0)
+      pose_from_batch(sc, batched, reach);
+    else
+      pose_fingers(sc, ui, reach);
     if (!test) return;
     Eigen::Vector3d center;
     if (!balanced(sc, center, out)) return;
@@ -217,21 +253,41 @@ class PostureTest {
  private:
   // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the poses
   // come first; the statics and the wrench balance only decide grasp instances.
-  void pose_fingers(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach) const {
+  // The joint vector of every finger of Ω at u ∈ [0,1)^dims: frame angle from the palm's servo
+  // (folding) or the closed palm, base and joints spread over their ranges.
+  void fill_q(const double* ui, std::array<double, kMaxPhalanges + 2>* qs) const {
     int d = 0;
     const double servo =
         cfg_.palm == PalmMode::kFolding ? ui[d++] * interp_->max_servo_angle() : 0.0;
     for (size_t fi = 0; fi < chains_.size(); ++fi) {
       const FingerChain& c = chains_[fi];
-      double* q = sc.qs[fi].data();
+      double* q = qs[fi].data();
       q[0] = interp_ ? interp_->frame_angle(c.frame, servo)
                      : closed_.frame_angles[static_cast<size_t>(c.frame)];
       q[1] = c.base_min + ui[d++] * (c.base_max - c.base_min);
       for (int k = 0; k < c.n; ++k)
         q[2 + k] = c.joint_min[k] + ui[d++] * (c.joint_max[k] - c.joint_min[k]);
-      sc.poses[fi] = finger_pose(c, q);
+    }
+  }
+
+  void pose_fingers(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach) const {
+    fill_q(ui, sc.qs.data());
+    for (size_t fi = 0; fi < chains_.size(); ++fi) {
+      sc.poses[fi] = finger_pose(chains_[fi], sc.qs[fi].data());
       if (reach)
-        for (int k = 0; k < c.n; ++k) reach->push_back(sc.poses[fi].contact[k]);
+        for (int k = 0; k < chains_[fi].n; ++k) reach->push_back(sc.poses[fi].contact[k]);
+    }
+  }
+
+  void pose_from_batch(Scratch& sc, int j, std::vector<Eigen::Vector3d>* reach) const {
+    const size_t F = chains_.size();
+    for (size_t fi = 0; fi < F; ++fi) {
+      const size_t row = static_cast<size_t>(j) * F + fi;
+      sc.qs[fi] = sc.batch_q[row];
+      const size_t at = row * static_cast<size_t>(kPoseAngles);
+      sc.poses[fi] = finger_pose_from_trig(chains_[fi], &sc.batch_cos[at], &sc.batch_sin[at]);
+      if (reach)
+        for (int k = 0; k < chains_[fi].n; ++k) reach->push_back(sc.poses[fi].contact[k]);
     }
   }
 
@@ -346,9 +402,15 @@ std::vector<BlockResult> uniform_blocks(const PostureTest& test, const GraspOpti
     sampler.fill(begin, count, u.data());
     BlockResult& out = blocks[static_cast<size_t>(r * per_rep + k)];
     PostureTest::Scratch sc = test.scratch();
-    for (uint64_t i = 0; i < count; ++i)
-      test(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < split.explore,
-           out, unit_weight);
+    for (uint64_t i0 = 0; i0 < count; i0 += PostureTest::kPoseBatch) {
+      const int m = static_cast<int>(std::min<uint64_t>(PostureTest::kPoseBatch, count - i0));
+      test.pose_batch(sc, &u[i0 * static_cast<uint64_t>(dims)], m);
+      for (int j = 0; j < m; ++j) {
+        const uint64_t i = i0 + static_cast<uint64_t>(j);
+        test(sc, &u[i * static_cast<uint64_t>(dims)], &out.reach_points, begin + i < split.explore,
+             out, unit_weight, true, j);
+      }
+    }
     // V_r's voxel estimate needs every candidate; only its hull estimate can do with the vertices.
     if (opt.voxel_estimate) out.reach_voxels = radix_voxel_keys(out.reach_points, opt.voxel_size_m);
     if (const StarInterior* in = inner[static_cast<size_t>(r)].get()) {

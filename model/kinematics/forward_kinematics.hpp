@@ -44,32 +44,44 @@ Vec3<T> axis_rotate(const Eigen::Vector3d& k, const T& c, const T& s, const Vec3
 }
 }  // namespace detail
 
-// Full pose: joint origins, phalanx orientations, contact candidates with normals, fingertip.
+// The angles whose cosine and sine a pose needs, slot by slot: the palm rotation −side·φ (slot 0,
+// 0 when side == 0: no rotation), the base β (slot 1) and the cumulative flexion θ_1 + … + θ_k of
+// phalanx k (slot 2 + k). finger_pose computes them itself; a caller posing many postures can
+// take their cosines and sines in one batch (model/workspace/sincos_batch.hpp).
+inline constexpr int kPoseAngles = kMaxPhalanges + 2;
+
 template <typename T>
-FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
-  using std::cos;
-  using std::sin;
-  FingerPose<T> out;
-  out.n = chain.n;
-  const Mat3<T> palm = [&] {
-    if (chain.side == 0) return Mat3<T>(Mat3<T>::Identity());
-    return rot_z(T(-double(chain.side)) * q[0]);
-  }();
-  const Mat3<T> palm_mount = palm * chain.mount_rotation.cast<T>();
-  const Mat3<T> base = palm_mount * rot_axis(chain.base_axis, q[1]);
-  const Vec3<T> origin = palm * chain.mount_position.cast<T>();
-  out.base_axis = palm_mount * chain.base_axis.cast<T>();  // Rodrigues leaves its axis fixed
-  Vec3<T> joint = origin;
+void finger_pose_angles(const FingerChain& chain, const T* q, T* angle) {
+  angle[0] = chain.side == 0 ? T(0) : T(-double(chain.side)) * q[0];
+  angle[1] = q[1];
   T theta = T(0);
   for (int k = 0; k < chain.n; ++k) {
     theta = theta + q[2 + k];
+    angle[2 + k] = theta;
+  }
+}
+
+namespace detail {
+// Full pose from the cosines c[slot] and sines s[slot] of finger_pose_angles.
+template <typename T>
+FingerPose<T> finger_pose_cs(const FingerChain& chain, const T* c, const T* s) {
+  FingerPose<T> out;
+  out.n = chain.n;
+  const Mat3<T> palm = chain.side == 0 ? Mat3<T>(Mat3<T>::Identity()) : rot_z_cs<T>(c[0], s[0]);
+  const Mat3<T> palm_mount = palm * chain.mount_rotation.cast<T>();
+  const Mat3<T> base = palm_mount * rot_axis_cs<T>(chain.base_axis, c[1], s[1]);
+  const Vec3<T> origin = palm * chain.mount_position.cast<T>();
+  out.base_axis = palm_mount * chain.base_axis.cast<T>();  // Rodrigues leaves its axis fixed
+  Vec3<T> joint = origin;
+  for (int k = 0; k < chain.n; ++k) {
     // base · Rx(θ) with Rx's zeros and ones not multiplied out: the same sums the 3×3 product
     // forms, less the terms that are exactly 0 (this runs for every finger of every posture).
-    const T c = cos(theta), s = sin(theta);
+    const T& ck = c[2 + k];
+    const T& sk = s[2 + k];
     Mat3<T>& r = out.rotation[k];
     r.col(0) = base.col(0);
-    r.col(1) = base.col(1) * c + base.col(2) * s;
-    r.col(2) = base.col(1) * (-s) + base.col(2) * c;
+    r.col(1) = base.col(1) * ck + base.col(2) * sk;
+    r.col(2) = base.col(1) * (-sk) + base.col(2) * ck;
     const Vec3<T> along = r.col(1);
     const Vec3<T> palmar = r.col(2);
     out.joint[k] = joint;
@@ -80,6 +92,28 @@ FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
   }
   out.tip = joint;
   return out;
+}
+}  // namespace detail
+
+// Full pose: joint origins, phalanx orientations, contact candidates with normals, fingertip.
+template <typename T>
+FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
+  using std::cos;
+  using std::sin;
+  std::array<T, kPoseAngles> a, c, s;
+  finger_pose_angles(chain, q, a.data());
+  for (int i = 0; i < chain.n + 2; ++i) {
+    c[static_cast<size_t>(i)] = cos(a[static_cast<size_t>(i)]);
+    s[static_cast<size_t>(i)] = sin(a[static_cast<size_t>(i)]);
+  }
+  return detail::finger_pose_cs(chain, c.data(), s.data());
+}
+
+// finger_pose(chain, q) from the cosines and sines of finger_pose_angles(chain, q), slots
+// 0 … n + 1 (computed elsewhere, e.g. many postures' at once).
+inline FingerPose<double> finger_pose_from_trig(const FingerChain& chain, const double* cos_angle,
+                                                const double* sin_angle) {
+  return detail::finger_pose_cs(chain, cos_angle, sin_angle);
 }
 
 // Fingertip only: the hot path of the Monte Carlo workspace. Flexion is planar in the finger base

@@ -30,29 +30,40 @@ Mat3<T> rot_y(const T& a) {
   return r;
 }
 
+// Rz from the angle's cosine c and sine s.
 template <typename T>
-Mat3<T> rot_z(const T& a) {
-  using std::cos;
-  using std::sin;
-  const T c = cos(a), s = sin(a);
+Mat3<T> rot_z_cs(const T& c, const T& s) {
   Mat3<T> r;
   r << c, -s, T(0), s, c, T(0), T(0), T(0), T(1);
   return r;
 }
 
-// Rodrigues' formula about a constant unit axis: R = I + sin(a)·K + (1 − cos(a))·K².
 template <typename T>
-Mat3<T> rot_axis(const Eigen::Vector3d& axis, const T& a) {
+Mat3<T> rot_z(const T& a) {
   using std::cos;
   using std::sin;
+  return rot_z_cs<T>(cos(a), sin(a));
+}
+
+// Rodrigues' formula about a constant unit axis, R = I + sin(a)·K + (1 − cos(a))·K², from the
+// angle's cosine c and sine s.
+template <typename T>
+Mat3<T> rot_axis_cs(const Eigen::Vector3d& axis, const T& c, const T& s) {
   Eigen::Matrix3d k;
   k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
   const Eigen::Matrix3d k2 = k * k;
-  const T s = sin(a), c1 = T(1) - cos(a);
+  const T c1 = T(1) - c;
   Mat3<T> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r(i, j) = T(i == j ? 1.0 : 0.0) + s * k(i, j) + c1 * k2(i, j);
   return r;
+}
+
+template <typename T>
+Mat3<T> rot_axis(const Eigen::Vector3d& axis, const T& a) {
+  using std::cos;
+  using std::sin;
+  return rot_axis_cs<T>(axis, cos(a), sin(a));
 }
 
 // R = Rz(yaw)·Ry(pitch)·Rx(roll), the hand file's `rpy_deg` convention.

@@ -1,8 +1,8 @@
 // `grasp --estimator refined` and `table1 --estimator refined` (model/grasp/grasp_workspace.hpp):
 // the JSON names the estimator and its extra tests, MSSV, MVM and the instances are the plain
-// run's, η is not below it by more than rounding would allow (the refined P contains the plain
-// one; V_r grows only by grasp points), and a bad name is refused with the flag named. Run on the
-// example variant examples/hands/fixed_palm_three_fingers.yaml (three fingers, fixed palm).
+// run's, the grasp hull is not smaller (the refined P contains the plain one) and η ≤ 1, and a
+// bad name is refused with the flag named. Run on the example variant
+// examples/hands/fixed_palm_three_fingers.yaml (three fingers, fixed palm).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

@@ -144,41 +144,28 @@ void estimator_efficiency(benchmark::State& state, std::vector<int> fingers, Pal
   state.SetLabel(grasp_estimator_name(o.estimator));
 }
 
+// Every cell: the four estimators at 10^5 postures, plain and refined at 4·10^5, plain at 1.6·10^6.
+void estimator_runs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"mode", "seeds", "ksamples"});
+  for (const auto& a : std::vector<std::vector<int64_t>>{{0, 8, 100},
+                                                         {1, 8, 100},
+                                                         {2, 8, 100},
+                                                         {3, 8, 100},
+                                                         {1, 8, 400},
+                                                         {3, 8, 400},
+                                                         {1, 8, 1600}})
+    b->Args(a);
+  b->Iterations(1)->Unit(benchmark::kSecond);
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(estimator_efficiency, five_F, std::vector<int>{0, 1, 2, 3, 4}, PalmMode::kFolding)
-    ->ArgNames({"mode", "seeds", "ksamples"})
-    ->Args({0, 8, 100})
-    ->Args({1, 8, 100})
-    ->Args({2, 8, 100})
-    ->Args({3, 8, 100})
-    ->Args({1, 8, 400})
-    ->Args({3, 8, 400})
-    ->Args({1, 8, 1600})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+    ->Apply(estimator_runs);
 BENCHMARK_CAPTURE(estimator_efficiency, thumb_index_middle_U, std::vector<int>{0, 1, 2},
                   PalmMode::kAdducted)
-    ->ArgNames({"mode", "seeds", "ksamples"})
-    ->Args({0, 8, 100})
-    ->Args({1, 8, 100})
-    ->Args({2, 8, 100})
-    ->Args({3, 8, 100})
-    ->Args({1, 8, 400})
-    ->Args({3, 8, 400})
-    ->Args({1, 8, 1600})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+    ->Apply(estimator_runs);
 BENCHMARK_CAPTURE(estimator_efficiency, thumb_little_F, std::vector<int>{0, 4}, PalmMode::kFolding)
-    ->ArgNames({"mode", "seeds", "ksamples"})
-    ->Args({0, 8, 100})
-    ->Args({1, 8, 100})
-    ->Args({2, 8, 100})
-    ->Args({3, 8, 100})
-    ->Args({1, 8, 400})
-    ->Args({3, 8, 400})
-    ->Args({1, 8, 1600})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+    ->Apply(estimator_runs);
 
 BENCHMARK_MAIN();

@@ -29,9 +29,8 @@ namespace {
 
 struct BlockResult {
   std::vector<Eigen::Vector3d> grasp_points, reach_points;
-  std::vector<uint64_t> reach_voxels;  // of every contact candidate, before the hull reduction
-  std::vector<double>
-      found_u;  // unit-cube coordinates of the grasps (adaptive, refined estimators)
+  std::vector<uint64_t> reach_voxels;      // of every contact candidate, before the hull reduction
+  std::vector<double> found_u;             // the grasps' unit-cube coordinates (adaptive, refined)
   std::vector<uint32_t> found_points_end;  // per grasp: end of its contacts in grasp_points
   QualityAccumulator quality;
   uint64_t instances = 0;
@@ -251,8 +250,6 @@ class PostureTest {
   }
 
  private:
-  // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the poses
-  // come first; the statics and the wrench balance only decide grasp instances.
   // The joint vector of every finger of Ω at u ∈ [0,1)^dims: frame angle from the palm's servo
   // (folding) or the closed palm, base and joints spread over their ranges.
   void fill_q(const double* ui, std::array<double, kMaxPhalanges + 2>* qs) const {
@@ -270,6 +267,8 @@ class PostureTest {
     }
   }
 
+  // Every finger's contact candidates belong to V_r (Eq. 5) whatever happens next, so the poses
+  // come first; the statics and the wrench balance only decide grasp instances.
   void pose_fingers(Scratch& sc, const double* ui, std::vector<Eigen::Vector3d>* reach) const {
     fill_q(ui, sc.qs.data());
     for (size_t fi = 0; fi < chains_.size(); ++fi) {
@@ -279,6 +278,7 @@ class PostureTest {
     }
   }
 
+  // The same from pose_batch's trig for its posture j.
   void pose_from_batch(Scratch& sc, int j, std::vector<Eigen::Vector3d>* reach) const {
     const size_t F = chains_.size();
     for (size_t fi = 0; fi < F; ++fi) {
@@ -553,11 +553,12 @@ std::vector<double> boundary_seeds(const std::vector<const BlockResult*>& parts,
 // the box of half-width h about a seed (boundary_seeds of everything before the round), clipped
 // to the unit cube. Their grasps join P only (no weights: η needs points of P, not a density).
 // Per replicate and round one independent stream, so the result does not depend on the threads.
+// A replicate without a grasp yet tests nothing that round. `tested` grows by the tests made.
 std::vector<std::vector<BlockResult>> refine_rounds(const PostureTest& test,
                                                     const GraspOptions& opt,
                                                     const SampleSplit& split, int threads,
                                                     const std::vector<BlockResult>& uniform,
-                                                    uint64_t& tested_per_rep) {
+                                                    uint64_t& tested) {
   const int dims = test.dims();
   const auto d = static_cast<size_t>(dims);
   const int R = split.replicates;
@@ -578,6 +579,8 @@ std::vector<std::vector<BlockResult>> refine_rounds(const PostureTest& test,
           parts.push_back(&rb[static_cast<size_t>(static_cast<uint64_t>(r) * round_blocks + k)]);
       seeds[static_cast<size_t>(r)] = boundary_seeds(parts, dims);
     });
+    for (const auto& sd : seeds)
+      if (!sd.empty()) tested += per_round;
     std::vector<BlockResult> rb(static_cast<size_t>(round_blocks) * static_cast<size_t>(R));
     parallel_for(static_cast<int>(rb.size()), threads, [&](int b) {
       const int r = static_cast<int>(static_cast<uint64_t>(b) / round_blocks);
@@ -607,7 +610,6 @@ std::vector<std::vector<BlockResult>> refine_rounds(const PostureTest& test,
     });
     rounds.push_back(std::move(rb));
   }
-  tested_per_rep += per_round * static_cast<uint64_t>(rounds.size());
   return rounds;
 }
 
@@ -728,13 +730,14 @@ GraspResult grasp_analysis(const Hand& hand, const GraspConfiguration& cfg, cons
   std::vector<std::vector<BlockResult>> rounds;
   if (opt.estimator == GraspEstimator::kAdaptive)
     rounds = adaptive_rounds(test, opt, split, threads, blocks, tested_per_rep);
-  else if (opt.estimator == GraspEstimator::kRefined)
-    rounds = refine_rounds(test, opt, split, threads, blocks, tested_per_rep);
+  uint64_t refined_tested = 0;
+  if (opt.estimator == GraspEstimator::kRefined)
+    rounds = refine_rounds(test, opt, split, threads, blocks, refined_tested);
   GraspResult res;
   res.config = cfg;
   res.options = opt;
   res.samples = split.per_rep * static_cast<uint64_t>(split.replicates);
-  res.tested = tested_per_rep * static_cast<uint64_t>(split.replicates);
+  res.tested = tested_per_rep * static_cast<uint64_t>(split.replicates) + refined_tested;
   reduce_blocks(blocks, rounds, opt, split, threads, res);
   return res;
 }

@@ -72,7 +72,10 @@ TEST(GraspRefinedEstimator, KeepsThePlainResultsAndOnlyAddsPointsOfP) {
     EXPECT_EQ(ref.quality.ssv.mean_se, plain.quality.ssv.mean_se);
     const uint64_t per_rep = o.samples / 4;
     const uint64_t per_round = (static_cast<uint64_t>(0.1 * per_rep + 0.5) + 3) / 4;
-    EXPECT_EQ(ref.tested, plain.samples + 4 * 4 * per_round);
+    // Every replicate that has a grasp tests per_round postures a round (4 replicates, 4 rounds).
+    EXPECT_GT(ref.tested, plain.samples);
+    EXPECT_LE(ref.tested, plain.samples + 4 * 4 * per_round);
+    EXPECT_EQ((ref.tested - plain.samples) % per_round, 0u);
     EXPECT_GT(ref.refined_instances, 0u);
     EXPECT_LE(ref.refined_instances, ref.tested - ref.samples);
     const auto rp = sorted_points(ref.grasp_points);

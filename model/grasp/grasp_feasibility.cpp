@@ -253,7 +253,7 @@ Feasibility balance_on(const std::vector<LoadedContact>& contacts,
   using MatR = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxR, MaxR>;
   using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxR, 1>;
   using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxC, 1>;
-  using Bases = std::conditional_t<
+  using Tangents = std::conditional_t<
       MaxC == Eigen::Dynamic, std::vector<Eigen::Vector3d>,
       std::array<Eigen::Vector3d, static_cast<size_t>(MaxC == Eigen::Dynamic ? 1 : MaxC / 2)>>;
   Feasibility out;
@@ -271,7 +271,7 @@ Feasibility balance_on(const std::vector<LoadedContact>& contacts,
   // contributions.
   Mat A = Mat::Zero(rows, 2 * nc);
   VecR w = VecR::Zero(rows);
-  Bases e1{}, e2{};
+  Tangents e1{}, e2{};
   if constexpr (MaxC == Eigen::Dynamic) {
     e1.resize(static_cast<size_t>(nc));
     e2.resize(static_cast<size_t>(nc));

@@ -14,6 +14,7 @@
 #include "model/workspace/fingertip_batch.hpp"
 #include "model/workspace/posture_sampler.hpp"
 #include "model/workspace/reachable_workspace.hpp"
+#include "model/workspace/sincos_batch.hpp"
 
 using namespace foldhand::model;
 
@@ -65,6 +66,28 @@ void chain_pose_double(benchmark::State& state, const char* finger) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(finger_pose(c, &q[i * kMaxDofs]));
   }
   state.SetItemsProcessed(state.iterations() * kN);
+}
+
+// The grasp analysis's posing path: the same postures as chain_pose_double, their pose angles'
+// sin/cos in one sincos_batch call per 32 postures, then finger_pose_from_trig.
+void chain_pose_batch(benchmark::State& state, const char* finger) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index(finger));
+  constexpr int kN = 1024, kBatch = 32;
+  const auto q = random_postures(c, kN);
+  std::vector<double> a(kBatch * kPoseAngles, 0.0), s(a.size()), co(a.size());
+  for (auto _ : state) {
+    for (int i0 = 0; i0 < kN; i0 += kBatch) {
+      for (int j = 0; j < kBatch; ++j)
+        finger_pose_angles(c, &q[static_cast<size_t>((i0 + j) * kMaxDofs)], &a[j * kPoseAngles]);
+      sincos_batch(a.data(), a.size(), s.data(), co.data());
+      for (int j = 0; j < kBatch; ++j)
+        benchmark::DoNotOptimize(
+            finger_pose_from_trig(c, &co[j * kPoseAngles], &s[j * kPoseAngles]));
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+  state.SetLabel(sincos_batch_vectorised() ? "avx2+libmvec" : "scalar");
 }
 
 void chain_jet(benchmark::State& state, const char* finger) {
@@ -188,6 +211,7 @@ BENCHMARK_CAPTURE(chain_double, index_tip, "index");
 BENCHMARK_CAPTURE(chain_batch, thumb_tip, "thumb");
 BENCHMARK_CAPTURE(chain_batch, index_tip, "index");
 BENCHMARK_CAPTURE(chain_pose_double, thumb_full_pose, "thumb");
+BENCHMARK_CAPTURE(chain_pose_batch, thumb_full_pose, "thumb");
 BENCHMARK_CAPTURE(chain_jet, thumb_tip_jacobian, "thumb");
 BENCHMARK_CAPTURE(chain_jet, index_tip_jacobian, "index");
 BENCHMARK_CAPTURE(chain_analytic, thumb_tip_jacobian, "thumb");

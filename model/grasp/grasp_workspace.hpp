@@ -36,7 +36,7 @@
 // the replicate's P — the grasps whose neighbourhoods can move that hull. Their grasps' contacts
 // join P and, being contact candidates, V_r, so η ≤ 1 and it is a lower bound of the same limit
 // as kPlain's; no weights are needed, since a hull needs points of P, not a density. Measured
-// (bench/bench_grasp_estimator.cpp): at 10^5 postures η above kPlain's at 1.6·10^6, for 1.5–1.7×
+// (bench/bench_grasp_estimator.cpp): at 10^5 postures η above kPlain's at 1.6·10^6, for 1.4–1.8×
 // kPlain's CPU. Not the default because its rounds follow each design's own grasps, which
 // undoes the optimiser's common random numbers (README, "η converges slowly").
 #include <cstdint>

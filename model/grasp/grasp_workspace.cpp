@@ -29,9 +29,10 @@ namespace {
 
 struct BlockResult {
   std::vector<Eigen::Vector3d> grasp_points, reach_points;
-  std::vector<uint64_t> reach_voxels;      // of every contact candidate, before the hull reduction
-  std::vector<double> found_u;             // the grasps' unit-cube coordinates (adaptive, refined)
-  std::vector<uint32_t> found_points_end;  // per grasp: end of its contacts in grasp_points
+  std::vector<uint64_t> reach_voxels;  // of every contact candidate, before the hull reduction
+  std::vector<double> found_u;         // the grasps' unit-cube coordinates (adaptive, refined)
+  std::vector<uint32_t>
+      found_points_end;  // refined: per grasp, end of its contacts in grasp_points
   QualityAccumulator quality;
   uint64_t instances = 0;
   uint64_t refined_instances = 0;  // grasps of the refined estimator's rounds (P only)
@@ -231,10 +232,10 @@ class PostureTest {
     Eigen::Vector3d center;
     if (!balanced(sc, center, out)) return;
     for (const auto& lc : sc.contacts) out.grasp_points.push_back(lc.position_m);
-    if (opt_.estimator != GraspEstimator::kPlain) {
+    if (opt_.estimator != GraspEstimator::kPlain)
       out.found_u.insert(out.found_u.end(), ui, ui + dims_);
+    if (opt_.estimator == GraspEstimator::kRefined)  // boundary_seeds maps hull points to grasps
       out.found_points_end.push_back(static_cast<uint32_t>(out.grasp_points.size()));
-    }
     if (!counted) {
       ++out.refined_instances;
       return;

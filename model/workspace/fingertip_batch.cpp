@@ -1,14 +1,7 @@
 #include "model/workspace/fingertip_batch.hpp"
 
-#include <immintrin.h>
-
 #include "model/kinematics/forward_kinematics.hpp"
-
-// glibc's libmvec, AVX2 variants (x86_64 vector ABI names: 'd' = AVX2, N4 = 4 lanes, v = vector).
-extern "C" {
-__attribute__((target("avx2"))) __m256d _ZGVdN4v_sin(__m256d x);
-__attribute__((target("avx2"))) __m256d _ZGVdN4v_cos(__m256d x);
-}
+#include "model/workspace/libmvec.hpp"
 
 namespace foldhand::model::inline workspace {
 namespace {

@@ -1,14 +1,8 @@
 #include "model/workspace/sincos_batch.hpp"
 
-#include <immintrin.h>
-
 #include <cmath>
 
-// glibc's libmvec, AVX2 variants (x86_64 vector ABI names: 'd' = AVX2, N4 = 4 lanes, v = vector).
-extern "C" {
-__attribute__((target("avx2"))) __m256d _ZGVdN4v_sin(__m256d x);
-__attribute__((target("avx2"))) __m256d _ZGVdN4v_cos(__m256d x);
-}
+#include "model/workspace/libmvec.hpp"
 
 namespace foldhand::model::inline workspace {
 namespace {

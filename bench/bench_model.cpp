@@ -140,8 +140,11 @@ void workspace_compliant(benchmark::State& state) {
 }
 
 // One workspace block's hull: range(0) compliant index fingertips, uniform postures; range(1) 0 =
-// Qhull on every point, 1 = the first-stage filter then Qhull, 2 = hull_candidates (both stages
-// from 2^16 points) then Qhull. The same polytope each way (tests/model/hull_prefilter_test.cpp).
+// Qhull on every point, 1 = hull_candidates (model/geometry/hull_prefilter.hpp) then Qhull, 2 =
+// this project's Quickhull (model/geometry/quickhull.hpp) on every point, 3 = the filter's first
+// stage then that Quickhull, 4 = hull_candidates then that Quickhull (convex_hull_3d, what the
+// workspace runs). The same polytope each way (tests/model/hull_prefilter_test.cpp,
+// quickhull_test.cpp).
 void block_hull(benchmark::State& state) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index("index"));
@@ -159,9 +162,11 @@ void block_hull(benchmark::State& state) {
   }
   const int64_t how = state.range(1);
   for (auto _ : state) {
-    const ConvexHull3 hull = convex_hull_3d(how == 0   ? pts
-                                            : how == 1 ? coarse_hull_candidates(pts)
-                                                       : hull_candidates(pts));
+    const ConvexHull3 hull = how == 0   ? qhull_hull_3d(pts)
+                             : how == 1 ? qhull_hull_3d(hull_candidates(pts))
+                             : how == 2 ? convex_hull_3d(pts)
+                             : how == 3 ? convex_hull_3d(coarse_hull_candidates(pts))
+                                        : convex_hull_3d(hull_candidates(pts));
     benchmark::DoNotOptimize(hull.volume_m3);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
@@ -230,7 +235,7 @@ BENCHMARK(workspace_compliant)
     ->Args({1 << 20, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(block_hull)
-    ->ArgsProduct({{1 << 15, 1 << 16, 1 << 17, 1 << 18}, {0, 1, 2}})
+    ->ArgsProduct({{1 << 15, 1 << 16, 1 << 17, 1 << 18, 1 << 20}, {0, 1, 2, 3, 4}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);
 BENCHMARK(palm_equilibrium_ipopt)->Unit(benchmark::kMicrosecond);

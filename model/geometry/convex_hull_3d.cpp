@@ -1,6 +1,7 @@
 #include "model/geometry/convex_hull_3d.hpp"
 
 #include "model/geometry/qhull_run.hpp"
+#include "model/geometry/quickhull.hpp"
 
 namespace foldhand::model::inline geometry {
 
@@ -27,7 +28,7 @@ ConvexHull3 run_qhull(const std::vector<Eigen::Vector3d>& points, const char* op
 
 }  // namespace
 
-ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
+ConvexHull3 qhull_hull_3d(const std::vector<Eigen::Vector3d>& points) {
   ConvexHull3 out;
   if (points.size() < 4) {
     out.degenerate = true;
@@ -40,6 +41,25 @@ ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
   out = run_qhull(points, "qhull FA Qt Q0");
   if (out.degenerate) out = run_qhull(points, "qhull FA Qt");
   return out;
+}
+
+ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
+  ConvexHull3 out;
+  if (points.size() < 4) {
+    out.degenerate = true;
+    return out;
+  }
+  // This project's Quickhull first (issue 18, aim 1: ≈ 5–10× Qhull on the workspace's blocks).
+  // It refuses whatever it cannot decide consistently without merging facets (quickhull.hpp);
+  // Qhull decides those.
+  if (std::optional<HullMesh> mesh = quickhull(points)) {
+    out.volume_m3 = mesh->volume_m3;
+    out.area_m2 = mesh->area_m2;
+    out.vertices.reserve(mesh->vertices.size());
+    for (int i : mesh->vertices) out.vertices.push_back(points[static_cast<size_t>(i)]);
+    return out;
+  }
+  return qhull_hull_3d(points);
 }
 
 }  // namespace foldhand::model::inline geometry

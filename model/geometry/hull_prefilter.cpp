@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "model/geometry/qhull_run.hpp"
+#include "model/geometry/quickhull.hpp"
 #include "model/geometry/star_interior.hpp"
 
 namespace foldhand::model::inline geometry {
@@ -35,9 +36,14 @@ struct Plane {
   double offset;           // normal·x + offset = 0 on the plane, < 0 inside
 };
 
-// Facet planes of the hull of `pts` by Qhull; empty when the hull is flat.
+// Facet planes of the hull of `pts` (this project's Quickhull, or Qhull where that refuses);
+// empty when the hull is flat.
 std::vector<Plane> hull_planes(const std::vector<Eigen::Vector3d>& pts) {
   std::vector<Plane> planes;
+  if (const std::optional<HullMesh> mesh = quickhull(pts)) {
+    for (const HullFacet& f : mesh->facets) planes.push_back({f.normal, -f.offset});
+    return planes;
+  }
   QhullRun run(pts, "qhull Qt");
   if (!run.ok()) return planes;
   qhT* qh = run.qh();
@@ -158,10 +164,12 @@ void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
 }
 
 // From this many points on, the second stage pays: it costs ≈ 40 ns a first-stage survivor and
-// the hull of a 16th of the points, and saves Qhull ≈ 1 µs a point it drops. bench_model
-// block_hull (index fingertips, filter + Qhull, first stage alone / both): 2^15 points 5.20 /
-// 5.10 ms (even), 2^16 9.42 / 8.32 ms, 2^17 17.5 / 15.3 ms, 2^18 35.2 / 25.6 ms.
-constexpr size_t kStarMinPoints = size_t(1) << 16;
+// the hull of a 16th of the points, and saves the hull's cost of each point it drops. With Qhull
+// (≈ 1 µs a point) that was from 2^16 on; with this project's Quickhull (≈ 0.1 µs a point) it is
+// from between 2^18 and 2^20. bench_model block_hull (index fingertips, first stage alone / both,
+// then quickhull.hpp, same run): 2^16 points 3.73 / 4.22 ms, 2^17 7.69 / 8.62 ms, 2^18 14.5 /
+// 17.8 ms, 2^20 88.7 / 73.6 ms.
+constexpr size_t kStarMinPoints = size_t(1) << 19;
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #pragma once
-// Interior points dropped before Quickhull (issue 18, aim 1): Qhull spends ~400 ns per input
-// point, yet only a few per cent of a Monte Carlo workspace's samples are hull vertices.
+// Interior points dropped before Quickhull (issue 18, aim 1): a hull costs ≈ 0.1 µs (this
+// project's, model/geometry/quickhull.hpp) to 1 µs (Qhull) per input point, yet only a few per
+// cent of a Monte Carlo workspace's samples are hull vertices.
 //
 // Proven safe: extreme samples (of a subset) along fixed directions are samples, so their hull P
 // lies inside the hull H of all samples. A sample strictly inside P (below every facet plane of P
@@ -14,7 +15,7 @@ namespace foldhand::model::inline geometry {
 
 // The points of `points` not strictly inside the hull P0 of the extremes of every 8th point along
 // 50 directions (the 26 towards the unit cube's faces, edges and corners and 24 more between them),
-// in their input order. From 2^16 points on, also without those certified strictly inside the
+// in their input order. From 2^19 points on, also without those certified strictly inside the
 // hull P1 of every 16th point (model/geometry/star_interior.hpp), P1's vertices kept: the same
 // argument with P0 ∪ P1. Returns all points when P0 is flat or there are fewer than 256 points.
 std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points);

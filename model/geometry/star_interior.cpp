@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "model/geometry/qhull_run.hpp"
+#include "model/geometry/quickhull.hpp"
 
 namespace foldhand::model::inline geometry {
 namespace {
@@ -20,16 +21,28 @@ constexpr double kMinSine = 1e-5;
 // the projected directions (a few ε), so a point near a cell's edge finds its facet either side.
 constexpr double kWiden = 1e-9;
 
-struct QhullFacets {
+struct TriangulatedHull {
   std::vector<std::array<Eigen::Vector3d, 3>> triangles;
-  std::vector<std::pair<Eigen::Vector3d, double>> planes;  // outward unit normal, offset
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;  // outward unit normal n, offset o:
+                                                           // n·x + o = 0 on the plane
   std::vector<Eigen::Vector3d> vertices;
 };
 
-// The triangulated hull of `points` by Qhull ("Qt": every facet a triangle); empty when flat.
-QhullFacets triangulated_hull(const std::vector<Eigen::Vector3d>& points) {
-  QhullFacets out;
+// The triangulated hull of `points`: this project's Quickhull, or Qhull ("Qt": every facet a
+// triangle) where that refuses; empty when flat.
+TriangulatedHull triangulated_hull(const std::vector<Eigen::Vector3d>& points) {
+  TriangulatedHull out;
   if (points.size() < 4) return out;
+  if (const std::optional<HullMesh> mesh = quickhull(points)) {
+    for (const HullFacet& f : mesh->facets) {
+      out.triangles.push_back({points[static_cast<size_t>(f.vertices[0])],
+                               points[static_cast<size_t>(f.vertices[1])],
+                               points[static_cast<size_t>(f.vertices[2])]});
+      out.planes.emplace_back(f.normal, -f.offset);  // Qhull's sign: n·x + offset = 0
+    }
+    for (int i : mesh->vertices) out.vertices.push_back(points[static_cast<size_t>(i)]);
+    return out;
+  }
   QhullRun run(points, "qhull Qt");
   if (!run.ok()) return out;
   qhT* qh = run.qh();
@@ -107,7 +120,7 @@ bool cone_box(const std::array<Eigen::Vector3d, 3>& dirs, int f, double box[4]) 
 }  // namespace
 
 StarInterior::StarInterior(const std::vector<Eigen::Vector3d>& points) {
-  QhullFacets hull = triangulated_hull(points);
+  TriangulatedHull hull = triangulated_hull(points);
   if (hull.triangles.size() < 4) return;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& v : hull.vertices) c += v;

@@ -26,7 +26,7 @@ TEST(HullPrefilter, SameHullVolumeAsQhullOnAllPoints) {
     for (int n : {300, 5000, 65536}) {
       const auto p = cloud(kind, n, rng);
       const auto kept = hull_candidates(p);
-      const ConvexHull3 all = convex_hull_3d(p), filtered = convex_hull_3d(kept);
+      const ConvexHull3 all = qhull_hull_3d(p), filtered = convex_hull_3d(kept);
       EXPECT_NEAR(filtered.volume_m3, all.volume_m3, 1e-12 * all.volume_m3)
           << "kind " << kind << " n " << n;
       EXPECT_EQ(filtered.vertices.size(), all.vertices.size()) << "kind " << kind << " n " << n;
@@ -50,17 +50,17 @@ TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
   const WorkspaceResult r = reachable_workspace(default_hand(), o);
   std::vector<Eigen::Vector3d> all;
   for (const auto& f : r.fingers) {
-    EXPECT_NEAR(f.volume.hull_m3, convex_hull_3d(f.points).volume_m3, 1e-12 * f.volume.hull_m3)
+    EXPECT_NEAR(f.volume.hull_m3, qhull_hull_3d(f.points).volume_m3, 1e-12 * f.volume.hull_m3)
         << f.name;
     const size_t per = f.points.size() / o.replicates;
     for (int k = 0; k < o.replicates; ++k) {
       const std::vector<Eigen::Vector3d> rep(f.points.begin() + k * per,
                                              f.points.begin() + (k + 1) * per);
-      EXPECT_NEAR(f.volume.hull_replicates_m3[k], convex_hull_3d(rep).volume_m3,
+      EXPECT_NEAR(f.volume.hull_replicates_m3[k], qhull_hull_3d(rep).volume_m3,
                   1e-12 * f.volume.hull_m3)
           << f.name << " replicate " << k;
     }
     all.insert(all.end(), f.points.begin(), f.points.end());
   }
-  EXPECT_NEAR(r.hand.hull_m3, convex_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3);
+  EXPECT_NEAR(r.hand.hull_m3, qhull_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3);
 }

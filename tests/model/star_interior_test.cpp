@@ -116,13 +116,13 @@ TEST(StarInterior, FlatOrTinySetsCertifyNothing) {
 }
 
 TEST(HullPrefilter, TwoStagesGiveQhullsHullOnLargeBlocks) {
-  // From 2^16 points the second stage runs (here 2^17): the same polytope as Qhull on all points
-  // and as the first stage alone, with fewer candidates than the first stage.
+  // From 2^19 points the second stage runs: the same polytope as Qhull on all points and as the
+  // first stage alone, with fewer candidates than the first stage.
   std::mt19937 rng(14);
   for (int kind = 0; kind < 4; ++kind) {
-    const auto p = cloud(kind, 1 << 17, rng);
+    const auto p = cloud(kind, 1 << 19, rng);
     const auto two = hull_candidates(p), one = coarse_hull_candidates(p);
-    const ConvexHull3 all = convex_hull_3d(p), h2 = convex_hull_3d(two);
+    const ConvexHull3 all = qhull_hull_3d(p), h2 = convex_hull_3d(two);
     EXPECT_NEAR(h2.volume_m3, all.volume_m3, 1e-12 * all.volume_m3) << "kind " << kind;
     EXPECT_EQ(h2.vertices.size(), all.vertices.size()) << "kind " << kind;
     EXPECT_LT(two.size(), one.size()) << "kind " << kind;

@@ -112,7 +112,7 @@ TEST(WorkspaceFastPath, VolumesEqualQhullAndSortedVoxelsOnAllSamplesOnVariantHan
         EXPECT_EQ(f.volume.voxel_m3,
                   voxel_volume(voxel_keys_by_sort(f.points, o.voxel_size_m).size(), o.voxel_size_m))
             << what << " " << f.name;
-        const ConvexHull3 h = convex_hull_3d(f.points);
+        const ConvexHull3 h = qhull_hull_3d(f.points);
         const double hv = h.degenerate ? 0.0 : h.volume_m3;
         EXPECT_NEAR(f.volume.hull_m3, hv, 1e-12 * std::max(hv, 1e-9)) << what << " " << f.name;
         const size_t per = f.points.size() / static_cast<size_t>(o.replicates);
@@ -144,7 +144,7 @@ TEST(WorkspaceFastPath, VolumesEqualQhullAndSortedVoxelsOnAllSamplesOnVariantHan
       EXPECT_EQ(r.hand.voxel_m3,
                 voxel_volume(voxel_keys_by_sort(all, o.voxel_size_m).size(), o.voxel_size_m))
           << what;
-      EXPECT_NEAR(r.hand.hull_m3, convex_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3) << what;
+      EXPECT_NEAR(r.hand.hull_m3, qhull_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3) << what;
     }
 }
 

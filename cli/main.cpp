@@ -1,5 +1,7 @@
 // foldhand: design optimisation, geometry/spring tuning and sensor calibration for tendon-driven
 // hands with a folding palm. Each subcommand lives in its own file under cli/.
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -33,6 +35,14 @@ void emit(const std::string& text, const std::string& out_path) {
 
 int main(int argc, char** argv) {
   using namespace foldhand;
+  // glibc gives freed blocks above its mmap threshold, and heap tops above its trim threshold,
+  // back to the kernel. The grasp analysis and the workspace allocate and free 0.1–1 MB arrays
+  // per block of samples, so every block paid its page faults again (issue 18: a 2-thread
+  // `table1 --samples 100000` took 17 100 faults and 1.46 s CPU; with these two settings 6 500
+  // and 1.32 s, perf stat, same run). Setting either alone makes it worse: the fixed mmap
+  // threshold ends glibc's own adaptation of both. Memory kept is reused by the next block.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{
       "foldhand: design studies, spring/geometry tuning and sensor calibration for "
       "tendon-driven hands with a folding palm"};

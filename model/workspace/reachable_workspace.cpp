@@ -211,28 +211,36 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   // Stage 2: per finger, all N samples. Stage 3: the whole hand, per replicate, then for all
   // samples. Stages 2 and 3 read only the blocks, so their n_fingers + R hulls share one
   // parallel loop, each writing its own slot (two loops left a thread idle at the end of each).
+  // The replicates come first, and whichever finishes the last of them goes on to the hand's hull
+  // of all samples, while the other threads still work through the fingers (a serial hull after
+  // the loop was ≈ 2.5 % of a 2-thread run at 2^20 samples per finger).
   std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
   std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
+  std::atomic<int> reps_done{0};
+  const auto whole_hand = [&] {
+    std::vector<Eigen::Vector3d> all_verts;
+    for (int r = 0; r < R; ++r) {
+      const ConvexHull3& h = rep_hulls[static_cast<size_t>(r)];
+      result.hand.hull_replicates_m3.push_back(h.volume_m3);
+      result.hand.voxel_replicates_m3.push_back(
+          voxel_volume(all_vox[static_cast<size_t>(r)].size(), opt.voxel_size_m));
+      all_verts.insert(all_verts.end(), h.vertices.begin(), h.vertices.end());
+    }
+    result.hand.hull_m3 = convex_hull_3d(all_verts).volume_m3;
+    result.hand.voxel_m3 = voxel_volume(voxel_union(all_vox).size(), opt.voxel_size_m);
+  };
   parallel_for(n_fingers + R, threads, [&](int t) {
     if (t < R) {
       replicate_hand(rep_hulls[static_cast<size_t>(t)], all_vox[static_cast<size_t>(t)], blocks, t,
                      R, n_fingers);
+      // acq_rel: the last replicate's thread sees every other replicate's slot.
+      if (reps_done.fetch_add(1, std::memory_order_acq_rel) + 1 == R) whole_hand();
     } else {
       FingerWorkspace& fw = result.fingers[static_cast<size_t>(t - R)];
       fw.name = chains[t - R].name;
       finger_workspace(fw, blocks, t - R, R, opt);
     }
   });
-  std::vector<Eigen::Vector3d> all_verts;
-  for (int r = 0; r < R; ++r) {
-    const ConvexHull3& h = rep_hulls[static_cast<size_t>(r)];
-    result.hand.hull_replicates_m3.push_back(h.volume_m3);
-    result.hand.voxel_replicates_m3.push_back(
-        voxel_volume(all_vox[static_cast<size_t>(r)].size(), opt.voxel_size_m));
-    all_verts.insert(all_verts.end(), h.vertices.begin(), h.vertices.end());
-  }
-  result.hand.hull_m3 = convex_hull_3d(all_verts).volume_m3;
-  result.hand.voxel_m3 = voxel_volume(voxel_union(all_vox).size(), opt.voxel_size_m);
   result.hand.hull_se_m3 = standard_error(result.hand.hull_replicates_m3);
   result.hand.voxel_se_m3 = standard_error(result.hand.voxel_replicates_m3);
   return result;

@@ -204,6 +204,19 @@ bool Builder::add_point(int fi) {
     if (!make_plane(nf)) return false;
     f_[static_cast<size_t>(horizon_[i].out)].nb[static_cast<size_t>(horizon_[i].oe)] = created_[i];
   }
+  // Every edge of the finished surface is checked here, once, when the younger of its two facets
+  // is made (facets never change; a neighbour that changes is a new facet, checked in its turn):
+  // the facet beyond the horizon edge, and the next facet of the cone, must each have their far
+  // vertex at least kFlatEdgeRel of the extent below the new facet's plane. Reflex edges would be
+  // wrong; flat ones would make a point inside a face or on an edge a vertex (Qhull merges those
+  // facets and lists only extreme points).
+  const double flat = kFlatEdgeRel * extent_;
+  for (size_t i = 0; i < h; ++i) {
+    const Facet& nf = f_[static_cast<size_t>(created_[i])];
+    const HorizonEdge& he = horizon_[i];
+    const int beyond = f_[static_cast<size_t>(he.out)].v[static_cast<size_t>((he.oe + 2) % 3)];
+    if (!(dist(nf, beyond) < -flat) || !(dist(nf, horizon_[(i + 1) % h].b) < -flat)) return false;
+  }
   // The visible facets' outside points go to the first new facet they are above, or are inside.
   // The new planes are copied side by side: most points are tested against all of them.
   planes_.resize(h);
@@ -289,6 +302,13 @@ bool Builder::start() {
     if (!make_plane(f)) return false;
     f_.push_back(f);
   }
+  // Each face's far vertex clearly below it (add_point checks every later edge the same way).
+  for (size_t k = 0; k < 4; ++k) {
+    const std::array<int, 3>& t = tri[k];
+    for (const int v : {A, B, C, D})
+      if (v != t[0] && v != t[1] && v != t[2] && !(dist(f_[k], v) < -kFlatEdgeRel * extent_))
+        return false;
+  }
   // Neighbours: the facet holding the reversed edge.
   for (size_t i = 0; i < 4; ++i)
     for (size_t e = 0; e < 3; ++e) {
@@ -313,30 +333,19 @@ bool Builder::start() {
   return true;
 }
 
-// The live facets as a mesh, after checking that they close (mutual links, V − E + F = 2) and
-// that every edge is convex: each facet's neighbour's far vertex at least kFlatEdgeRel of the
-// extent below its plane. Reflex edges would be wrong; flat ones would make a point inside a
-// face or on an edge a vertex (Qhull merges those facets and lists only extreme points).
+// The live facets as a mesh. Their edges were checked as they were made (add_point, and the
+// starting tetrahedron is convex by construction); the count checks Euler's formula for a sphere
+// with E = 3F/2, V − E + F = 2.
 std::optional<HullMesh> Builder::finish() const {
   HullMesh mesh;
   std::vector<char> is_vertex(p_.size(), 0);
   size_t live = 0;
   mesh.facets.reserve(f_.size() - free_.size());
-  const double flat = kFlatEdgeRel * extent_;
   for (size_t i = 0; i < f_.size(); ++i) {
     const Facet& f = f_[i];
     if (!f.alive) continue;
     ++live;
-    for (size_t e = 0; e < 3; ++e) {
-      const Facet& g = f_[static_cast<size_t>(f.nb[e])];
-      if (!g.alive) return std::nullopt;
-      size_t ge = 0;
-      while (ge < 3 && g.nb[ge] != static_cast<int>(i)) ++ge;
-      if (ge == 3 || g.v[ge] != f.v[(e + 1) % 3] || g.v[(ge + 1) % 3] != f.v[e])
-        return std::nullopt;
-      if (!(dist(f, g.v[(ge + 2) % 3]) < -flat)) return std::nullopt;
-      is_vertex[static_cast<size_t>(f.v[e])] = 1;
-    }
+    for (const int v : f.v) is_vertex[static_cast<size_t>(v)] = 1;
     const Eigen::Vector3d a = p_[static_cast<size_t>(f.v[0])] - centre_;
     const Eigen::Vector3d b = p_[static_cast<size_t>(f.v[1])] - centre_;
     const Eigen::Vector3d c = p_[static_cast<size_t>(f.v[2])] - centre_;

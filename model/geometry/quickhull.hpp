@@ -11,9 +11,9 @@
 //  - a facet is a sliver (the sine of its smallest angle < 1e-7), whose unit normal would carry
 //    a rounding error above ≈ 1e-9 rad;
 //  - the facets a point sees do not form a disk (its horizon is not one simple cycle);
-//  - the finished surface is not closed (V − E + F = 2, every neighbour link mutual), or an edge
-//    is not convex by at least 1e-12 of the extent (reflex, or flat: coplanar facets, which would
-//    make points inside a face or on an edge vertices).
+//  - an edge is not convex by at least 1e-12 of the extent (reflex, or flat: coplanar facets,
+//    which would make points inside a face or on an edge vertices), checked on every facet as it
+//    is made, or the finished surface fails Euler's formula (V − E + F = 2).
 // A point within `tolerance` (3ε·Σ max|x_i|, Lloyd's QuickHull3D) of a facet's plane counts as
 // inside it, so a point left out lies at most that far, plus the normals' rounding (≈ 1e-9 of its
 // distance from the facet, by the sliver bound), outside the hull; the volume it misses is below

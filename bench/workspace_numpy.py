@@ -8,12 +8,15 @@ beside `foldhand workspace --threads 1` on the same hand, state, sample count an
 
 Needs Debian's python3-numpy and python3-scipy (not a test dependency: scripts/install-deps does
 not install them). The hand comes from `foldhand hand show --json`, so any hand file works.
-Prints both wall times, their ratio and both sets of volumes (different random draws: they agree
-within their standard errors, not bit for bit).
+Prints the best of --repeat runs of each: NumPy's function time; foldhand's process wall time
+(start-up, hand loading and JSON output included) and its own timing of the computation (the
+line it prints on stderr, which covers what the NumPy timer covers); the ratios; and both sets of
+volumes (different random draws: they agree within their standard errors, not bit for bit).
 """
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -152,15 +155,22 @@ def main():
                 "--replicates", str(a.replicates), "--voxel-mm", str(a.voxel_mm), "--threads",
                 str(t), "--sampler", "random", "--json"] + hand_args
 
-    t_np, t_fh = [], {t: [] for t in threads}
+    # foldhand's own timing line ("…, 0.123 s" on stderr): the reachable_workspace call alone,
+    # what the NumPy timer covers too (sampling to volumes; no start-up, no hand loading, no
+    # output).
+    own = re.compile(r"samples per finger, ([0-9.]+) s")
+    t_np, t_fh, t_in = [], {t: [] for t in threads}, {t: [] for t in threads}
     for _ in range(a.repeat):
         t0 = time.perf_counter()
         res = numpy_workspace(hand, a.state, a.samples, a.replicates, a.voxel_mm * 1e-3)
         t_np.append(time.perf_counter() - t0)
         for t in threads:
             t0 = time.perf_counter()
-            out = subprocess.run(cmd(t), check=True, capture_output=True, text=True).stdout
+            run = subprocess.run(cmd(t), check=True, capture_output=True, text=True)
             t_fh[t].append(time.perf_counter() - t0)
+            out = run.stdout
+            m = own.search(run.stderr)
+            t_in[t].append(float(m.group(1)) if m else float("nan"))
     fh = json.loads(out)
     load = os.getloadavg()
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}; {a.state}, "
@@ -170,10 +180,16 @@ def main():
           f"± {res['hull_se_m3'] * 1e6:.3f} cm3, voxel {res['voxel_m3'] * 1e6:.3f} cm3")
     print(f"foldhand hand hull {fh['hull_volume_m3'] * 1e6:.3f} "
           f"± {fh['hull_volume_se_m3'] * 1e6:.3f} cm3, voxel {fh['voxel_volume_m3'] * 1e6:.3f} cm3 "
-          f"(times: process wall, start-up included)")
+          f"(best of {a.repeat}; wall: the whole process, start-up and output included; "
+          f"in-process: the workspace computation, as timed for NumPy)")
     for t in threads:
-        print(f"foldhand {t} thread{'s' if t > 1 else ' '} {min(t_fh[t]):8.3f} s   "
-              f"ratio numpy/foldhand {min(t_np) / min(t_fh[t]):.2f}")
+        print(f"foldhand {t} thread{'s' if t > 1 else ' '} wall {min(t_fh[t]):7.3f} s   "
+              f"ratio numpy/foldhand {min(t_np) / min(t_fh[t]):.2f}   in-process "
+              f"{min(t_in[t]):7.3f} s   ratio {min(t_np) / min(t_in[t]):.2f}")
+    if len(threads) > 1:
+        t1, tn = threads[0], threads[-1]
+        print(f"foldhand {tn} threads against {t1}: wall {min(t_fh[t1]) / min(t_fh[tn]):.2f}x, "
+              f"in-process {min(t_in[t1]) / min(t_in[tn]):.2f}x")
 
 
 if __name__ == "__main__":

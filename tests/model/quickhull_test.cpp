@@ -28,11 +28,12 @@ std::vector<std::array<double, 3>> sorted(const std::vector<Eigen::Vector3d>& v)
 }
 
 // Every input point on or below every facet plane (within `slack`), the facets' links closed.
-void expect_encloses(const HullMesh& m, const std::vector<Eigen::Vector3d>& p, double slack) {
+void expect_encloses(const HullMesh& m, const std::vector<Eigen::Vector3d>& p, double slack,
+                     const std::string& what = "") {
   double worst = -INFINITY;
   for (const auto& f : m.facets)
     for (const auto& q : p) worst = std::max(worst, f.normal.dot(q) - f.offset);
-  EXPECT_LE(worst, slack);
+  EXPECT_LE(worst, slack) << what;
   // Euler's formula for a triangulated sphere: F = 2V − 4.
   EXPECT_EQ(m.facets.size(), 2 * m.vertices.size() - 4);
 }
@@ -161,4 +162,72 @@ TEST(Quickhull, VerticesAscendAndFacetsFaceOutward) {
     EXPECT_GT((b - a).cross(c - a).dot(f.normal), 0);  // counter-clockwise from outside
   }
   expect_encloses(*m, p, 1e-15);
+}
+
+TEST(Quickhull, StructuredAndNearlyDegenerateInputsMatchQhull) {
+  // Jittered lattices (10^-15 … 10^-5 of the size), points on a few planes, along a few lines,
+  // clustered duplicates and tiny sets: wherever this Quickhull gives a mesh it encloses every
+  // point and has Qhull's volume; otherwise convex_hull_3d is Qhull's answer.
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> nd(0, 1);
+  int meshes = 0, refusals = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<Eigen::Vector3d> p;
+    const int kind = trial % 6;
+    const double jitter = std::pow(10.0, -15.0 + (trial / 6) % 11);
+    if (kind == 0) {
+      for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 6; ++j)
+          for (int k = 0; k < 5; ++k) p.emplace_back(0.01 * i, 0.01 * j, 0.01 * k);
+    } else if (kind == 1) {
+      for (int plane = 0; plane < 4; ++plane) {
+        const Eigen::Vector3d n = Eigen::Vector3d(nd(rng), nd(rng), nd(rng)).normalized();
+        const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+        for (int i = 0; i < 200; ++i) p.push_back(0.05 * (u(rng) * a + u(rng) * b) + 0.02 * n);
+      }
+    } else if (kind == 2) {
+      for (int line = 0; line < 6; ++line) {
+        const Eigen::Vector3d o(u(rng), u(rng), u(rng)), d(nd(rng), nd(rng), nd(rng));
+        for (int i = 0; i < 100; ++i) p.push_back(0.05 * (o + u(rng) * d));
+      }
+    } else if (kind == 3) {
+      for (int c = 0; c < 30; ++c) {
+        const Eigen::Vector3d q = 0.05 * Eigen::Vector3d(nd(rng), nd(rng), nd(rng)).normalized();
+        for (int i = 0; i < 20; ++i) p.push_back(q);
+      }
+    } else if (kind == 4) {
+      for (int i = 0; i < 4 + trial % 7; ++i) p.emplace_back(u(rng), u(rng), u(rng));
+    } else {
+      // A cube's faces densely, and its corners.
+      for (int c = 0; c < 8; ++c) p.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      for (int i = 0; i < 600; ++i) {
+        Eigen::Vector3d v(u(rng), u(rng), u(rng));
+        v[i % 3] = (i / 3) % 2;
+        p.push_back(0.05 * v);
+      }
+    }
+    double size = 0;
+    for (const auto& q : p) size = std::max(size, q.cwiseAbs().maxCoeff());
+    for (auto& q : p) q += jitter * size * Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+    const std::string what = "trial " + std::to_string(trial) + " kind " + std::to_string(kind);
+    const ConvexHull3 ref = qhull_hull_3d(p), got = convex_hull_3d(p);
+    EXPECT_EQ(got.degenerate, ref.degenerate) << what;
+    if (!ref.degenerate) {
+      EXPECT_NEAR(got.volume_m3, ref.volume_m3, 1e-9 * ref.volume_m3 + 1e-30) << what;
+    }
+    if (const auto m = quickhull(p)) {
+      ++meshes;
+      // The bound of quickhull.hpp: a point left out is within the tolerance plus the normals'
+      // rounding, ≤ 1e-9 of its distance, outside (reached here by facets joining two points of
+      // one cluster to a far one: their smallest angle ~1e-6).
+      expect_encloses(*m, p, 1e-9 * size, what + " jitter " + std::to_string(jitter));
+      EXPECT_NEAR(m->volume_m3, ref.volume_m3, 1e-9 * ref.volume_m3) << what;
+    } else {
+      ++refusals;
+    }
+  }
+  // Both paths were exercised.
+  EXPECT_GT(meshes, 10);
+  EXPECT_GT(refusals, 10);
 }

@@ -13,6 +13,7 @@
 // Only public reader APIs are called, so the checks survive rewrites of the readers' insides.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -33,6 +34,8 @@
 
 #include "calibrate/calibration.hpp"
 #include "calibrate/log_reader.hpp"
+#include "model/geometry/convex_hull_3d.hpp"
+#include "model/geometry/quickhull.hpp"
 #include "model/grasp/contact_csv.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
@@ -414,6 +417,53 @@ inline void check_sweep_store(std::string_view in) {
   require(point_to_json(*p2, m).dump() == t1, "point not canonical after a round trip");
 }
 
+// "hull": not a reader but this project's Quickhull (model/geometry/quickhull.hpp) against Qhull
+// on the same points, a differential target. Byte 0 picks the jitter (10^-(b mod 16) of the
+// grid's size, 0 for b ≥ 240), then every 3 bytes are a point on a grid of signed bytes, so
+// inputs are full of duplicates and coplanar and collinear points; the jitter of point i is a hash
+// of i, the same on every run. At most 3000 points. Contract: convex_hull_3d's volume is Qhull's
+// (1e-9 of it, plus 1e-12 of the extent cubed), flat exactly when Qhull says so; where Quickhull
+// gives a mesh its volume is the same, its facets are 2V − 4 unit-normal triangles, every vertex
+// is an input point, and every input point lies within quickhull.hpp's bound (1e-9 of the extent)
+// of the inside of every facet plane.
+inline void check_hull(std::string_view in) {
+  if (in.size() < 4) return;
+  const auto byte = [&](size_t i) { return static_cast<unsigned char>(in[i]); };
+  const double jitter = byte(0) >= 240 ? 0.0 : std::pow(10.0, -static_cast<double>(byte(0) % 16));
+  std::vector<Eigen::Vector3d> p;
+  for (size_t i = 1; i + 2 < in.size() && p.size() < 3000; i += 3) {
+    Eigen::Vector3d q(static_cast<signed char>(in[i]), static_cast<signed char>(in[i + 1]),
+                      static_cast<signed char>(in[i + 2]));
+    uint64_t h = 0x9e3779b97f4a7c15ull * (p.size() + 1);
+    for (int k = 0; k < 3; ++k) {
+      h ^= h >> 31;
+      h *= 0xbf58476d1ce4e5b9ull;
+      h ^= h >> 29;
+      q[k] += jitter * 128.0 * (static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5);
+    }
+    p.push_back(1e-3 * q);  // a 0.25 m grid of 1 mm cells, off the origin like fingertips
+  }
+  if (p.size() < 4) return;
+  double extent = 0;
+  for (const auto& q : p) extent = std::max(extent, q.cwiseAbs().maxCoeff());
+  const model::ConvexHull3 ref = model::qhull_hull_3d(p), got = model::convex_hull_3d(p);
+  const double slack = 1e-9 * (ref.degenerate ? 0.0 : ref.volume_m3) + 1e-12 * std::pow(extent, 3);
+  require(got.degenerate == ref.degenerate, "flat where Qhull is not, or the reverse");
+  require(std::abs(got.volume_m3 - ref.volume_m3) <= slack, "volume differs from Qhull's");
+  const std::optional<model::HullMesh> m = model::quickhull(p);
+  if (!m) return;
+  require(std::abs(m->volume_m3 - ref.volume_m3) <= slack, "mesh volume differs from Qhull's");
+  require(m->facets.size() == 2 * m->vertices.size() - 4, "facets are not 2V - 4");
+  for (int v : m->vertices) require(v >= 0 && static_cast<size_t>(v) < p.size(), "bad vertex");
+  double worst_normal = 0, worst_outside = -INFINITY;
+  for (const auto& f : m->facets) {
+    worst_normal = std::max(worst_normal, std::abs(f.normal.norm() - 1));
+    for (const auto& q : p) worst_outside = std::max(worst_outside, f.normal.dot(q) - f.offset);
+  }
+  require(worst_normal < 1e-12, "a facet normal is not unit");
+  require(worst_outside <= 1e-9 * extent, "a point lies outside a facet plane");
+}
+
 // The targets by name (fuzz/fuzz_<name>.cpp, tests/fuzz_regressions/<name>/).
 inline const std::map<std::string, std::function<void(std::string_view)>>& targets() {
   static const std::map<std::string, std::function<void(std::string_view)>> t = {
@@ -421,7 +471,7 @@ inline const std::map<std::string, std::function<void(std::string_view)>>& targe
       {"sweep_spec", check_sweep_spec},     {"objects", check_objects},
       {"calibration_log", check_log},       {"calibration_json", check_calibration_json},
       {"contacts_csv", check_contacts_csv}, {"optimize_journal", check_optimize_journal},
-      {"sweep_store", check_sweep_store},
+      {"sweep_store", check_sweep_store},   {"hull", check_hull},
   };
   return t;
 }

@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kMinSine = 1e-7;       // slivers refused (quickhull.hpp)
 constexpr double kFlatRel = 1e-10;      // starting simplex: heights relative to the extent
-constexpr double kFlatEdgeRel = 1e-12;  // finished surface: least convexity of an edge, relative
+constexpr double kFlatEdgeRel = 1e-12;  // every edge's least convexity, relative to the extent
 
 struct Facet {
   std::array<int, 3> v{};
@@ -168,8 +168,8 @@ void Builder::visit(int root, int eye) {
   }
 }
 
-// Adds facet fi's furthest outside point; false when its horizon is not one simple cycle or a
-// new facet is a sliver.
+// Adds facet fi's furthest outside point; false when its horizon is not one simple cycle, a new
+// facet is a sliver or one of its edges is not convex.
 bool Builder::add_point(int fi) {
   const int eye = f_[static_cast<size_t>(fi)].far;
   ++step_;
@@ -362,7 +362,8 @@ std::optional<HullMesh> Builder::finish() const {
 }
 
 std::optional<HullMesh> Builder::run() {
-  if (p_.size() < 4 || !start()) return std::nullopt;
+  // Indices are ints (as Qhull's point count is): larger inputs go to the caller's fallback.
+  if (p_.size() < 4 || p_.size() >= (size_t(1) << 30) || !start()) return std::nullopt;
   while (!pending_.empty()) {
     const int fi = pending_.back();
     pending_.pop_back();

@@ -1,6 +1,8 @@
 #include "model/sampling/unit_cube_sampler.hpp"
 
 #include <boost/random/sobol.hpp>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace foldhand::model::inline sampling {
@@ -30,6 +32,7 @@ uint32_t owen_scramble(uint32_t x, uint32_t seed) {
 }
 
 constexpr double kTwoPow32 = 4294967296.0;
+constexpr double kTwoPowMinus32 = 1.0 / kTwoPow32;
 constexpr double kTwoPowMinus53 = 1.0 / 9007199254740992.0;
 
 }  // namespace
@@ -44,6 +47,35 @@ const char* sampler_kind_name(SamplerKind kind) {
   return kind == SamplerKind::kSobol ? "sobol" : "random";
 }
 
+namespace {
+
+// Sobol' point m is the XOR of the direction numbers v_b over the set bits b of its Gray code
+// m ^ (m >> 1) (Boost's engine, like Joe–Kuo's, runs in Gray-code order). Point 1 is v_0 and
+// point 2^j is v_j ^ v_{j−1}, so the v_j are read off Boost's engine at those 32 points. They
+// depend on the dimension count only, so they are computed once per count.
+std::vector<uint32_t> reversed_directions(int dims) {
+  static std::mutex mutex;
+  static std::map<int, std::vector<uint32_t>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(dims);
+  if (it != cache.end()) return it->second;
+  std::vector<uint32_t> v(32 * static_cast<size_t>(dims));
+  boost::random::sobol_engine<uint32_t, 32> engine(static_cast<std::size_t>(dims));
+  std::vector<uint32_t> prev(static_cast<size_t>(dims), 0);
+  for (int j = 0; j < 32; ++j) {
+    engine.seed((uint64_t(1) << j) - 1);  // seed(k) stands at point k + 1
+    for (int d = 0; d < dims; ++d) {
+      const uint32_t x = engine();
+      const uint32_t vj = x ^ prev[static_cast<size_t>(d)];
+      prev[static_cast<size_t>(d)] = vj;
+      v[32 * static_cast<size_t>(d) + static_cast<size_t>(j)] = reverse_bits(vj);
+    }
+  }
+  return cache.emplace(dims, std::move(v)).first->second;
+}
+
+}  // namespace
+
 UnitCubeSampler::UnitCubeSampler(SamplerKind kind, int dims, uint64_t seed, uint64_t stream)
     : kind_(kind), dims_(dims), seed_(seed), stream_(stream) {
   if (dims < 1) throw std::invalid_argument("sampler: dims must be ≥ 1");
@@ -52,10 +84,51 @@ UnitCubeSampler::UnitCubeSampler(SamplerKind kind, int dims, uint64_t seed, uint
         splitmix64(splitmix64(seed ^ splitmix64(stream + 0x51ull)) + static_cast<uint64_t>(d)) >>
         32));
   }
+  if (kind == SamplerKind::kSobol) direction_ = reversed_directions(dims);
 }
 
 void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
+  // Sobol': the Gray-code recurrence run directly on bit-reversed coordinates, so the Owen
+  // scramble reverse(LK(reverse(x))) needs one reversal, not two, and no engine call per
+  // coordinate (issue 18: 69 → 47 instructions a coordinate, callgrind on `table1`). Past 2^32
+  // points, Boost's engine.
+  if (kind_ == SamplerKind::kSobol && begin + count <= (uint64_t(1) << 32)) {
+    const auto D = static_cast<size_t>(dims_);
+    std::vector<uint32_t> state(D, 0);
+    const uint64_t g = begin ^ (begin >> 1);
+    for (size_t d = 0; d < D; ++d)
+      for (int b = 0; b < 32; ++b)
+        if ((g >> b) & 1) state[d] ^= direction_[32 * d + static_cast<size_t>(b)];
+    for (uint64_t i = 0; i < count; ++i) {
+      if (i > 0) {
+        const int c = __builtin_ctzll(begin + i);  // gray(m) = gray(m − 1) ^ 2^ctz(m)
+        for (size_t d = 0; d < D; ++d) state[d] ^= direction_[32 * d + static_cast<size_t>(c)];
+      }
+      for (size_t d = 0; d < D; ++d) {
+        const uint32_t x = reverse_bits(laine_karras(state[d], scramble_seed_[d]));
+        out[i * D + d] = (static_cast<double>(x) + 0.5) * kTwoPowMinus32;  // exact: a power of 2
+      }
+    }
+    return;
+  }
   if (kind_ == SamplerKind::kSobol) {
+    fill_by_boost_engine(begin, count, out);
+    return;
+  }
+  const uint64_t key = splitmix64(seed_ ^ splitmix64(stream_ * 0x2545f4914f6cdd1dull + 1));
+  for (uint64_t i = 0; i < count; ++i)
+    for (int d = 0; d < dims_; ++d) {
+      const uint64_t r = splitmix64(key ^ splitmix64((begin + i) * 64 + static_cast<uint64_t>(d)));
+      out[i * dims_ + d] = static_cast<double>(r >> 11) * kTwoPowMinus53;
+    }
+}
+
+void UnitCubeSampler::fill_by_boost_engine(uint64_t begin, uint64_t count, double* out) const {
+  if (kind_ != SamplerKind::kSobol) {
+    fill(begin, count, out);  // the counter-based generator has no engine
+    return;
+  }
+  {
     // Boost's engine starts after the origin: seed(k) positions it at Sobol' point k + 1 (and a
     // fresh engine at point 1). Points 0 … 2^m − 1, the ones that form a (0, m, s)-net, need the
     // origin first, so index 0 is the zero vector and index i > 0 comes from seed(i − 1).
@@ -75,14 +148,7 @@ void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
         const uint32_t x = owen_scramble(engine(), scramble_seed_[static_cast<size_t>(d)]);
         out[i * dims_ + d] = (static_cast<double>(x) + 0.5) / kTwoPow32;
       }
-    return;
   }
-  const uint64_t key = splitmix64(seed_ ^ splitmix64(stream_ * 0x2545f4914f6cdd1dull + 1));
-  for (uint64_t i = 0; i < count; ++i)
-    for (int d = 0; d < dims_; ++d) {
-      const uint64_t r = splitmix64(key ^ splitmix64((begin + i) * 64 + static_cast<uint64_t>(d)));
-      out[i * dims_ + d] = static_cast<double>(r >> 11) * kTwoPowMinus53;
-    }
 }
 
 }  // namespace foldhand::model::inline sampling

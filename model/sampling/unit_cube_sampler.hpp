@@ -29,12 +29,18 @@ class UnitCubeSampler {
   // Writes points begin … begin+count−1, row-major (count × dims), into out.
   void fill(uint64_t begin, uint64_t count, double* out) const;
 
+  // The same points through Boost's engine, one coordinate per call (what fill did before issue
+  // 18): the reference the tests compare fill with, bit for bit.
+  void fill_by_boost_engine(uint64_t begin, uint64_t count, double* out) const;
+
  private:
   SamplerKind kind_;
   int dims_;
   uint64_t seed_;
   uint64_t stream_;
   std::vector<uint32_t> scramble_seed_;  // per dimension
+  // kSobol: Boost's direction numbers, bit-reversed, 32 per dimension (direction_[32·d + j]).
+  std::vector<uint32_t> direction_;
 };
 
 // SplitMix64 finaliser: a bijective 64-bit mixer (Steele, Lea & Flood 2014).

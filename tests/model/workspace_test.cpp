@@ -212,3 +212,26 @@ TEST(ReachableWorkspace, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(one.hand.hull_m3, three.hand.hull_m3);
   EXPECT_EQ(one.hand.voxel_m3, three.hand.voxel_m3);
 }
+
+// fill's Gray-code recurrence on bit-reversed direction numbers (issue 18) against Boost's engine
+// one coordinate at a time, bit for bit: from 0 and from odd offsets, across a 2^k boundary,
+// for 1 to 40 dimensions and several seeds and streams.
+TEST(Sampler, SobolRecurrenceEqualsBoostsEngine) {
+  for (int dims : {1, 2, 7, 12, 21, 40})
+    for (uint64_t seed : {1u, 99u})
+      for (uint64_t begin :
+           {uint64_t(0), uint64_t(1), uint64_t(1000), uint64_t(65533), (uint64_t(1) << 31) - 7}) {
+        const UnitCubeSampler s(SamplerKind::kSobol, dims, seed, seed + 3);
+        const uint64_t n = 300;
+        std::vector<double> a(n * static_cast<size_t>(dims)), b(a.size());
+        s.fill(begin, n, a.data());
+        s.fill_by_boost_engine(begin, n, b.data());
+        ASSERT_EQ(a, b) << "dims " << dims << " seed " << seed << " begin " << begin;
+      }
+  // The last points before 2^32, where the recurrence ends.
+  const UnitCubeSampler s(SamplerKind::kSobol, 3, 5, 0);
+  std::vector<double> a(30), b(30);
+  s.fill((uint64_t(1) << 32) - 11, 10, a.data());
+  s.fill_by_boost_engine((uint64_t(1) << 32) - 11, 10, b.data());
+  EXPECT_EQ(a, b);
+}

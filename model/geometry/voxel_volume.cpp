@@ -20,6 +20,13 @@ uint64_t pack(int64_t ix, int64_t iy, int64_t iz) {
 // cells (16 MB of bits) and at most 64 cells per point: O(N + cells) instead of O(N log N).
 constexpr uint64_t kMaxBitmapCells = uint64_t(1) << 27;
 
+// floor(v) for |v| < 2^52, without a libm call: truncation rounds towards zero, so one step down
+// for negative non-integers. The same double as std::floor there.
+inline double small_floor(double v) {
+  const double t = static_cast<double>(static_cast<int64_t>(v));
+  return t > v ? t - 1.0 : t;
+}
+
 // Calls f(i) for every set bit i of the bitmap, in increasing order.
 template <typename F>
 void for_each_set_bit(const std::vector<uint64_t>& bits, F f) {
@@ -57,8 +64,10 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
   bool finite = true;
   for (const auto& p : points) {
     for (int a = 0; a < 3; ++a) {
-      const double c = std::floor(p[a] * inv);
-      finite = finite && std::fabs(c) < static_cast<double>(kOffset);
+      const double v = p[a] * inv;
+      // Strictly inside ±(2^20 − 1) (NaN is not), so small_floor below is exact.
+      finite = finite && std::fabs(v) < static_cast<double>(kOffset - 1);
+      const double c = finite ? small_floor(v) : 0.0;
       lo[a] = std::min(lo[a], c);
       hi[a] = std::max(hi[a], c);
     }
@@ -79,18 +88,27 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
   // positive), so reading the bitmap in order gives the sorted, de-duplicated keys.
   std::vector<uint64_t> bits((nx * ny * nz + 63) / 64, 0);
   for (const auto& p : points) {
-    const auto ix = static_cast<int64_t>(std::floor(p.x() * inv)) - x0;
-    const auto iy = static_cast<int64_t>(std::floor(p.y() * inv)) - y0;
-    const auto iz = static_cast<int64_t>(std::floor(p.z() * inv)) - z0;
+    const auto ix = static_cast<int64_t>(small_floor(p.x() * inv)) - x0;
+    const auto iy = static_cast<int64_t>(small_floor(p.y() * inv)) - y0;
+    const auto iz = static_cast<int64_t>(small_floor(p.z() * inv)) - z0;
     const uint64_t idx = (static_cast<uint64_t>(ix) * ny + static_cast<uint64_t>(iy)) * nz +
                          static_cast<uint64_t>(iz);
     bits[idx >> 6] |= uint64_t(1) << (idx & 63);
   }
+  // Set cells come in runs along z: the divisions that split an index into (x, y) are done once a
+  // row (nz cells), not once a cell.
   std::vector<uint64_t> keys;
+  uint64_t row_start = 0, row_end = 0;
+  int64_t kx = 0, ky = 0;
   for_each_set_bit(bits, [&](uint64_t idx) {
-    const uint64_t z = idx % nz, xy = idx / nz;
-    keys.push_back(pack(x0 + static_cast<int64_t>(xy / ny), y0 + static_cast<int64_t>(xy % ny),
-                        z0 + static_cast<int64_t>(z)));
+    if (idx >= row_end) {
+      const uint64_t xy = idx / nz;
+      row_start = xy * nz;
+      row_end = row_start + nz;
+      kx = x0 + static_cast<int64_t>(xy / ny);
+      ky = y0 + static_cast<int64_t>(xy % ny);
+    }
+    keys.push_back(pack(kx, ky, z0 + static_cast<int64_t>(idx - row_start)));
   });
   return keys;
 }

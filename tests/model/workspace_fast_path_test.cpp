@@ -3,6 +3,7 @@
 // on the default and variant hands against Qhull and sort + unique on every kept sample.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "model/geometry/convex_hull_3d.hpp"
@@ -47,6 +48,11 @@ TEST(VoxelKeysFastPath, EqualsSortOnCellBoundariesDuplicatesAndNegativeCells) {
       p.emplace_back(i * 2e-3, j * 2e-3, -(i + j) * 2e-3);
       p.emplace_back(std::nextafter(i * 2e-3, -1.0), j * 2e-3, 0.0);
     }
+  // Where floor and truncation part (the fast path floors without libm): −0, the smallest
+  // negatives, exact negative cells and a hair either side of them.
+  p.emplace_back(-0.0, -1e-300, -4e-3);
+  p.emplace_back(-std::numeric_limits<double>::denorm_min(), std::nextafter(-4e-3, 0.0),
+                 std::nextafter(-4e-3, -1.0));
   EXPECT_EQ(voxel_keys(p, 2e-3), voxel_keys_by_sort(p, 2e-3));
 }
 

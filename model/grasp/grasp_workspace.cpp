@@ -286,7 +286,7 @@ class PostureTest {
       const size_t row = static_cast<size_t>(j) * F + fi;
       sc.qs[fi] = sc.batch_q[row];
       const size_t at = row * static_cast<size_t>(kPoseAngles);
-      sc.poses[fi] = finger_pose_from_trig(chains_[fi], &sc.batch_cos[at], &sc.batch_sin[at]);
+      finger_pose_from_trig(chains_[fi], &sc.batch_cos[at], &sc.batch_sin[at], sc.poses[fi]);
       if (reach)
         for (int k = 0; k < chains_[fi].n; ++k) reach->push_back(sc.poses[fi].contact[k]);
     }

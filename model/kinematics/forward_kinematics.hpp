@@ -62,10 +62,10 @@ void finger_pose_angles(const FingerChain& chain, const T* q, T* angle) {
 }
 
 namespace detail {
-// Full pose from the cosines c[slot] and sines s[slot] of finger_pose_angles.
+// Full pose from the cosines c[slot] and sines s[slot] of finger_pose_angles, written into `out`
+// (slots k < chain.n and the rest; those past n are left as they are).
 template <typename T>
-FingerPose<T> finger_pose_cs(const FingerChain& chain, const T* c, const T* s) {
-  FingerPose<T> out;
+void finger_pose_cs(const FingerChain& chain, const T* c, const T* s, FingerPose<T>& out) {
   out.n = chain.n;
   const Mat3<T> palm = chain.side == 0 ? Mat3<T>(Mat3<T>::Identity()) : rot_z_cs<T>(c[0], s[0]);
   const Mat3<T> palm_mount = palm * chain.mount_rotation.cast<T>();
@@ -91,6 +91,12 @@ FingerPose<T> finger_pose_cs(const FingerChain& chain, const T* c, const T* s) {
     joint = joint + along * T(chain.length[k]);
   }
   out.tip = joint;
+}
+
+template <typename T>
+FingerPose<T> finger_pose_cs(const FingerChain& chain, const T* c, const T* s) {
+  FingerPose<T> out;
+  finger_pose_cs(chain, c, s, out);
   return out;
 }
 }  // namespace detail
@@ -114,6 +120,13 @@ FingerPose<T> finger_pose(const FingerChain& chain, const T* q) {
 inline FingerPose<double> finger_pose_from_trig(const FingerChain& chain, const double* cos_angle,
                                                 const double* sin_angle) {
   return detail::finger_pose_cs(chain, cos_angle, sin_angle);
+}
+
+// The same into an existing pose (a hot loop's scratch: no 600-byte copy per posture). Slots past
+// chain.n are left as they are, so keep one pose per chain.
+inline void finger_pose_from_trig(const FingerChain& chain, const double* cos_angle,
+                                  const double* sin_angle, FingerPose<double>& out) {
+  detail::finger_pose_cs(chain, cos_angle, sin_angle, out);
 }
 
 // Fingertip only: the hot path of the Monte Carlo workspace. Flexion is planar in the finger base

@@ -198,10 +198,15 @@ double dual_bound_rows(const std::vector<LoadedContact>& contacts,
   }
   lip *= 1.05;
   VecC t = VecC::Zero(cols), y = t, t_prev = t;
+  // A·y from the A·t already formed: y = t + β (t − t_prev) is linear, so A·y = At + β (At −
+  // At_prev), one product of A an iteration fewer. Only the iterates' rounding moves, and any λ
+  // gives a valid bound, so the verdicts stay certified.
+  VecR at = VecR::Zero(), ay = VecR::Zero();
   double momentum = 1;
   for (int it = 0; it < iterations; ++it) {
     t_prev = t;
-    const VecR res_y = times(y) - w;
+    const VecR at_prev = at;
+    const VecR res_y = ay - w;
     for (int j = 0; j < cols; ++j) t(j) = y(j) - A.col(j).dot(res_y) / lip;
     for (int k = 0; k < nc; ++k) {
       const double nrm = t.segment<2>(2 * k).norm();
@@ -209,9 +214,12 @@ double dual_bound_rows(const std::vector<LoadedContact>& contacts,
       if (nrm > c) t.segment<2>(2 * k) *= c / nrm;
     }
     const double next = 0.5 * (1 + std::sqrt(1 + 4 * momentum * momentum));
-    y = t + ((momentum - 1) / next) * (t - t_prev);
+    const double beta = (momentum - 1) / next;
+    y = t + beta * (t - t_prev);
     momentum = next;
-    const VecR res = times(t) - w;
+    at = times(t);
+    ay = at + beta * (at - at_prev);
+    const VecR res = at - w;
     if (res.norm() <= target) return best;  // a feasible-looking t: leave it to wrench_balance
     best = std::max(best, bound(-res));
     if (best > target * (1 + 1e-9)) return best;

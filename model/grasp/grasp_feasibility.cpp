@@ -189,7 +189,9 @@ double dual_bound_rows(const std::vector<LoadedContact>& contacts,
   VecR v = VecR::Zero();
   v.head(rows).setOnes();
   double lip = 0;
-  for (int i = 0; i < 8; ++i) {
+  // Four steps: the estimate only sets FISTA's step, and any step leaves the bound valid. With
+  // eight, table1 took 1.7 % more instructions and wrench_balance was reached as often.
+  for (int i = 0; i < 4; ++i) {
     VecR next = VecR::Zero();  // aat · v by columns (R×R products go to the gemv kernel)
     for (int j = 0; j < rows; ++j) next += aat.col(j) * v(j);
     lip = next.norm() / v.norm();

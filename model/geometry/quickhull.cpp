@@ -11,6 +11,11 @@ namespace {
 constexpr double kMinSine = 1e-7;       // slivers refused (quickhull.hpp)
 constexpr double kFlatRel = 1e-10;      // starting simplex: heights relative to the extent
 constexpr double kFlatEdgeRel = 1e-12;  // every edge's least convexity, relative to the extent
+// Every threshold is also at least this many times the distances' rounding (tol_), and the extent
+// at least kExtentTol times it: a set a few ulps across, far from the origin, is no hull to decide
+// here (found by the fuzz target `hull`).
+constexpr double kRoundingFactor = 100;
+constexpr double kExtentTol = 1e4;
 
 struct Facet {
   std::array<int, 3> v{};
@@ -99,6 +104,7 @@ class Builder {
   std::vector<WalkFrame> walk_;
   double tol_ = 0;
   double extent_ = 0;
+  double flat_edge_ = 0;  // an edge's least convexity (add_point, start)
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   int step_ = 0;
 };
@@ -210,7 +216,7 @@ bool Builder::add_point(int fi) {
   // vertex at least kFlatEdgeRel of the extent below the new facet's plane. Reflex edges would be
   // wrong; flat ones would make a point inside a face or on an edge a vertex (Qhull merges those
   // facets and lists only extreme points).
-  const double flat = kFlatEdgeRel * extent_;
+  const double flat = flat_edge_;
   for (size_t i = 0; i < h; ++i) {
     const Facet& nf = f_[static_cast<size_t>(created_[i])];
     const HorizonEdge& he = horizon_[i];
@@ -271,7 +277,9 @@ bool Builder::start() {
   int axis = 0;
   span.maxCoeff(&axis);
   extent_ = span[axis];
-  if (!(extent_ > 0)) return false;
+  if (!(extent_ > kExtentTol * tol_)) return false;
+  flat_edge_ = std::max(kFlatEdgeRel * extent_, kRoundingFactor * tol_);
+  const double flat_height = std::max(kFlatRel * extent_, kRoundingFactor * tol_);
   const size_t a = ilo[static_cast<size_t>(axis)], b = ihi[static_cast<size_t>(axis)];
   const Eigen::Vector3d u = (p_[b] - p_[a]).normalized();
   size_t c = a;
@@ -281,7 +289,7 @@ bool Builder::start() {
     const double d = (r - u * u.dot(r)).squaredNorm();
     if (d > best) best = d, c = i;
   }
-  if (!(std::sqrt(best) > kFlatRel * extent_)) return false;
+  if (!(std::sqrt(best) > flat_height)) return false;
   const Eigen::Vector3d nrm = (p_[b] - p_[a]).cross(p_[c] - p_[a]).normalized();
   size_t d = a;
   best = 0;
@@ -289,7 +297,7 @@ bool Builder::start() {
     const double s = nrm.dot(p_[i] - p_[a]);
     if (std::abs(s) > std::abs(best)) best = s, d = i;
   }
-  if (!(std::abs(best) > kFlatRel * extent_)) return false;
+  if (!(std::abs(best) > flat_height)) return false;
   // A, B, C counter-clockwise seen from outside, D behind them.
   int A = static_cast<int>(a), B = static_cast<int>(b), C = static_cast<int>(c),
       D = static_cast<int>(d);
@@ -306,8 +314,7 @@ bool Builder::start() {
   for (size_t k = 0; k < 4; ++k) {
     const std::array<int, 3>& t = tri[k];
     for (const int v : {A, B, C, D})
-      if (v != t[0] && v != t[1] && v != t[2] && !(dist(f_[k], v) < -kFlatEdgeRel * extent_))
-        return false;
+      if (v != t[0] && v != t[1] && v != t[2] && !(dist(f_[k], v) < -flat_edge_)) return false;
   }
   // Neighbours: the facet holding the reversed edge.
   for (size_t i = 0; i < 4; ++i)

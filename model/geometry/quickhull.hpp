@@ -7,7 +7,9 @@
 //
 // It never merges facets. Instead it refuses (returns no mesh) whenever its floating-point
 // decisions could be inconsistent, and the caller then runs Qhull (convex_hull_3d.cpp):
-//  - the input is flat or nearly so (the starting tetrahedron's height < 1e-10 of the extent);
+//  - the input is flat or nearly so (the starting tetrahedron's height < 1e-10 of the extent), or
+//    spans less than 10^4 times the distances' rounding (3ε·Σ max|x_i|: a cluster a few ulps
+//    across; every threshold below is also at least 100 times that rounding);
 //  - a facet is a sliver (the sine of its smallest angle < 1e-7), whose unit normal would carry
 //    a rounding error above ≈ 1e-9 rad;
 //  - the facets a point sees do not form a disk (its horizon is not one simple cycle);

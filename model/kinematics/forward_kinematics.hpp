@@ -67,10 +67,21 @@ namespace detail {
 template <typename T>
 void finger_pose_cs(const FingerChain& chain, const T* c, const T* s, FingerPose<T>& out) {
   out.n = chain.n;
-  const Mat3<T> palm = chain.side == 0 ? Mat3<T>(Mat3<T>::Identity()) : rot_z_cs<T>(c[0], s[0]);
-  const Mat3<T> palm_mount = palm * chain.mount_rotation.cast<T>();
+  // palm = Rz(φ) (the identity for the middle frame) applied to the mount without multiplying
+  // out Rz's zeros and ones: the same sums the 3×3 products form, less exact zeros.
+  const Mat3<T> mount = chain.mount_rotation.cast<T>();
+  const Vec3<T> mount_at = chain.mount_position.cast<T>();
+  Mat3<T> palm_mount = mount;
+  Vec3<T> origin = mount_at;
+  if (chain.side != 0) {
+    const T& c0 = c[0];
+    const T& s0 = s[0];
+    palm_mount.row(0) = c0 * mount.row(0) + (-s0) * mount.row(1);
+    palm_mount.row(1) = s0 * mount.row(0) + c0 * mount.row(1);
+    origin.x() = c0 * mount_at.x() + (-s0) * mount_at.y();
+    origin.y() = s0 * mount_at.x() + c0 * mount_at.y();
+  }
   const Mat3<T> base = palm_mount * rot_axis_cs<T>(chain.base_axis, c[1], s[1]);
-  const Vec3<T> origin = palm * chain.mount_position.cast<T>();
   out.base_axis = palm_mount * chain.base_axis.cast<T>();  // Rodrigues leaves its axis fixed
   Vec3<T> joint = origin;
   for (int k = 0; k < chain.n; ++k) {

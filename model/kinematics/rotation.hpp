@@ -51,7 +51,13 @@ template <typename T>
 Mat3<T> rot_axis_cs(const Eigen::Vector3d& axis, const T& c, const T& s) {
   Eigen::Matrix3d k;
   k << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-  const Eigen::Matrix3d k2 = k * k;
+  // K² entry by entry: the sums K·K forms, less its products with K's zero diagonal (which add
+  // exact zeros), so the same doubles at a fifth of the operations (this runs every posture).
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  Eigen::Matrix3d k2;
+  k2 << -(z * z) + -(y * y), y * x, z * x,  //
+      x * y, -(z * z) + -(x * x), z * y,    //
+      x * z, y * z, -(y * y) + -(x * x);
   const T c1 = T(1) - c;
   Mat3<T> r;
   for (int i = 0; i < 3; ++i)

@@ -181,13 +181,28 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
         palm_table ? *palm_table : palm_fold_table(hand, opt.palm_table_rows));
   }
 
-  // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set.
-  std::vector<Block> blocks(static_cast<size_t>(n_fingers * R));
+  // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set. Stage 2:
+  // per finger, all N samples. Stage 3: the whole hand, per replicate, then for all samples.
+  // One parallel loop over all of them, with no barrier between the stages: a merge waits only
+  // for the blocks it reads, so it starts while the other threads still sample. The blocks are
+  // claimed replicate by replicate (every finger's block of replicate 0 first), the replicates'
+  // hand hulls next, the fingers' last (they need every replicate); whichever thread finishes the
+  // last replicate goes on to the hand's hull of all samples. Every task writes its own slot, and
+  // a merge reads only finished blocks, so results do not depend on the thread count. Tasks are
+  // claimed in order, so a block a merge waits for is already running: no deadlock.
+  const int NB = n_fingers * R;
+  std::vector<Block> blocks(static_cast<size_t>(NB));
+  std::vector<std::atomic<bool>> block_done(static_cast<size_t>(NB));
+  for (auto& d : block_done) d.store(false, std::memory_order_relaxed);
+  const auto wait_for = [&](int b) {
+    while (!block_done[static_cast<size_t>(b)].load(std::memory_order_acquire))
+      std::this_thread::yield();
+  };
   BufferPool buffers;
   std::mutex progress_mutex;
   int blocks_done = 0;
-  parallel_for(n_fingers * R, threads, [&](int b) {
-    const int f = b / R, r = b % R;
+  const auto sample_block = [&](int f, int r) {
+    const int b = f * R + r;  // the block's slot (finger-major, as the merges read them)
     const PostureSampler ps{&chains[f], opt.state, interp.get(),
                             closed.frame_angles[static_cast<size_t>(chains[f].frame)]};
     // Finger f, replicate r: its own stream, so fingers and replicates are independent.
@@ -198,22 +213,17 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     std::vector<Eigen::Vector3d> points = buffers.take();
     draw_block(blocks[static_cast<size_t>(b)], chains[f], ps, sampler, opt, per_rep, points);
     buffers.give(std::move(points));
+    block_done[static_cast<size_t>(b)].store(true, std::memory_order_release);
     if (opt.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
-      opt.progress(++blocks_done, n_fingers * R);
+      opt.progress(++blocks_done, NB);
     }
-  });
+  };
 
   WorkspaceResult result;
   result.options = opt;
   result.options.progress = nullptr;  // the caller's callback, not a result
   result.fingers.resize(static_cast<size_t>(n_fingers));
-  // Stage 2: per finger, all N samples. Stage 3: the whole hand, per replicate, then for all
-  // samples. Stages 2 and 3 read only the blocks, so their n_fingers + R hulls share one
-  // parallel loop, each writing its own slot (two loops left a thread idle at the end of each).
-  // The replicates come first, and whichever finishes the last of them goes on to the hand's hull
-  // of all samples, while the other threads still work through the fingers (a serial hull after
-  // the loop was ≈ 2.5 % of a 2-thread run at 2^20 samples per finger).
   std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
   std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
   std::atomic<int> reps_done{0};
@@ -229,16 +239,22 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     result.hand.hull_m3 = convex_hull_3d(all_verts).volume_m3;
     result.hand.voxel_m3 = voxel_volume(voxel_union(all_vox).size(), opt.voxel_size_m);
   };
-  parallel_for(n_fingers + R, threads, [&](int t) {
-    if (t < R) {
-      replicate_hand(rep_hulls[static_cast<size_t>(t)], all_vox[static_cast<size_t>(t)], blocks, t,
+  parallel_for(NB + R + n_fingers, threads, [&](int t) {
+    if (t < NB) {
+      sample_block(t % n_fingers, t / n_fingers);
+    } else if (t < NB + R) {
+      const int r = t - NB;
+      for (int f = 0; f < n_fingers; ++f) wait_for(f * R + r);
+      replicate_hand(rep_hulls[static_cast<size_t>(r)], all_vox[static_cast<size_t>(r)], blocks, r,
                      R, n_fingers);
       // acq_rel: the last replicate's thread sees every other replicate's slot.
       if (reps_done.fetch_add(1, std::memory_order_acq_rel) + 1 == R) whole_hand();
     } else {
-      FingerWorkspace& fw = result.fingers[static_cast<size_t>(t - R)];
-      fw.name = chains[t - R].name;
-      finger_workspace(fw, blocks, t - R, R, opt);
+      const int f = t - NB - R;
+      for (int r = 0; r < R; ++r) wait_for(f * R + r);
+      FingerWorkspace& fw = result.fingers[static_cast<size_t>(f)];
+      fw.name = chains[f].name;
+      finger_workspace(fw, blocks, f, R, opt);
     }
   });
   result.hand.hull_se_m3 = standard_error(result.hand.hull_replicates_m3);

@@ -49,7 +49,8 @@ ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
     out.degenerate = true;
     return out;
   }
-  // This project's Quickhull first (issue 18, aim 1: ≈ 5–10× Qhull on the workspace's blocks).
+  // This project's Quickhull first (issue 18, aim 1: on all 2^18 points of a workspace block
+  // 36 ms against Qhull's 114 ms, bench_model block_hull).
   // It refuses whatever it cannot decide consistently without merging facets (quickhull.hpp);
   // Qhull decides those.
   if (std::optional<HullMesh> mesh = quickhull(points)) {

@@ -1,5 +1,5 @@
 #pragma once
-// Interior points dropped before Quickhull (issue 18, aim 1): a hull costs ≈ 0.1 µs (this
+// Interior points dropped before Quickhull (issue 18, aim 1): a hull costs ≈ 0.1–0.2 µs (this
 // project's, model/geometry/quickhull.hpp) to 1 µs (Qhull) per input point, yet only a few per
 // cent of a Monte Carlo workspace's samples are hull vertices.
 //

@@ -11,6 +11,7 @@
 #include "model/kinematics/jacobian.hpp"
 #include "model/palm/palm_equilibrium.hpp"
 #include "model/palm/palm_table.hpp"
+#include "model/sampling/unit_cube_sampler.hpp"
 #include "model/workspace/fingertip_batch.hpp"
 #include "model/workspace/posture_sampler.hpp"
 #include "model/workspace/reachable_workspace.hpp"
@@ -151,14 +152,16 @@ void block_hull(benchmark::State& state) {
   const PostureSampler ps{
       &c, HandState::kCompliant, nullptr,
       closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u01;
+  // Scrambled Sobol' postures in index order, as the workspace draws them (an i.i.d. sample
+  // hid that every 8th Sobol' point spans an eighth of the first joint's range).
+  const UnitCubeSampler sampler(SamplerKind::kSobol, ps.dims(), 1, 0);
   std::vector<Eigen::Vector3d> pts(static_cast<size_t>(state.range(0)));
-  double u[kMaxDofs], q[kMaxDofs];
-  for (auto& p : pts) {
-    for (int d = 0; d < ps.dims(); ++d) u[d] = u01(rng);
-    ps.posture(u, q);
-    p = fingertip_position(c, q);
+  std::vector<double> u(pts.size() * static_cast<size_t>(ps.dims()));
+  sampler.fill(0, pts.size(), u.data());
+  double q[kMaxDofs];
+  for (size_t i = 0; i < pts.size(); ++i) {
+    ps.posture(&u[i * static_cast<size_t>(ps.dims())], q);
+    pts[i] = fingertip_position(c, q);
   }
   const int64_t how = state.range(1);
   for (auto _ : state) {
@@ -170,6 +173,12 @@ void block_hull(benchmark::State& state) {
     benchmark::DoNotOptimize(hull.volume_m3);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
+  // How much of the block each hull sees (the filters' point of existence).
+  state.counters["candidates"] =
+      static_cast<double>(how == 3               ? coarse_hull_candidates(pts).size()
+                          : how == 1 || how == 4 ? hull_candidates(pts).size()
+                                                 : pts.size());
+  state.counters["vertices"] = static_cast<double>(convex_hull_3d(pts).vertices.size());
 }
 
 // One cold equilibrium (mid-travel start) at half the release: the dense SQP (the default) and

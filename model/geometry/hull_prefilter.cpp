@@ -85,16 +85,22 @@ __attribute__((target_clones("avx2", "default"))) void mark_outside(
   }
 }
 
-// Flags of the points not strictly inside the hull P0 of the extremes of every 8th point along
-// the 50 directions; empty when P0 is flat (nothing can be dropped).
-std::vector<unsigned char> outside_coarse_hull(const std::vector<Eigen::Vector3d>& points) {
+// `outside`: flags of the points not strictly inside the hull P0 of the extremes of every 7th
+// point along the 50 directions; left empty when P0 is flat (nothing can be dropped).
+void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
+                         std::vector<unsigned char>& outside) {
+  outside.clear();
   static const std::vector<Eigen::Vector3d> dirs = directions();
   const size_t nd = dirs.size();
   std::vector<double> hi(nd, -INFINITY), lo(nd, INFINITY);
   std::vector<size_t> ihi(nd, 0), ilo(nd, 0);
-  // Extremes of every 8th point: any subset's hull lies inside the hull of all (the argument of
-  // the header needs no true extremes), and 1/8 of them keep P0 nearly as large for 1/8 the cost.
-  constexpr size_t kStride = 8;
+  // Extremes of every 7th point: any subset's hull lies inside the hull of all (the argument of
+  // the header needs no true extremes), and a 7th of them keep P0 nearly as large for a 7th of
+  // the cost. The stride is odd because the workspace's samples are Sobol' points in index
+  // order, and every 2^k-th point of a Sobol' sequence lies in one 2^−k slice of its first
+  // coordinate (the van der Corput digits): with a stride of 8, P0 spanned an eighth of a joint's
+  // range and kept 66–92 % of a block's points (5–25 % now; compliant, 2^14 and 2^16 points).
+  constexpr size_t kStride = 7;
   for (size_t i = 0; i < points.size(); i += kStride) {
     const Eigen::Vector3d& p = points[i];
     for (size_t k = 0; k < nd; ++k) {
@@ -113,11 +119,11 @@ std::vector<unsigned char> outside_coarse_hull(const std::vector<Eigen::Vector3d
   idx.insert(idx.end(), ilo.begin(), ilo.end());
   std::sort(idx.begin(), idx.end());
   idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
-  if (idx.size() < 4) return {};
+  if (idx.size() < 4) return;
   std::vector<Eigen::Vector3d> ext;
   for (size_t i : idx) ext.push_back(points[i]);
   const std::vector<Plane> planes = hull_planes(ext);
-  if (planes.size() < 4) return {};
+  if (planes.size() < 4) return;
   // Margin: 1e-9 of the extent, ~1e6 times the planes' rounding (a few ulps of the extent).
   double extent = 0;
   for (size_t k = 0; k < nd; ++k) extent = std::max(extent, hi[k] - lo[k]);
@@ -131,28 +137,34 @@ std::vector<unsigned char> outside_coarse_hull(const std::vector<Eigen::Vector3d
     nz[f] = planes[f].normal.z();
     off[f] = planes[f].offset + margin;
   }
-  std::vector<unsigned char> outside(points.size());
+  outside.resize(points.size());
   mark_outside(points.front().data(), points.size(), nx.data(), ny.data(), nz.data(), off.data(),
                np, outside.data());
   // P0's vertices lie on its facets (worst ≈ +margin), so they are flagged: P0 ⊂ hull(flagged).
-  return outside;
 }
 
 bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
 }
 
-// Large blocks, second stage: the flagged points certified inside P1 = hull(every 16th point)
+// Large blocks, second stage: the flagged points certified inside P1 = hull(every 15th point)
 // are unflagged (star_interior.hpp), and P1's vertices, points of the block, are flagged (the
 // first stage may have dropped some). Then P0's vertices are flagged or inside P1, so P0 and P1
 // both lie inside the hull of the flagged points, and so does every point either stage dropped.
+void candidates(const std::vector<Eigen::Vector3d>& points, bool second,
+                std::vector<Eigen::Vector3d>& out, std::vector<unsigned char>& keep);
+
 void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
                                 std::vector<unsigned char>& keep) {
-  constexpr size_t kStride = 16;
+  constexpr size_t kStride = 15;  // odd, as in outside_coarse_hull
   std::vector<Eigen::Vector3d> sub;
   sub.reserve(points.size() / kStride + 1);
   for (size_t i = 0; i < points.size(); i += kStride) sub.push_back(points[i]);
-  const StarInterior star(hull_candidates(sub));
+  // The subsample's own flags: the caller's are in use.
+  std::vector<Eigen::Vector3d> sub_kept;
+  std::vector<unsigned char> sub_keep;
+  candidates(sub, true, sub_kept, sub_keep);
+  const StarInterior star(sub_kept);
   if (star.empty()) return;
   for (size_t i = 0; i < points.size(); ++i)
     if (keep[i] && star.certified_interior(points[i])) keep[i] = 0;
@@ -164,37 +176,60 @@ void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
 }
 
 // From this many points on, the second stage pays: it costs ≈ 40 ns a first-stage survivor and
-// the hull of a 16th of the points, and saves the hull's cost of each point it drops. With Qhull
+// the hull of a 15th of the points, and saves the hull's cost of each point it drops. With Qhull
 // (≈ 1 µs a point) that was from 2^16 on; with this project's Quickhull (≈ 0.1 µs a point) it is
-// from between 2^18 and 2^20. bench_model block_hull (index fingertips, first stage alone / both,
-// then quickhull.hpp, same run): 2^16 points 3.73 / 4.22 ms, 2^17 7.69 / 8.62 ms, 2^18 14.5 /
-// 17.8 ms, 2^20 88.7 / 73.6 ms.
+// from between 2^18 and 2^20. bench_model block_hull (index fingertips, Sobol' postures, first
+// stage alone / both, then quickhull.hpp, means of 3, same run): 2^16 points 5.31 / 5.97 ms
+// (14 634 / 5 719 candidates), 2^18 20.8 / 20.1 ms (58 274 / 14 060); at 2^20 the second stage
+// leaves 30 482 candidates of the first's 226 488, 77.7 / 59.5 ms.
 constexpr size_t kStarMinPoints = size_t(1) << 19;
 
 }  // namespace
 
 namespace {
 
-std::vector<Eigen::Vector3d> candidates(const std::vector<Eigen::Vector3d>& points, bool second) {
-  if (points.size() < 256) return points;
-  std::vector<unsigned char> keep = outside_coarse_hull(points);
-  if (keep.empty()) return points;
+void candidates(const std::vector<Eigen::Vector3d>& points, bool second,
+                std::vector<Eigen::Vector3d>& out, std::vector<unsigned char>& keep) {
+  if (points.size() >= 256) outside_coarse_hull(points, keep);
+  if (points.size() < 256 || keep.empty()) {
+    out.assign(points.begin(), points.end());
+    return;
+  }
   if (second && points.size() >= kStarMinPoints) drop_inside_subsample_hull(points, keep);
-  std::vector<Eigen::Vector3d> kept;
-  kept.reserve(points.size() / 4);
-  for (size_t i = 0; i < points.size(); ++i)
-    if (keep[i]) kept.push_back(points[i]);
-  return kept;
+  // Compacted without a branch: every point is written at the cursor, which moves on only for a
+  // kept one (the flags are unpredictable: a branch per point mispredicted a fifth of the time).
+  out.resize(points.size());
+  const unsigned char* k = keep.data();
+  const Eigen::Vector3d* in = points.data();
+  Eigen::Vector3d* o = out.data();
+  size_t m = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    o[m] = in[i];
+    m += k[i];
+  }
+  out.resize(m);
 }
 
 }  // namespace
 
+void hull_candidates(const std::vector<Eigen::Vector3d>& points,
+                     std::vector<Eigen::Vector3d>& out) {
+  // The flags, a scratch array kept per thread (a block's worth of bytes each call).
+  thread_local std::vector<unsigned char> keep;
+  candidates(points, true, out, keep);
+}
+
 std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points) {
-  return candidates(points, true);
+  std::vector<Eigen::Vector3d> out;
+  hull_candidates(points, out);
+  return out;
 }
 
 std::vector<Eigen::Vector3d> coarse_hull_candidates(const std::vector<Eigen::Vector3d>& points) {
-  return candidates(points, false);
+  std::vector<Eigen::Vector3d> out;
+  std::vector<unsigned char> keep;
+  candidates(points, false, out, keep);
+  return out;
 }
 
 }  // namespace foldhand::model::inline geometry

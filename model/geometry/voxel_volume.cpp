@@ -27,6 +27,15 @@ inline double small_floor(double v) {
   return t > v ? t - 1.0 : t;
 }
 
+// The number of set bits: the exact size of the key list read from a bitmap, reserved up front
+// (grown by doubling, the list left a trail of freed chunks that later blocks' buffers did not
+// fit, so the heap grew and every block paid fresh page faults).
+size_t count_set_bits(const std::vector<uint64_t>& bits) {
+  size_t n = 0;
+  for (const uint64_t w : bits) n += static_cast<size_t>(__builtin_popcountll(w));
+  return n;
+}
+
 // Calls f(i) for every set bit i of the bitmap, in increasing order.
 template <typename F>
 void for_each_set_bit(const std::vector<uint64_t>& bits, F f) {
@@ -98,6 +107,7 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
   // Set cells come in runs along z: the divisions that split an index into (x, y) are done once a
   // row (nz cells), not once a cell.
   std::vector<uint64_t> keys;
+  keys.reserve(count_set_bits(bits));
   uint64_t row_start = 0, row_end = 0;
   int64_t kx = 0, ky = 0;
   for_each_set_bit(bits, [&](uint64_t idx) {
@@ -155,7 +165,7 @@ std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets
       bits[idx >> 6] |= uint64_t(1) << (idx & 63);
     }
   std::vector<uint64_t> keys;
-  keys.reserve(total);
+  keys.reserve(count_set_bits(bits));
   for_each_set_bit(bits, [&](uint64_t idx) {
     const uint64_t z = idx % nz, xy = idx / nz;
     keys.push_back((lo[0] + xy / ny) << 42 | (lo[1] + xy % ny) << 21 | (lo[2] + z));

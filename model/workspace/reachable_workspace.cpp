@@ -61,13 +61,14 @@ void check_workspace_options(const WorkspaceOptions& opt) {
 }
 
 // One (finger, replicate) block: `per_rep` fingertips drawn from `sampler`, reduced to the
-// block's bounds, hull and voxel set. `points` is a reused sample buffer. A block longer than
-// `stream_block` is drawn and reduced piece by piece, so memory does not grow with the sample
-// count (issue 19, limits): the hull of the pieces' hull vertices (a flat piece: its 2-D hull's
-// points) is the hull of all the samples, and voxel sets merge.
+// block's bounds, hull and voxel set. `points` and `kept` are reused buffers (the samples, the
+// filter's output). A block longer than `stream_block` is drawn and reduced piece by piece, so
+// memory does not grow with the sample count (issue 19, limits): the hull of the pieces' hull
+// vertices (a flat piece: its 2-D hull's points) is the hull of all the samples, and voxel sets
+// merge.
 void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
                 const UnitCubeSampler& sampler, const WorkspaceOptions& opt, uint64_t per_rep,
-                std::vector<Eigen::Vector3d>& points) {
+                std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& kept) {
   const int dims = ps.dims();
   constexpr uint64_t kChunk = 4096;
   std::vector<double> u(kChunk * static_cast<uint64_t>(std::max(dims, 1)));
@@ -91,13 +92,15 @@ void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
     if (n == per_rep) {
       // The whole block at once. Qhull on the samples not provably interior
       // (model/geometry/hull_prefilter.hpp): the same hull, a fraction of the points.
-      blk.hull = convex_hull_3d(hull_candidates(points));
+      hull_candidates(points, kept);
+      blk.hull = convex_hull_3d(kept);
       blk.voxels = voxel_keys(points, opt.voxel_size_m);
       if (opt.keep_points || blk.hull.degenerate) blk.points = points;
       return;
     }
     blk.voxels = voxel_union({std::move(blk.voxels), voxel_keys(points, opt.voxel_size_m)});
-    ConvexHull3 h = convex_hull_3d(hull_candidates(points));
+    hull_candidates(points, kept);
+    ConvexHull3 h = convex_hull_3d(kept);
     const std::vector<Eigen::Vector3d> ext =
         h.degenerate ? planar_hull_points(points) : std::move(h.vertices);
     carry.insert(carry.end(), ext.begin(), ext.end());
@@ -210,9 +213,11 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
                                   static_cast<uint64_t>(f) * 1024u + static_cast<uint64_t>(r));
     // Sample buffers reused across blocks (at most one per thread): a fresh 1.5 MB vector per
     // block paid its page faults every time (≈ 12 % of a 2^18 run before issue 18).
-    std::vector<Eigen::Vector3d> points = buffers.take();
-    draw_block(blocks[static_cast<size_t>(b)], chains[f], ps, sampler, opt, per_rep, points);
+    // The filter's output too: it landed in fresh pages each block.
+    std::vector<Eigen::Vector3d> points = buffers.take(), kept = buffers.take();
+    draw_block(blocks[static_cast<size_t>(b)], chains[f], ps, sampler, opt, per_rep, points, kept);
     buffers.give(std::move(points));
+    buffers.give(std::move(kept));
     block_done[static_cast<size_t>(b)].store(true, std::memory_order_release);
     if (opt.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);

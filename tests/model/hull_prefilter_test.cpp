@@ -64,3 +64,24 @@ TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
   }
   EXPECT_NEAR(r.hand.hull_m3, qhull_hull_3d(all).volume_m3, 1e-12 * r.hand.hull_m3);
 }
+
+// The workspace's samples are scrambled Sobol' points in index order, and every 2^k-th of them
+// lies in one 2^−k slice of the first coordinate: a subsample taken with a stride of 8 spanned an
+// eighth of a joint's range, and the filter kept 66–92 % of a block (2^14 or 2^16 points; 5–25 %
+// with the odd stride). Checked per finger and replicate on the blocks as the workspace drew them.
+TEST(HullPrefilter, FiltersSobolBlocksInIndexOrder) {
+  WorkspaceOptions o;
+  o.state = HandState::kCompliant;
+  o.samples = 1 << 16;
+  o.keep_points = true;
+  const WorkspaceResult r = reachable_workspace(default_hand(), o);
+  for (const auto& f : r.fingers) {
+    const size_t per = f.points.size() / static_cast<size_t>(o.replicates);
+    for (int k = 0; k < o.replicates; ++k) {
+      const std::vector<Eigen::Vector3d> rep(f.points.begin() + k * per,
+                                             f.points.begin() + (k + 1) * per);
+      const double kept = static_cast<double>(hull_candidates(rep).size()) / per;
+      EXPECT_LT(kept, 0.4) << f.name << " replicate " << k;
+    }
+  }
+}

@@ -83,9 +83,11 @@ void add_context_hand(Scene& s, const Hand& hand) {
   s.keys.push_back({"lines lw 1.5 dt '-.' lc rgb '#000000'", "fan axis"});
 }
 
+// Every stride-th point, the stride odd: an even one would plot a slice of a Sobol' sample in
+// index order (workspace_export.cpp: stride_for).
 std::vector<Vector3d> strided(const std::vector<Vector3d>& pts, size_t max) {
   if (max == 0 || pts.size() <= max) return pts;
-  const size_t stride = (pts.size() + max - 1) / max;
+  const size_t stride = ((pts.size() + max - 1) / max) | 1;
   std::vector<Vector3d> out;
   for (size_t k = 0; k < pts.size(); k += stride) out.push_back(pts[k]);
   return out;

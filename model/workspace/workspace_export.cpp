@@ -25,8 +25,11 @@ nlohmann::ordered_json volume_json(const VolumeEstimate& v) {
 constexpr std::array<std::array<int, 3>, 6> kColours = {
     {{228, 26, 28}, {55, 126, 184}, {77, 175, 74}, {152, 78, 163}, {255, 127, 0}, {166, 86, 40}}};
 
+// An odd stride: the samples are Sobol' points in index order, and every 2^k-th of them lies in
+// one 2^−k slice of a joint's range (hull_prefilter.cpp), so an even stride would draw a slice of
+// the workspace. Odd strides only thin it.
 size_t stride_for(size_t n, size_t max) {
-  return n <= max || max == 0 ? 1 : (n + max - 1) / max;
+  return n <= max || max == 0 ? 1 : ((n + max - 1) / max) | 1;
 }
 
 }  // namespace

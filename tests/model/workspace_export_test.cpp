@@ -37,6 +37,8 @@ TEST(WorkspaceExport, ThinnedPlyKeepsEachFingersExtent) {
   for (size_t i = 0; i < r.fingers.size(); ++i) {
     EXPECT_LE(per[i].size(), o.samples / 4) << r.fingers[i].name;
     const double full = r.fingers[i].volume.hull_m3;
-    if (full > 0) EXPECT_GT(convex_hull_3d(per[i]).volume_m3, 0.9 * full) << r.fingers[i].name;
+    if (full > 0) {
+      EXPECT_GT(convex_hull_3d(per[i]).volume_m3, 0.9 * full) << r.fingers[i].name;
+    }
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/random/sobol.hpp>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -59,6 +60,26 @@ __attribute__((target_clones("avx2", "default"))) void scramble_to_unit(const ui
     x = (x >> 16) | (x << 16);
     const auto centred = static_cast<int32_t>(x ^ 0x80000000u);
     out[k] = (static_cast<double>(centred) + 2147483648.5) * kTwoPowMinus32;
+  }
+}
+
+// out[k] = (splitmix64(key ^ splitmix64(base + offset[k])) >> 11)·2^−53, as one loop GCC vectorises
+// (its AVX2 clone builds the 64-bit products from 32-bit ones; the same bits). The 53-bit integer
+// goes to double in two exact halves, because AVX2 has no 64-bit integer conversion: each half
+// below 2^32 is read off the mantissa of 2^52 + half, and hi·2^32 + lo < 2^53 is exact.
+__attribute__((target_clones("avx2", "default"))) void random_to_unit(uint64_t base,
+                                                                      const uint64_t* offset,
+                                                                      uint64_t key, size_t n,
+                                                                      double* out) {
+  constexpr uint64_t kExp52 = 0x4330000000000000ull;  // the bits of 2^52
+  constexpr double kTwo52 = 4503599627370496.0, kTwo32 = 4294967296.0;
+  for (size_t k = 0; k < n; ++k) {
+    const uint64_t r = splitmix64(key ^ splitmix64(base + offset[k])) >> 11;
+    double hi, lo;
+    const uint64_t hb = kExp52 | (r >> 32), lb = kExp52 | (r & 0xffffffffull);
+    std::memcpy(&hi, &hb, sizeof hi);
+    std::memcpy(&lo, &lb, sizeof lo);
+    out[k] = ((hi - kTwo52) * kTwo32 + (lo - kTwo52)) * kTwoPowMinus53;
   }
 }
 
@@ -155,11 +176,18 @@ void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
     return;
   }
   const uint64_t key = splitmix64(seed_ ^ splitmix64(stream_ * 0x2545f4914f6cdd1dull + 1));
-  for (uint64_t i = 0; i < count; ++i)
-    for (int d = 0; d < dims_; ++d) {
-      const uint64_t r = splitmix64(key ^ splitmix64((begin + i) * 64 + static_cast<uint64_t>(d)));
-      out[i * dims_ + d] = static_cast<double>(r >> 11) * kTwoPowMinus53;
-    }
+  // Coordinate (i, d) hashes the counter (begin + i)·64 + d. In a group of points starting at
+  // index b the counters are b·64 + offset[k], offset[j·D + d] = j·64 + d laid out as the output,
+  // so one vectorised pass does a group (random_to_unit).
+  constexpr uint64_t kGroup = 64;
+  const auto D = static_cast<uint64_t>(dims_);
+  std::vector<uint64_t> offset(kGroup * D);
+  for (uint64_t j = 0; j < kGroup; ++j)
+    for (uint64_t d = 0; d < D; ++d) offset[j * D + d] = j * 64 + d;
+  for (uint64_t g0 = 0; g0 < count; g0 += kGroup) {
+    const uint64_t m = std::min(kGroup, count - g0);
+    random_to_unit((begin + g0) * 64, offset.data(), key, m * D, out + g0 * D);
+  }
 }
 
 void UnitCubeSampler::fill_by_boost_engine(uint64_t begin, uint64_t count, double* out) const {

@@ -235,3 +235,27 @@ TEST(Sampler, SobolRecurrenceEqualsBoostsEngine) {
   s.fill_by_boost_engine((uint64_t(1) << 32) - 11, 10, b.data());
   EXPECT_EQ(a, b);
 }
+
+// The counter-based generator, filled a group of points at a time in one vectorised pass
+// (issue 18), against its definition written out here: coordinate d of point i is
+// splitmix64(key ^ splitmix64(i·64 + d)) >> 11 times 2^−53, key = splitmix64(seed ^
+// splitmix64(stream·0x2545f4914f6cdd1d + 1)). Partial groups, large indices, 1 to 12 dimensions.
+TEST(Sampler, RandomFillIsTheCounterHash) {
+  for (int dims : {1, 3, 5, 12})
+    for (uint64_t begin : {uint64_t(0), uint64_t(63), uint64_t(1000), uint64_t(1) << 40}) {
+      const uint64_t seed = 7 + static_cast<uint64_t>(dims), stream = 11;
+      const UnitCubeSampler s(SamplerKind::kRandom, dims, seed, stream);
+      const uint64_t n = 131;  // two full groups of 64 and a partial one
+      std::vector<double> a(n * static_cast<size_t>(dims));
+      s.fill(begin, n, a.data());
+      const uint64_t key = splitmix64(seed ^ splitmix64(stream * 0x2545f4914f6cdd1dull + 1));
+      for (uint64_t i = 0; i < n; ++i)
+        for (int d = 0; d < dims; ++d) {
+          const uint64_t r =
+              splitmix64(key ^ splitmix64((begin + i) * 64 + static_cast<uint64_t>(d)));
+          ASSERT_EQ(a[i * static_cast<size_t>(dims) + static_cast<size_t>(d)],
+                    static_cast<double>(r >> 11) / 9007199254740992.0)
+              << "dims " << dims << " begin " << begin << " point " << i << " coordinate " << d;
+        }
+    }
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 
 namespace foldhand::model::inline geometry {
@@ -36,6 +37,87 @@ size_t count_set_bits(const std::vector<uint64_t>& bits) {
   return n;
 }
 
+// GCC's vector types (four doubles, four 32-bit integers): one AVX2 register, or two SSE2
+// ones in the default clones below.
+typedef double Double4 __attribute__((vector_size(32)));
+typedef int64_t Mask4 __attribute__((vector_size(32)));
+typedef int32_t Int4 __attribute__((vector_size(16)));
+
+// Minimum and maximum of each coordinate of n xyz triples, and whether any is NaN (the min/max
+// skip NaN). Four points are twelve doubles, three vectors whose lanes hold coordinates
+// (k mod 3) for k = 4·vector + lane: the bounds are taken lane-wise and sorted out at the end.
+__attribute__((target_clones("avx2", "default"))) void coordinate_bounds(const double* xyz,
+                                                                         size_t n, double lo[3],
+                                                                         double hi[3], bool* nan) {
+  Double4 vlo[3], vhi[3];
+  Mask4 bad = Mask4{};
+  for (int v = 0; v < 3; ++v) vlo[v] = Double4{} + INFINITY, vhi[v] = Double4{} - INFINITY;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int v = 0; v < 3; ++v) {
+      Double4 c;
+      std::memcpy(&c, xyz + 3 * i + 4 * v, sizeof c);
+      bad |= c != c;
+      vlo[v] = c < vlo[v] ? c : vlo[v];
+      vhi[v] = c > vhi[v] ? c : vhi[v];
+    }
+  }
+  for (int a = 0; a < 3; ++a) lo[a] = INFINITY, hi[a] = -INFINITY;
+  bool any = false;
+  for (int v = 0; v < 3; ++v)
+    for (int l = 0; l < 4; ++l) {
+      const int a = (4 * v + l) % 3;
+      lo[a] = std::min(lo[a], vlo[v][l]);
+      hi[a] = std::max(hi[a], vhi[v][l]);
+      any = any || bad[l] != 0;
+    }
+  for (; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double c = xyz[3 * i + static_cast<size_t>(a)];
+      any = any || c != c;
+      lo[a] = std::min(lo[a], c);
+      hi[a] = std::max(hi[a], c);
+    }
+  *nan = any;
+}
+
+// floor(v) of four values in (−2^31, 2^31), as 32-bit integers: truncation, one less where that
+// rounded up (the same cells as small_floor).
+inline Int4 floor4(Double4 v) {
+  const Int4 t = __builtin_convertvector(v, Int4);
+  const Mask4 up = __builtin_convertvector(t, Double4) > v;
+  return t + __builtin_convertvector(up, Int4);  // true is −1
+}
+
+// Sets the bit of every point's cell, index ((ix − x0)·ny + iy − y0)·nz + iz − z0 (all cells
+// inside the grid: pass 1 bounded them). The indices four points at a time, the bits one by one.
+__attribute__((target_clones("avx2", "default"))) void set_cell_bits(const double* xyz, size_t n,
+                                                                     double inv, int32_t x0,
+                                                                     int32_t y0, int32_t z0,
+                                                                     int32_t ny, int32_t nz,
+                                                                     uint64_t* bits) {
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const double* p = xyz + 3 * i;
+    const Double4 x = {p[0], p[3], p[6], p[9]}, y = {p[1], p[4], p[7], p[10]},
+                  z = {p[2], p[5], p[8], p[11]};
+    const Int4 ix = floor4(x * inv) - x0, iy = floor4(y * inv) - y0, iz = floor4(z * inv) - z0;
+    const Int4 idx = (ix * ny + iy) * nz + iz;
+    for (int l = 0; l < 4; ++l) {
+      const auto k = static_cast<uint32_t>(idx[l]);
+      bits[k >> 6] |= uint64_t(1) << (k & 63);
+    }
+  }
+  for (; i < n; ++i) {
+    const double* p = xyz + 3 * i;
+    const auto ix = static_cast<int64_t>(small_floor(p[0] * inv)) - x0;
+    const auto iy = static_cast<int64_t>(small_floor(p[1] * inv)) - y0;
+    const auto iz = static_cast<int64_t>(small_floor(p[2] * inv)) - z0;
+    const auto k = static_cast<uint64_t>((ix * ny + iy) * nz + iz);
+    bits[k >> 6] |= uint64_t(1) << (k & 63);
+  }
+}
+
 // Calls f(i) for every set bit i of the bitmap, in increasing order.
 template <typename F>
 void for_each_set_bit(const std::vector<uint64_t>& bits, F f) {
@@ -67,19 +149,19 @@ std::vector<uint64_t> voxel_keys_by_sort(const std::vector<Eigen::Vector3d>& poi
 std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, double h) {
   if (points.empty()) return {};
   const double inv = 1.0 / h;
-  // Pass 1: the bounding grid of the cells floor(x/h) (recomputed in pass 2 rather than stored:
-  // a floor is cheaper than touching 24 bytes a point).
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  bool finite = true;
-  for (const auto& p : points) {
-    for (int a = 0; a < 3; ++a) {
-      const double v = p[a] * inv;
-      // Strictly inside ±(2^20 − 1) (NaN is not), so small_floor below is exact.
-      finite = finite && std::fabs(v) < static_cast<double>(kOffset - 1);
-      const double c = finite ? small_floor(v) : 0.0;
-      lo[a] = std::min(lo[a], c);
-      hi[a] = std::max(hi[a], c);
-    }
+  // Pass 1: the bounding grid of the cells floor(x/h). x ↦ floor(x·inv) is monotone (inv > 0),
+  // so the grid's corners are the cells of the coordinates' minima and maxima.
+  double lo[3], hi[3];
+  bool nan = false;
+  coordinate_bounds(points.front().data(), points.size(), lo, hi, &nan);
+  bool finite = !nan;
+  for (int a = 0; a < 3; ++a) {
+    const double vlo = lo[a] * inv, vhi = hi[a] * inv;
+    // Strictly inside ±(2^20 − 1) (NaN is not), so small_floor below is exact.
+    finite = finite && std::fabs(vlo) < static_cast<double>(kOffset - 1) &&
+             std::fabs(vhi) < static_cast<double>(kOffset - 1);
+    lo[a] = finite ? small_floor(vlo) : 0.0;
+    hi[a] = finite ? small_floor(vhi) : 0.0;
   }
   // Outside ±2^20 cells the 21-bit keys wrap (and NaN has no cell): the sort path keeps that
   // behaviour exactly.
@@ -94,16 +176,12 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
       grid > 64.0 * static_cast<double>(points.size()))
     return voxel_keys_by_sort(points, h);
   // Linear index ((x·ny + y)·nz + z) orders cells as the keys do (x, then y, then z, offsets
-  // positive), so reading the bitmap in order gives the sorted, de-duplicated keys.
+  // positive), so reading the bitmap in order gives the sorted, de-duplicated keys. The grid is
+  // at most 2^27 cells, so every index fits in 32 bits.
   std::vector<uint64_t> bits((nx * ny * nz + 63) / 64, 0);
-  for (const auto& p : points) {
-    const auto ix = static_cast<int64_t>(small_floor(p.x() * inv)) - x0;
-    const auto iy = static_cast<int64_t>(small_floor(p.y() * inv)) - y0;
-    const auto iz = static_cast<int64_t>(small_floor(p.z() * inv)) - z0;
-    const uint64_t idx = (static_cast<uint64_t>(ix) * ny + static_cast<uint64_t>(iy)) * nz +
-                         static_cast<uint64_t>(iz);
-    bits[idx >> 6] |= uint64_t(1) << (idx & 63);
-  }
+  set_cell_bits(points.front().data(), points.size(), inv, static_cast<int32_t>(x0),
+                static_cast<int32_t>(y0), static_cast<int32_t>(z0), static_cast<int32_t>(ny),
+                static_cast<int32_t>(nz), bits.data());
   // Set cells come in runs along z: the divisions that split an index into (x, y) are done once a
   // row (nz cells), not once a cell.
   std::vector<uint64_t> keys;

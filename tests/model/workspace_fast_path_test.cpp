@@ -3,6 +3,7 @@
 // on the default and variant hands against Qhull and sort + unique on every kept sample.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -69,6 +70,21 @@ TEST(VoxelKeysFastPath, FarApartSparseAndOutOfRangePointsFallBackToTheSort) {
   p.emplace_back(std::nan(""), 0.0, 0.0);
   EXPECT_EQ(voxel_keys(p, 1e-3).size(), voxel_keys_by_sort(p, 1e-3).size());
   EXPECT_TRUE(voxel_keys({}, 1e-3).empty());
+}
+
+// A NaN coordinate in a compact cloud, among the points the bounds pass reads four at a time or
+// in its tail, or an infinite one, sends voxel_keys to the sort (a bitmap cell of NaN would be
+// out of range).
+TEST(VoxelKeysFastPath, NonFiniteCoordinatesFallBackToTheSort) {
+  std::mt19937 rng(13);
+  for (const size_t at : {size_t(5), size_t(998), size_t(1001)})
+    for (const double bad : {std::nan(""), double(INFINITY), -double(INFINITY)})
+      for (int axis = 0; axis < 3; ++axis) {
+        auto p = random_points(1002, 0.01, Eigen::Vector3d(0, 0, 0), rng);
+        p[at][axis] = bad;
+        EXPECT_EQ(voxel_keys(p, 1e-3), voxel_keys_by_sort(p, 1e-3))
+            << "at " << at << " axis " << axis << " value " << bad;
+      }
 }
 
 TEST(VoxelUnionFastPath, EqualsTheMergeOnOverlappingSparseAndWrappedSets) {

@@ -217,38 +217,75 @@ std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_
   return out;
 }
 
-std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets) {
-  // The keys' three 21-bit fields, read back from the keys themselves (so wrapped keys of the
-  // sort path take part as they are): a bitmap over their bounding grid, read in order, is the
-  // sorted union, O(keys + cells) instead of a merge per set.
-  uint64_t lo[3] = {kMask, kMask, kMask}, hi[3] = {0, 0, 0};
+namespace {
+
+// The union's bitmap over the bounding grid of the keys' three 21-bit fields (read back from the
+// keys themselves, so wrapped keys of the sort path take part as they are): false when the grid
+// is too large or too sparse for one (then the sets are merged instead).
+struct UnionGrid {
+  uint64_t lo[3] = {kMask, kMask, kMask};
+  uint64_t ny = 0, nz = 0;
+  std::vector<uint64_t> bits;
+};
+
+bool union_bitmap(const std::vector<const std::vector<uint64_t>*>& sets, UnionGrid& g) {
+  uint64_t hi[3] = {0, 0, 0};
   size_t total = 0;
-  for (const auto& s : sets) {
-    total += s.size();
-    for (const uint64_t k : s) {
+  for (const std::vector<uint64_t>* s : sets) {
+    total += s->size();
+    for (const uint64_t k : *s) {
       const uint64_t f[3] = {k >> 42, (k >> 21) & kMask, k & kMask};
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], f[a]), hi[a] = std::max(hi[a], f[a]);
+      for (int a = 0; a < 3; ++a) g.lo[a] = std::min(g.lo[a], f[a]), hi[a] = std::max(hi[a], f[a]);
     }
   }
-  if (total == 0) return {};
-  const uint64_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
-  const double grid = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
+  if (total == 0) return true;
+  const uint64_t nx = hi[0] - g.lo[0] + 1;
+  g.ny = hi[1] - g.lo[1] + 1;
+  g.nz = hi[2] - g.lo[2] + 1;
+  const double grid =
+      static_cast<double>(nx) * static_cast<double>(g.ny) * static_cast<double>(g.nz);
   if (grid > static_cast<double>(kMaxBitmapCells) || grid > 64.0 * static_cast<double>(total))
-    return voxel_union_by_merge(sets);
-  std::vector<uint64_t> bits((nx * ny * nz + 63) / 64, 0);
-  for (const auto& s : sets)
-    for (const uint64_t k : s) {
-      const uint64_t idx =
-          (((k >> 42) - lo[0]) * ny + (((k >> 21) & kMask) - lo[1])) * nz + ((k & kMask) - lo[2]);
-      bits[idx >> 6] |= uint64_t(1) << (idx & 63);
+    return false;
+  g.bits.assign((nx * g.ny * g.nz + 63) / 64, 0);
+  for (const std::vector<uint64_t>* s : sets)
+    for (const uint64_t k : *s) {
+      const uint64_t idx = (((k >> 42) - g.lo[0]) * g.ny + (((k >> 21) & kMask) - g.lo[1])) * g.nz +
+                           ((k & kMask) - g.lo[2]);
+      g.bits[idx >> 6] |= uint64_t(1) << (idx & 63);
     }
+  return true;
+}
+
+std::vector<const std::vector<uint64_t>*> pointers(const std::vector<std::vector<uint64_t>>& sets) {
+  std::vector<const std::vector<uint64_t>*> out;
+  out.reserve(sets.size());
+  for (const auto& s : sets) out.push_back(&s);
+  return out;
+}
+
+}  // namespace
+
+std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets) {
+  // A bitmap over the keys' bounding grid, read in order, is the sorted union: O(keys + cells)
+  // instead of a merge per set.
+  UnionGrid g;
+  if (!union_bitmap(pointers(sets), g)) return voxel_union_by_merge(sets);
   std::vector<uint64_t> keys;
-  keys.reserve(count_set_bits(bits));
-  for_each_set_bit(bits, [&](uint64_t idx) {
-    const uint64_t z = idx % nz, xy = idx / nz;
-    keys.push_back((lo[0] + xy / ny) << 42 | (lo[1] + xy % ny) << 21 | (lo[2] + z));
+  keys.reserve(count_set_bits(g.bits));
+  for_each_set_bit(g.bits, [&](uint64_t idx) {
+    const uint64_t z = idx % g.nz, xy = idx / g.nz;
+    keys.push_back((g.lo[0] + xy / g.ny) << 42 | (g.lo[1] + xy % g.ny) << 21 | (g.lo[2] + z));
   });
   return keys;
+}
+
+size_t voxel_union_size(const std::vector<const std::vector<uint64_t>*>& sets) {
+  UnionGrid g;
+  if (union_bitmap(sets, g)) return count_set_bits(g.bits);
+  std::vector<std::vector<uint64_t>> copies;
+  copies.reserve(sets.size());
+  for (const std::vector<uint64_t>* s : sets) copies.push_back(*s);
+  return voxel_union_by_merge(copies).size();
 }
 
 }  // namespace foldhand::model::inline geometry

@@ -121,13 +121,13 @@ void draw_block(Block& blk, const FingerChain& chain, const PostureSampler& ps,
 void finger_workspace(FingerWorkspace& fw, const std::vector<Block>& blocks, int f, int R,
                       const WorkspaceOptions& opt) {
   std::vector<Eigen::Vector3d> verts;
-  std::vector<std::vector<uint64_t>> vox;
+  std::vector<const std::vector<uint64_t>*> vox;  // read in place, not copied
   fw.min_m = Eigen::Vector3d::Constant(INFINITY);
   fw.max_m = Eigen::Vector3d::Constant(-INFINITY);
   for (int r = 0; r < R; ++r) {
     const Block& blk = blocks[static_cast<size_t>(f * R + r)];
     verts.insert(verts.end(), blk.hull.vertices.begin(), blk.hull.vertices.end());
-    vox.push_back(blk.voxels);
+    vox.push_back(&blk.voxels);
     fw.volume.hull_replicates_m3.push_back(blk.hull.volume_m3);
     fw.volume.voxel_replicates_m3.push_back(voxel_volume(blk.voxels.size(), opt.voxel_size_m));
     fw.min_m = fw.min_m.cwiseMin(blk.min_m);
@@ -137,7 +137,7 @@ void finger_workspace(FingerWorkspace& fw, const std::vector<Block>& blocks, int
   // (The replicates' vertices lie near the hull's surface: the interior filter drops few of them,
   // and a different Qhull input would move the volume's last digit, so they go in as they are.)
   fw.volume.hull_m3 = verts.size() >= 4 ? convex_hull_3d(verts).volume_m3 : 0.0;
-  fw.volume.voxel_m3 = voxel_volume(voxel_union(vox).size(), opt.voxel_size_m);
+  fw.volume.voxel_m3 = voxel_volume(voxel_union_size(vox), opt.voxel_size_m);
   fw.volume.hull_se_m3 = standard_error(fw.volume.hull_replicates_m3);
   fw.volume.voxel_se_m3 = standard_error(fw.volume.voxel_replicates_m3);
   if (opt.keep_points) {
@@ -149,19 +149,19 @@ void finger_workspace(FingerWorkspace& fw, const std::vector<Block>& blocks, int
 }
 
 // The whole hand in replicate r: the hull of every finger's block (its vertices, or a flat
-// block's points) and the union of their voxels.
-void replicate_hand(ConvexHull3& hull, std::vector<uint64_t>& voxels,
-                    const std::vector<Block>& blocks, int r, int R, int n_fingers) {
+// block's points) and the number of cells in the union of their voxels.
+void replicate_hand(ConvexHull3& hull, size_t& voxel_cells, const std::vector<Block>& blocks, int r,
+                    int R, int n_fingers) {
   std::vector<Eigen::Vector3d> verts;
-  std::vector<std::vector<uint64_t>> vox;
+  std::vector<const std::vector<uint64_t>*> vox;
   for (int f = 0; f < n_fingers; ++f) {
     const Block& blk = blocks[static_cast<size_t>(f * R + r)];
     const auto& src = blk.hull.degenerate ? blk.points : blk.hull.vertices;
     verts.insert(verts.end(), src.begin(), src.end());
-    vox.push_back(blk.voxels);
+    vox.push_back(&blk.voxels);
   }
   hull = convex_hull_3d(verts);
-  voxels = voxel_union(vox);
+  voxel_cells = voxel_union_size(vox);
 }
 
 }  // namespace
@@ -187,12 +187,11 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   // Stage 1: sample every (finger, replicate) block, with its own hull and voxel set. Stage 2:
   // per finger, all N samples. Stage 3: the whole hand, per replicate, then for all samples.
   // One parallel loop over all of them, with no barrier between the stages: a merge waits only
-  // for the blocks it reads, so it starts while the other threads still sample. The blocks are
-  // claimed replicate by replicate (every finger's block of replicate 0 first), the replicates'
-  // hand hulls next, the fingers' last (they need every replicate); whichever thread finishes the
-  // last replicate goes on to the hand's hull of all samples. Every task writes its own slot, and
-  // a merge reads only finished blocks, so results do not depend on the thread count. Tasks are
-  // claimed in order, so a block a merge waits for is already running: no deadlock.
+  // for the tasks it reads, and the tasks are claimed in an order that puts each merge soon after
+  // what it needs (schedule below), so merges run while the other threads still sample. Every
+  // task writes its own slot, and a merge reads only finished ones, so results do not depend on
+  // the thread count or the order. Tasks are claimed in order and every task comes after those it
+  // waits for, which are therefore running or done: no deadlock.
   const int NB = n_fingers * R;
   std::vector<Block> blocks(static_cast<size_t>(NB));
   std::vector<std::atomic<bool>> block_done(static_cast<size_t>(NB));
@@ -201,7 +200,9 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     while (!block_done[static_cast<size_t>(b)].load(std::memory_order_acquire))
       std::this_thread::yield();
   };
-  BufferPool buffers;
+  // Two pools: a filter output holds only the kept points' pages, and taken as a sample buffer it
+  // would touch the rest fresh.
+  BufferPool sample_buffers, kept_buffers;
   std::mutex progress_mutex;
   int blocks_done = 0;
   const auto sample_block = [&](int f, int r) {
@@ -214,10 +215,10 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
     // Sample buffers reused across blocks (at most one per thread): a fresh 1.5 MB vector per
     // block paid its page faults every time (≈ 12 % of a 2^18 run before issue 18).
     // The filter's output too: it landed in fresh pages each block.
-    std::vector<Eigen::Vector3d> points = buffers.take(), kept = buffers.take();
+    std::vector<Eigen::Vector3d> points = sample_buffers.take(), kept = kept_buffers.take();
     draw_block(blocks[static_cast<size_t>(b)], chains[f], ps, sampler, opt, per_rep, points, kept);
-    buffers.give(std::move(points));
-    buffers.give(std::move(kept));
+    sample_buffers.give(std::move(points));
+    kept_buffers.give(std::move(kept));
     block_done[static_cast<size_t>(b)].store(true, std::memory_order_release);
     if (opt.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -230,7 +231,7 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
   result.options.progress = nullptr;  // the caller's callback, not a result
   result.fingers.resize(static_cast<size_t>(n_fingers));
   std::vector<ConvexHull3> rep_hulls(static_cast<size_t>(R));
-  std::vector<std::vector<uint64_t>> all_vox(static_cast<size_t>(R));
+  std::vector<size_t> rep_voxel_cells(static_cast<size_t>(R));
   std::atomic<int> reps_done{0};
   const auto whole_hand = [&] {
     std::vector<Eigen::Vector3d> all_verts;
@@ -238,24 +239,52 @@ WorkspaceResult reachable_workspace(const Hand& hand, const WorkspaceOptions& op
       const ConvexHull3& h = rep_hulls[static_cast<size_t>(r)];
       result.hand.hull_replicates_m3.push_back(h.volume_m3);
       result.hand.voxel_replicates_m3.push_back(
-          voxel_volume(all_vox[static_cast<size_t>(r)].size(), opt.voxel_size_m));
+          voxel_volume(rep_voxel_cells[static_cast<size_t>(r)], opt.voxel_size_m));
       all_verts.insert(all_verts.end(), h.vertices.begin(), h.vertices.end());
     }
     result.hand.hull_m3 = convex_hull_3d(all_verts).volume_m3;
-    result.hand.voxel_m3 = voxel_volume(voxel_union(all_vox).size(), opt.voxel_size_m);
+    // Every block's cells at once (the union of the replicates' unions).
+    std::vector<const std::vector<uint64_t>*> vox;
+    for (const Block& blk : blocks) vox.push_back(&blk.voxels);
+    result.hand.voxel_m3 = voxel_volume(voxel_union_size(vox), opt.voxel_size_m);
   };
-  parallel_for(NB + R + n_fingers, threads, [&](int t) {
-    if (t < NB) {
-      sample_block(t % n_fingers, t / n_fingers);
-    } else if (t < NB + R) {
-      const int r = t - NB;
+  // The schedule: replicate by replicate, every finger's block (so replicate 0's hand hull can
+  // start after F blocks); replicate r − 1's hand hull after replicate r's blocks; in the last
+  // replicate, finger f's merge `threads` blocks after its own last block (which is then done,
+  // not waited for); the last hand hull (the hand's hull of all samples follows it on the same
+  // thread) before the last finger merges. Before, every block came first: the merges (a fifth of
+  // a one-thread run) then ran at the end, where the second thread idled for ≈ 20 ms of a 105 ms
+  // two-thread run.
+  enum class Kind { kBlock, kReplicate, kFinger };
+  struct Task {
+    Kind kind;
+    int f, r;
+  };
+  std::vector<Task> schedule;
+  const int lag = std::max(threads, 1);
+  for (int r = 0; r < R; ++r) {
+    for (int f = 0; f < n_fingers; ++f) {
+      schedule.push_back({Kind::kBlock, f, r});
+      if (r == R - 1 && f - lag >= 0) schedule.push_back({Kind::kFinger, f - lag, r});
+    }
+    if (r > 0) schedule.push_back({Kind::kReplicate, -1, r - 1});
+  }
+  schedule.push_back({Kind::kReplicate, -1, R - 1});
+  for (int f = std::max(n_fingers - lag, 0); f < n_fingers; ++f)
+    schedule.push_back({Kind::kFinger, f, R - 1});
+  parallel_for(static_cast<int>(schedule.size()), threads, [&](int t) {
+    const Task& task = schedule[static_cast<size_t>(t)];
+    if (task.kind == Kind::kBlock) {
+      sample_block(task.f, task.r);
+    } else if (task.kind == Kind::kReplicate) {
+      const int r = task.r;
       for (int f = 0; f < n_fingers; ++f) wait_for(f * R + r);
-      replicate_hand(rep_hulls[static_cast<size_t>(r)], all_vox[static_cast<size_t>(r)], blocks, r,
-                     R, n_fingers);
+      replicate_hand(rep_hulls[static_cast<size_t>(r)], rep_voxel_cells[static_cast<size_t>(r)],
+                     blocks, r, R, n_fingers);
       // acq_rel: the last replicate's thread sees every other replicate's slot.
       if (reps_done.fetch_add(1, std::memory_order_acq_rel) + 1 == R) whole_hand();
     } else {
-      const int f = t - NB - R;
+      const int f = task.f;
       for (int r = 0; r < R; ++r) wait_for(f * R + r);
       FingerWorkspace& fw = result.fingers[static_cast<size_t>(f)];
       fw.name = chains[f].name;

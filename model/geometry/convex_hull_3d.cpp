@@ -53,7 +53,7 @@ ConvexHull3 convex_hull_3d(const std::vector<Eigen::Vector3d>& points) {
   // 36 ms against Qhull's 114 ms, bench_model block_hull).
   // It refuses whatever it cannot decide consistently without merging facets (quickhull.hpp);
   // Qhull decides those.
-  if (std::optional<HullMesh> mesh = quickhull(points)) {
+  if (std::optional<HullMesh> mesh = quickhull(points, HullParts::kNoFacets)) {
     out.volume_m3 = mesh->volume_m3;
     out.area_m2 = mesh->area_m2;
     out.vertices.reserve(mesh->vertices.size());

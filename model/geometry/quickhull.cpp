@@ -67,7 +67,7 @@ class Builder {
   Builder(const Builder&) = delete;
   Builder& operator=(const Builder&) = delete;
 
-  std::optional<HullMesh> run();
+  std::optional<HullMesh> run(HullParts parts);
 
  private:
   double dist(const Facet& f, int i) const { return f.n.dot(p_[static_cast<size_t>(i)]) - f.off; }
@@ -76,7 +76,7 @@ class Builder {
   void visit(int root, int eye);
   bool add_point(int fi);
   bool start();
-  std::optional<HullMesh> finish() const;
+  std::optional<HullMesh> finish(HullParts parts);
   void swap_buffers() {
     f_.swap(b_.f);
     next_.swap(b_.next);
@@ -343,32 +343,32 @@ bool Builder::start() {
 // The live facets as a mesh. Their edges were checked as they were made (add_point, and the
 // starting tetrahedron is convex by construction); the count checks Euler's formula for a sphere
 // with E = 3F/2, V − E + F = 2.
-std::optional<HullMesh> Builder::finish() const {
+std::optional<HullMesh> Builder::finish(HullParts parts) {
   HullMesh mesh;
-  std::vector<char> is_vertex(p_.size(), 0);
+  // The vertices are marked in stamp_ (its step marks are no longer needed): no per-hull array.
   size_t live = 0;
-  mesh.facets.reserve(f_.size() - free_.size());
+  if (parts == HullParts::kAll) mesh.facets.reserve(f_.size() - free_.size());
   for (size_t i = 0; i < f_.size(); ++i) {
     const Facet& f = f_[i];
     if (!f.alive) continue;
     ++live;
-    for (const int v : f.v) is_vertex[static_cast<size_t>(v)] = 1;
+    for (const int v : f.v) stamp_[static_cast<size_t>(v)] = -1;
     const Eigen::Vector3d a = p_[static_cast<size_t>(f.v[0])] - centre_;
     const Eigen::Vector3d b = p_[static_cast<size_t>(f.v[1])] - centre_;
     const Eigen::Vector3d c = p_[static_cast<size_t>(f.v[2])] - centre_;
     mesh.volume_m3 += a.dot(b.cross(c)) / 6.0;
     mesh.area_m2 += (b - a).cross(c - a).norm() / 2.0;
-    mesh.facets.push_back({f.v, f.n, f.off});
+    if (parts == HullParts::kAll) mesh.facets.push_back({f.v, f.n, f.off});
   }
   for (size_t i = 0; i < p_.size(); ++i)
-    if (is_vertex[i]) mesh.vertices.push_back(static_cast<int>(i));
+    if (stamp_[i] == -1) mesh.vertices.push_back(static_cast<int>(i));
   // Euler's formula for a sphere with E = 3F/2.
   const long V = static_cast<long>(mesh.vertices.size()), F = static_cast<long>(live);
   if (V - 3 * F / 2 + F != 2 || !(mesh.volume_m3 > 0)) return std::nullopt;
   return mesh;
 }
 
-std::optional<HullMesh> Builder::run() {
+std::optional<HullMesh> Builder::run(HullParts parts) {
   // Indices are ints (as Qhull's point count is): larger inputs go to the caller's fallback.
   if (p_.size() < 4 || p_.size() >= (size_t(1) << 30) || !start()) return std::nullopt;
   while (!pending_.empty()) {
@@ -378,14 +378,14 @@ std::optional<HullMesh> Builder::run() {
     if (!f.alive || f.head < 0) continue;
     if (!add_point(fi)) return std::nullopt;
   }
-  return finish();
+  return finish(parts);
 }
 
 }  // namespace
 
-std::optional<HullMesh> quickhull(const std::vector<Eigen::Vector3d>& points) {
+std::optional<HullMesh> quickhull(const std::vector<Eigen::Vector3d>& points, HullParts parts) {
   thread_local Buffers buffers;
-  return Builder(points, buffers).run();
+  return Builder(points, buffers).run(parts);
 }
 
 }  // namespace foldhand::model::inline geometry

@@ -41,8 +41,13 @@ struct HullMesh {
   double area_m2 = 0;
 };
 
+// What the mesh lists: facets too, or only vertices, volume and area (what convex_hull_3d needs;
+// a workspace run then allocates no facet list per hull).
+enum class HullParts { kAll, kNoFacets };
+
 // The hull of `points`, or nothing when one of the checks above fails (the caller falls back to
 // Qhull, which decides flat inputs too). Fewer than 4 points give nothing.
-std::optional<HullMesh> quickhull(const std::vector<Eigen::Vector3d>& points);
+std::optional<HullMesh> quickhull(const std::vector<Eigen::Vector3d>& points,
+                                  HullParts parts = HullParts::kAll);
 
 }  // namespace foldhand::model::inline geometry

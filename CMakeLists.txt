@@ -183,12 +183,34 @@ foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldh
   foldhand_benchmark)
 
 # The command-line front end: one file per subcommand under cli/, registered at static-init time.
+# foldhand-full has every command. foldhand, the one users run, has the commands that need none
+# of MuJoCo, Ceres' solver and NLopt, linked --as-needed so that it loads 23 shared libraries,
+# not 42 (issue 18: start-up ≈ 8 ms instead of ≈ 15 ms); for any other command it executes
+# foldhand-full (cli/main.cpp). A command is light only with its parent and children.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(foldhand ${cli_srcs})
-target_include_directories(foldhand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(foldhand PRIVATE CLI11::CLI11)
-target_link_libraries(foldhand PRIVATE foldhand_studies foldhand_benchmark foldhand_firmware_params
+set(FOLDHAND_LIGHT_COMMANDS firmware grasp hand hand_export hand_plot palm quality springs table1
+  version workspace)
+set(cli_light_srcs "")
+foreach(c ${FOLDHAND_LIGHT_COMMANDS})
+  list(APPEND cli_light_srcs ${CMAKE_CURRENT_SOURCE_DIR}/cli/${c}.cpp)
+endforeach()
+set(cli_other_srcs ${cli_srcs})
+list(REMOVE_ITEM cli_other_srcs ${cli_light_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+set(cli_libraries CLI11::CLI11 foldhand_studies foldhand_benchmark foldhand_firmware_params
   foldhand_optimize foldhand_calibrate foldhand_model)
+# The light commands compiled once, for both executables; main.cpp once for each.
+add_library(foldhand_cli_light OBJECT ${cli_light_srcs})
+target_include_directories(foldhand_cli_light PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(foldhand_cli_light PRIVATE ${cli_libraries})
+add_executable(foldhand-full cli/main.cpp ${cli_other_srcs} $<TARGET_OBJECTS:foldhand_cli_light>)
+add_executable(foldhand cli/main.cpp $<TARGET_OBJECTS:foldhand_cli_light>)
+foreach(exe foldhand-full foldhand)
+  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE ${cli_libraries})
+endforeach()
+target_compile_definitions(foldhand PRIVATE FOLDHAND_FULL_CLI="foldhand-full")
+target_link_options(foldhand PRIVATE -Wl,--as-needed)
+add_dependencies(foldhand foldhand-full)
 
 if(FOLDHAND_BUILD_TESTS)
   enable_testing()

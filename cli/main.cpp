@@ -1,8 +1,19 @@
 // foldhand: design optimisation, geometry/spring tuning and sensor calibration for tendon-driven
 // hands with a folding palm. Each subcommand lives in its own file under cli/.
+//
+// Two executables are built from this file (CMakeLists.txt). `foldhand-full` registers every
+// command. `foldhand`, the one users run, registers only the commands that need neither MuJoCo
+// nor Ceres' solver nor NLopt (FOLDHAND_LIGHT_COMMANDS: the workspace, grasp analysis, palm,
+// hand and firmware commands), so it loads 23 shared libraries instead of 42 and starts in
+// ≈ 8 ms instead of ≈ 15 ms (issue 18: start-up was a tenth of a 2^18-sample workspace run);
+// for any other first word — another command, none, --help — it executes `foldhand-full` from
+// its own directory with the same arguments, which then behaves exactly as before.
 #include <malloc.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <stdexcept>
@@ -33,7 +44,50 @@ void emit(const std::string& text, const std::string& out_path) {
 
 }  // namespace foldhand::cli
 
+namespace {
+
+int run(int argc, char** argv);
+
+#ifdef FOLDHAND_FULL_CLI
+// True when argv[1] is a command this executable registers.
+bool registered_here(int argc, char** argv) {
+  if (argc < 2) return false;
+  const std::string word = argv[1];
+  for (const foldhand::cli::CommandSpec& c : foldhand::cli::registry())
+    if (c.path == word) return true;
+  return false;
+}
+
+// Replaces this process with the full CLI beside this executable; returns only on failure.
+int run_full(char** argv) {
+  std::string self(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
+  std::string dir = ".";
+  if (n > 0) {
+    self.resize(static_cast<size_t>(n));
+    const size_t slash = self.rfind('/');
+    if (slash != std::string::npos) dir = self.substr(0, slash);
+  }
+  const std::string full = dir + "/" + FOLDHAND_FULL_CLI;
+  execv(full.c_str(), argv);
+  std::cerr << "foldhand: error: cannot run " << full << " (" << std::strerror(errno)
+            << "): it is built beside foldhand (cmake --build build)\n";
+  return 1;
+}
+#endif
+
+}  // namespace
+
 int main(int argc, char** argv) {
+#ifdef FOLDHAND_FULL_CLI
+  if (!registered_here(argc, argv)) return run_full(argv);
+#endif
+  return run(argc, argv);
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   using namespace foldhand;
   // glibc gives freed blocks above its mmap threshold, and heap tops above its trim threshold,
   // back to the kernel. The grasp analysis and the workspace allocate and free 0.1–1 MB arrays
@@ -96,3 +150,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace

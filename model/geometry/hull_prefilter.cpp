@@ -31,6 +31,10 @@ std::vector<Eigen::Vector3d> directions() {
   return out;
 }
 
+// GCC's vector types: four doubles (one AVX2 register, two SSE2 ones) and their comparison masks.
+typedef double Double4 __attribute__((vector_size(32)));
+typedef int64_t Mask4 __attribute__((vector_size(32)));
+
 struct Plane {
   Eigen::Vector3d normal;  // outward, unit
   double offset;           // normal·x + offset = 0 on the plane, < 0 inside
@@ -85,6 +89,64 @@ __attribute__((target_clones("avx2", "default"))) void mark_outside(
   }
 }
 
+// For each direction k, the first of the points 0, stride, 2·stride, … with the largest and the
+// smallest dot product (d_x·x + d_y·y + d_z·z, the sums in Eigen's order, no FMA), and those
+// products: what a loop over the points in order finds. Four points at a time, each lane keeping
+// its own first extreme; the lanes are then reduced by value, ties to the smaller index (the
+// first), and the last few points go one by one. AVX2 clone where the CPU has it.
+__attribute__((target_clones("avx2", "default"))) void extremes_along(
+    const double* xyz, size_t n, size_t stride, const double* dx, const double* dy,
+    const double* dz, size_t nd, double* hi, double* lo, size_t* ihi, size_t* ilo) {
+  constexpr size_t kMaxDirections = 32;
+  Double4 vhi[kMaxDirections], vlo[kMaxDirections], jhi[kMaxDirections], jlo[kMaxDirections];
+  for (size_t k = 0; k < nd; ++k) {
+    vhi[k] = Double4{} - INFINITY;
+    vlo[k] = Double4{} + INFINITY;
+    jhi[k] = jlo[k] = Double4{};
+  }
+  const size_t count = n == 0 ? 0 : (n - 1) / stride + 1;  // the points looked at
+  size_t j = 0;
+  for (; j + 4 <= count; j += 4) {
+    Double4 x, y, z, at;
+    for (int l = 0; l < 4; ++l) {
+      const size_t i = (j + static_cast<size_t>(l)) * stride;
+      x[l] = xyz[3 * i];
+      y[l] = xyz[3 * i + 1];
+      z[l] = xyz[3 * i + 2];
+      at[l] = static_cast<double>(i);
+    }
+    for (size_t k = 0; k < nd; ++k) {
+      const Double4 v = dx[k] * x + dy[k] * y + dz[k] * z;
+      const Mask4 up = v > vhi[k], down = v < vlo[k];
+      vhi[k] = up ? v : vhi[k];
+      jhi[k] = up ? at : jhi[k];
+      vlo[k] = down ? v : vlo[k];
+      jlo[k] = down ? at : jlo[k];
+    }
+  }
+  for (size_t k = 0; k < nd; ++k) {
+    hi[k] = -INFINITY, lo[k] = INFINITY, ihi[k] = ilo[k] = 0;
+    double bhi = static_cast<double>(n), blo = static_cast<double>(n);  // no lane chosen yet
+    for (int l = 0; l < 4 && j > 0; ++l) {
+      if (vhi[k][l] > hi[k] || (vhi[k][l] == hi[k] && jhi[k][l] < bhi))
+        hi[k] = vhi[k][l], bhi = jhi[k][l];
+      if (vlo[k][l] < lo[k] || (vlo[k][l] == lo[k] && jlo[k][l] < blo))
+        lo[k] = vlo[k][l], blo = jlo[k][l];
+    }
+    if (bhi < static_cast<double>(n)) ihi[k] = static_cast<size_t>(bhi);
+    if (blo < static_cast<double>(n)) ilo[k] = static_cast<size_t>(blo);
+  }
+  for (; j < count; ++j) {
+    const size_t i = j * stride;
+    const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+    for (size_t k = 0; k < nd; ++k) {
+      const double v = dx[k] * x + dy[k] * y + dz[k] * z;
+      if (v > hi[k]) hi[k] = v, ihi[k] = i;
+      if (v < lo[k]) lo[k] = v, ilo[k] = i;
+    }
+  }
+}
+
 // `outside`: flags of the points not strictly inside the hull P0 of the extremes of every 7th
 // point along the 50 directions; left empty when P0 is flat (nothing can be dropped).
 void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
@@ -101,20 +163,14 @@ void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
   // coordinate (the van der Corput digits): with a stride of 8, P0 spanned an eighth of a joint's
   // range and kept 66–92 % of a block's points (5–25 % now; compliant, 2^14 and 2^16 points).
   constexpr size_t kStride = 7;
-  for (size_t i = 0; i < points.size(); i += kStride) {
-    const Eigen::Vector3d& p = points[i];
-    for (size_t k = 0; k < nd; ++k) {
-      const double v = dirs[k].dot(p);
-      if (v > hi[k]) {
-        hi[k] = v;
-        ihi[k] = i;
-      }
-      if (v < lo[k]) {
-        lo[k] = v;
-        ilo[k] = i;
-      }
-    }
-  }
+  static const std::array<std::vector<double>, 3> d = [] {
+    std::array<std::vector<double>, 3> c;
+    for (const Eigen::Vector3d& v : directions())
+      for (int a = 0; a < 3; ++a) c[static_cast<size_t>(a)].push_back(v[a]);
+    return c;
+  }();
+  extremes_along(points.front().data(), points.size(), kStride, d[0].data(), d[1].data(),
+                 d[2].data(), nd, hi.data(), lo.data(), ihi.data(), ilo.data());
   std::vector<size_t> idx(ihi);
   idx.insert(idx.end(), ilo.begin(), ilo.end());
   std::sort(idx.begin(), idx.end());

@@ -112,8 +112,8 @@ set(FOLDHAND_MODEL_solvers_FOLDERS solvers geometry sampling workspace inhand)
 set(FOLDHAND_MODEL_solvers_FILES hand/hand_extent palm/palm_equilibrium palm/palm_table
   palm/palm_interpolator grasp/grasp_workspace grasp/convex_hull_6d grasp/grasp_wrench_space
   grasp/grasp_instance_quality grasp/quality_aggregate)
-set(FOLDHAND_MODEL_solvers_DEPENDS foldhand_core Ceres::ceres PkgConfig::IPOPT qhull_r_c
-  Boost::headers Threads::Threads mvec)
+set(FOLDHAND_MODEL_solvers_DEPENDS foldhand_core Ceres::ceres qhull_r_c Boost::headers
+  Threads::Threads mvec ${CMAKE_DL_LIBS})
 set(FOLDHAND_MODEL_io_FOLDERS io)
 set(FOLDHAND_MODEL_io_FILES hand/hand_read hand/hand_write hand/hand_yaml grasp/contact_csv)
 set(FOLDHAND_MODEL_io_DEPENDS foldhand_core yaml-cpp nlohmann_json::nlohmann_json)
@@ -153,6 +153,14 @@ foreach(file ${model_files})
     list(APPEND model_sources_${owner} ${CMAKE_CURRENT_SOURCE_DIR}/model/${file})
   endif()
 endforeach()
+# Ipopt is loaded on demand (model/solvers/jet_nlp.cpp): its side is a module of its own, the
+# only target that links it, so that commands which never solve a program do not load it and
+# the 15 libraries it brings.
+list(REMOVE_ITEM model_sources_solvers ${CMAKE_CURRENT_SOURCE_DIR}/model/solvers/jet_nlp_ipopt.cpp)
+add_library(foldhand_ipopt MODULE model/solvers/jet_nlp_ipopt.cpp)
+target_include_directories(foldhand_ipopt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(foldhand_ipopt PRIVATE PkgConfig::IPOPT Eigen3::Eigen)
+set_target_properties(foldhand_ipopt PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 foreach(lib ${FOLDHAND_MODEL_LIBRARIES})
   add_library(foldhand_${lib} STATIC ${model_sources_${lib}})
   target_include_directories(foldhand_${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -161,6 +169,9 @@ foreach(lib ${FOLDHAND_MODEL_LIBRARIES})
   string(REPLACE ";" " " deps "${FOLDHAND_MODEL_${lib}_DEPENDS}")
   string(APPEND model_manifest "library ${lib} ${deps}\n")
 endforeach()
+set_source_files_properties(model/solvers/jet_nlp.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FOLDHAND_IPOPT_MODULE=\"$<TARGET_FILE:foldhand_ipopt>\"")
+add_dependencies(foldhand_solvers foldhand_ipopt)
 # Written only when it changes, so that a re-run of CMake does not make the layering test stale.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/model_libraries.txt.new "${model_manifest}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/model_libraries.txt.new
@@ -184,9 +195,10 @@ foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldh
 
 # The command-line front end: one file per subcommand under cli/, registered at static-init time.
 # foldhand-full has every command. foldhand, the one users run, has the commands that need none
-# of MuJoCo, Ceres' solver and NLopt, linked --as-needed so that it loads 23 shared libraries,
-# not 42 (issue 18: start-up ≈ 8 ms instead of ≈ 15 ms); for any other command it executes
-# foldhand-full (cli/main.cpp). A command is light only with its parent and children.
+# of MuJoCo, Ceres' solver and NLopt, linked --as-needed so that it loads 9 shared libraries,
+# not 42 (Ipopt comes on demand, below; issue 18: start-up ≈ 6 ms instead of ≈ 16 ms); for any
+# other command it executes foldhand-full (cli/main.cpp). A command is light only with its parent
+# and children.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 set(FOLDHAND_LIGHT_COMMANDS firmware grasp hand hand_export hand_plot palm quality springs table1
   version workspace)

@@ -4,10 +4,12 @@
 // Two executables are built from this file (CMakeLists.txt). `foldhand-full` registers every
 // command. `foldhand`, the one users run, registers only the commands that need neither MuJoCo
 // nor Ceres' solver nor NLopt (FOLDHAND_LIGHT_COMMANDS: the workspace, grasp analysis, palm,
-// hand and firmware commands), so it loads 23 shared libraries instead of 42 and starts in
-// ≈ 8 ms instead of ≈ 15 ms (issue 18: start-up was a tenth of a 2^18-sample workspace run);
-// for any other first word — another command, none, --help — it executes `foldhand-full` from
-// its own directory with the same arguments, which then behaves exactly as before.
+// hand and firmware commands) and loads Ipopt only when it solves a program
+// (model/solvers/jet_nlp.cpp), so it loads 9 shared libraries instead of 42 and starts in ≈ 6 ms
+// instead of ≈ 16 ms (issue 18: start-up was a tenth of a 2^18-sample workspace run);
+// for any other first word — another command, none, --help (--version it answers) — it executes
+// `foldhand-full` from its own directory with the same arguments, which then behaves exactly as
+// before (≈ 3 ms later).
 #include <malloc.h>
 #include <unistd.h>
 
@@ -49,10 +51,11 @@ namespace {
 int run(int argc, char** argv);
 
 #ifdef FOLDHAND_FULL_CLI
-// True when argv[1] is a command this executable registers.
+// True when argv[1] is a command this executable registers, or --version (the same answer).
 bool registered_here(int argc, char** argv) {
   if (argc < 2) return false;
   const std::string word = argv[1];
+  if (word == "--version") return true;
   for (const foldhand::cli::CommandSpec& c : foldhand::cli::registry())
     if (c.path == word) return true;
   return false;

@@ -1,155 +1,65 @@
-#include "model/solvers/jet_nlp.hpp"
+// solve_jet_nlp_erased: Ipopt through the module libfoldhand_ipopt.so (jet_nlp_ipopt.cpp),
+// loaded on the first call. Looked for where the build put it (FOLDHAND_IPOPT_MODULE, an
+// absolute path), then beside the running executable and one folder up (an executable in
+// build/, build/tests/ or build/bench/).
+#include <dlfcn.h>
+#include <unistd.h>
 
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
-#include <algorithm>
-#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "model/solvers/jet_nlp.hpp"
+#include "model/solvers/jet_nlp_module.hpp"
 
 namespace foldhand::model::inline solvers {
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
-
-// Ipopt marks "no bound" with ±1e19 (its nlp_*_bound_inf defaults).
-double ipopt_bound(double v) {
-  if (v == kNoBound) return 1e19;
-  if (v == -kNoBound) return -1e19;
-  return v;
+std::string executable_dir() {
+  std::string self(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
+  if (n <= 0) return ".";
+  self.resize(static_cast<size_t>(n));
+  const size_t slash = self.rfind('/');
+  return slash == std::string::npos ? "." : self.substr(0, slash);
 }
 
-class DenseTnlp : public Ipopt::TNLP {
- public:
-  DenseTnlp(const JetNlpCallbacks& cb, const JetNlpBounds& b, const std::vector<double>& start,
-            JetNlpResult& out)
-      : cb_(cb),
-        bounds_(b),
-        start_(start),
-        out_(out),
-        grad_(static_cast<size_t>(cb.n)),
-        jac_(static_cast<size_t>(cb.n * cb.m)) {}
-
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
-                    IndexStyleEnum& style) override {
-    n = cb_.n;
-    m = cb_.m;
-    nnz_jac = cb_.n * cb_.m;
-    nnz_h = 0;  // limited-memory Hessian
-    style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
-    for (Index i = 0; i < n; ++i) {
-      xl[i] = ipopt_bound(bounds_.x_lower[i]);
-      xu[i] = ipopt_bound(bounds_.x_upper[i]);
+JetNlpModuleEntry load_entry() {
+  const std::string name = "libfoldhand_ipopt.so";
+  const std::string dir = executable_dir();
+  std::string tried;
+  for (const std::string& path :
+       {std::string(FOLDHAND_IPOPT_MODULE), dir + "/" + name, dir + "/../" + name}) {
+    if (void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      if (void* f = dlsym(handle, kJetNlpModuleEntry))
+        return reinterpret_cast<JetNlpModuleEntry>(f);
+      tried += "\n  " + path + ": no " + kJetNlpModuleEntry;
+    } else {
+      tried += "\n  " + path + ": " + dlerror();
     }
-    for (Index i = 0; i < m; ++i) {
-      gl[i] = ipopt_bound(bounds_.g_lower[i]);
-      gu[i] = ipopt_bound(bounds_.g_upper[i]);
-    }
-    return true;
   }
-  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
-    for (Index i = 0; i < n; ++i) x[i] = start_[i];
-    return true;
-  }
-  bool eval_f(Index, const Number* x, bool, Number& f) override {
-    std::vector<double> g(static_cast<size_t>(cb_.m));
-    cb_.value(cb_.problem, x, &f, g.data());
-    return std::isfinite(f);
-  }
-  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
-    cb_.first(cb_.problem, x, grad_.data(), jac_.data());
-    std::copy(grad_.begin(), grad_.begin() + n, grad);
-    return true;
-  }
-  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
-    double f;
-    cb_.value(cb_.problem, x, &f, g);
-    for (Index i = 0; i < m; ++i)
-      if (!std::isfinite(g[i])) return false;
-    return true;
-  }
-  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* row, Index* col,
-                  Number* values) override {
-    if (values == nullptr) {
-      for (Index r = 0; r < m; ++r)
-        for (Index c = 0; c < n; ++c) {
-          row[r * n + c] = r;
-          col[r * n + c] = c;
-        }
-      return true;
-    }
-    cb_.first(cb_.problem, x, grad_.data(), jac_.data());
-    std::copy(jac_.begin(), jac_.end(), values);
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    out_.success = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
-    out_.x.assign(x, x + n);
-    out_.z_lower.assign(zl, zl + n);
-    out_.z_upper.assign(zu, zu + n);
-    out_.lambda.assign(lambda, lambda + m);
-    out_.objective = obj;
-  }
-
- private:
-  JetNlpCallbacks cb_;
-  const JetNlpBounds& bounds_;
-  const std::vector<double>& start_;
-  JetNlpResult& out_;
-  std::vector<double> grad_, jac_;
-};
-
-const char* status_text(Ipopt::ApplicationReturnStatus s) {
-  switch (s) {
-    case Ipopt::Solve_Succeeded:
-      return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level:
-      return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected:
-      return "Infeasible_Problem_Detected";
-    case Ipopt::Maximum_Iterations_Exceeded:
-      return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed:
-      return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation:
-      return "Error_In_Step_Computation";
-    case Ipopt::Invalid_Number_Detected:
-      return "Invalid_Number_Detected";
-    default:
-      return "Ipopt_Error";
-  }
+  throw std::runtime_error("cannot load the Ipopt module " + name +
+                           " (built beside foldhand: cmake --build build); tried:" + tried);
 }
 
 }  // namespace
 
 JetNlpResult solve_jet_nlp_erased(const JetNlpCallbacks& cb, const JetNlpBounds& bounds,
                                   const std::vector<double>& start, const JetNlpOptions& options) {
+  static std::once_flag once;
+  static JetNlpModuleEntry entry = nullptr;
+  static std::string load_error;
+  std::call_once(once, [] {
+    try {
+      entry = load_entry();
+    } catch (const std::exception& e) {
+      load_error = e.what();
+    }
+  });
+  if (!entry) throw std::runtime_error(load_error);
   JetNlpResult result;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new DenseTnlp(cb, bounds, start, result);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");  // no banner on stdout
-  app->Options()->SetNumericValue("tol", options.tolerance);
-  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  // Start strictly inside the bounds and keep iterates there: the stops are physical.
-  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
-    result.status = "Ipopt_Initialize_Failed";
-    return result;
-  }
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
-  result.status = status_text(st);
-  result.success =
-      result.success && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
-  if (auto stats = app->Statistics(); Ipopt::IsValid(stats))
-    result.iterations = stats->IterationCount();
+  std::string error;
+  if (entry(&cb, &bounds, &start, &options, &result, &error) != 0) throw std::runtime_error(error);
   return result;
 }
 

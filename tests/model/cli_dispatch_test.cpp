@@ -64,11 +64,19 @@ TEST(CliDispatch, OtherWordsRunTheFullExecutable) {
 }
 
 // What the split is for: the light executable does not load the heavy libraries (the full one
-// does, so the check can fail).
+// does, so the check can fail), and neither loads Ipopt before a program is solved: only the
+// module libfoldhand_ipopt.so beside them links it (model/solvers/jet_nlp.cpp loads it).
 TEST(CliDispatch, LightExecutableLoadsNoHeavyLibrary) {
   const std::string light = ldd(FOLDHAND_CLI), full = ldd(kFull);
   for (const char* lib : {"libmujoco", "libnlopt", "libglog", "libcholmod"}) {
     EXPECT_EQ(light.find(lib), std::string::npos) << lib << " in\n" << light;
     EXPECT_NE(full.find(lib), std::string::npos) << lib << " not in\n" << full;
+  }
+  const std::string module =
+      ldd((std::filesystem::path(FOLDHAND_CLI).parent_path() / "libfoldhand_ipopt.so").string());
+  for (const char* lib : {"libipopt", "libdmumps"}) {
+    EXPECT_EQ(light.find(lib), std::string::npos) << lib << " in\n" << light;
+    EXPECT_EQ(full.find(lib), std::string::npos) << lib << " in\n" << full;
+    EXPECT_NE(module.find(lib), std::string::npos) << lib << " not in\n" << module;
   }
 }

@@ -89,14 +89,33 @@ __attribute__((target_clones("avx2", "default"))) void mark_outside(
   }
 }
 
-// For each direction k, the first of the points 0, stride, 2·stride, … with the largest and the
-// smallest dot product (d_x·x + d_y·y + d_z·z, the sums in Eigen's order, no FMA), and those
-// products: what a loop over the points in order finds. Four points at a time, each lane keeping
-// its own first extreme; the lanes are then reduced by value, ties to the smaller index (the
-// first), and the last few points go one by one. AVX2 clone where the CPU has it.
+// About every mean-th index below n, in increasing order, with irregular steps (mean/2 + 1 to
+// mean/2 + mean, from a fixed hash of the index): a subsample of any input order. A fixed stride
+// lines up with the structure of some orders and then samples one slice: the workspace's Sobol'
+// points put every 2^k-th sample in one 2^−k slice of a joint's range (a stride of 8 kept 66–92 %
+// of a block), and table1's candidate sets come in groups of 7 (a stride of 7 kept 14 321 of
+// 14 336 points). Deterministic: it depends on n only.
+std::vector<size_t> scattered_indices(size_t n, size_t mean) {
+  std::vector<size_t> out;
+  out.reserve(n / mean + 1);
+  for (size_t i = 0; i < n;) {
+    out.push_back(i);
+    uint64_t h = (static_cast<uint64_t>(i) + 1) * 0x9e3779b97f4a7c15ull;
+    h ^= h >> 29;
+    i += mean / 2 + 1 + static_cast<size_t>(h % mean);
+  }
+  return out;
+}
+
+// For each direction k, the first of the points pick[0], pick[1], … (ascending) with the largest
+// and the smallest dot product (d_x·x + d_y·y + d_z·z, the sums in Eigen's order, no FMA), and
+// those products: what a loop over the points in order finds. Four points at a time, each lane
+// keeping its own first extreme; the lanes are then reduced by value, ties to the smaller index
+// (the first), and the last few points go one by one. AVX2 clone where the CPU has it.
 __attribute__((target_clones("avx2", "default"))) void extremes_along(
-    const double* xyz, size_t n, size_t stride, const double* dx, const double* dy,
-    const double* dz, size_t nd, double* hi, double* lo, size_t* ihi, size_t* ilo) {
+    const double* xyz, size_t n, const size_t* pick, size_t count, const double* dx,
+    const double* dy, const double* dz, size_t nd, double* hi, double* lo, size_t* ihi,
+    size_t* ilo) {
   constexpr size_t kMaxDirections = 32;
   Double4 vhi[kMaxDirections], vlo[kMaxDirections], jhi[kMaxDirections], jlo[kMaxDirections];
   for (size_t k = 0; k < nd; ++k) {
@@ -104,12 +123,11 @@ __attribute__((target_clones("avx2", "default"))) void extremes_along(
     vlo[k] = Double4{} + INFINITY;
     jhi[k] = jlo[k] = Double4{};
   }
-  const size_t count = n == 0 ? 0 : (n - 1) / stride + 1;  // the points looked at
   size_t j = 0;
   for (; j + 4 <= count; j += 4) {
     Double4 x, y, z, at;
     for (int l = 0; l < 4; ++l) {
-      const size_t i = (j + static_cast<size_t>(l)) * stride;
+      const size_t i = pick[j + static_cast<size_t>(l)];
       x[l] = xyz[3 * i];
       y[l] = xyz[3 * i + 1];
       z[l] = xyz[3 * i + 2];
@@ -137,7 +155,7 @@ __attribute__((target_clones("avx2", "default"))) void extremes_along(
     if (blo < static_cast<double>(n)) ilo[k] = static_cast<size_t>(blo);
   }
   for (; j < count; ++j) {
-    const size_t i = j * stride;
+    const size_t i = pick[j];
     const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
     for (size_t k = 0; k < nd; ++k) {
       const double v = dx[k] * x + dy[k] * y + dz[k] * z;
@@ -147,8 +165,8 @@ __attribute__((target_clones("avx2", "default"))) void extremes_along(
   }
 }
 
-// `outside`: flags of the points not strictly inside the hull P0 of the extremes of every 7th
-// point along the 50 directions; left empty when P0 is flat (nothing can be dropped).
+// `outside`: flags of the points not strictly inside the hull P0 of the extremes of about every
+// 7th point along the 50 directions; left empty when P0 is flat (nothing can be dropped).
 void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
                          std::vector<unsigned char>& outside) {
   outside.clear();
@@ -156,21 +174,18 @@ void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
   const size_t nd = dirs.size();
   std::vector<double> hi(nd, -INFINITY), lo(nd, INFINITY);
   std::vector<size_t> ihi(nd, 0), ilo(nd, 0);
-  // Extremes of every 7th point: any subset's hull lies inside the hull of all (the argument of
-  // the header needs no true extremes), and a 7th of them keep P0 nearly as large for a 7th of
-  // the cost. The stride is odd because the workspace's samples are Sobol' points in index
-  // order, and every 2^k-th point of a Sobol' sequence lies in one 2^−k slice of its first
-  // coordinate (the van der Corput digits): with a stride of 8, P0 spanned an eighth of a joint's
-  // range and kept 66–92 % of a block's points (5–25 % now; compliant, 2^14 and 2^16 points).
-  constexpr size_t kStride = 7;
+  // Extremes of about every 7th point (scattered_indices): any subset's hull lies inside the
+  // hull of all (the argument of the header needs no true extremes), and a 7th of them keep P0
+  // nearly as large for a 7th of the cost.
+  const std::vector<size_t> pick = scattered_indices(points.size(), 7);
   static const std::array<std::vector<double>, 3> d = [] {
     std::array<std::vector<double>, 3> c;
     for (const Eigen::Vector3d& v : directions())
       for (int a = 0; a < 3; ++a) c[static_cast<size_t>(a)].push_back(v[a]);
     return c;
   }();
-  extremes_along(points.front().data(), points.size(), kStride, d[0].data(), d[1].data(),
-                 d[2].data(), nd, hi.data(), lo.data(), ihi.data(), ilo.data());
+  extremes_along(points.front().data(), points.size(), pick.data(), pick.size(), d[0].data(),
+                 d[1].data(), d[2].data(), nd, hi.data(), lo.data(), ihi.data(), ilo.data());
   std::vector<size_t> idx(ihi);
   idx.insert(idx.end(), ilo.begin(), ilo.end());
   std::sort(idx.begin(), idx.end());
@@ -203,7 +218,8 @@ bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
 }
 
-// Large blocks, second stage: the flagged points certified inside P1 = hull(every 15th point)
+// Large blocks, second stage: the flagged points certified inside P1 = hull(about every 15th
+// point)
 // are unflagged (star_interior.hpp), and P1's vertices, points of the block, are flagged (the
 // first stage may have dropped some). Then P0's vertices are flagged or inside P1, so P0 and P1
 // both lie inside the hull of the flagged points, and so does every point either stage dropped.
@@ -212,10 +228,10 @@ void candidates(const std::vector<Eigen::Vector3d>& points, bool second,
 
 void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
                                 std::vector<unsigned char>& keep) {
-  constexpr size_t kStride = 15;  // odd, as in outside_coarse_hull
+  const std::vector<size_t> pick = scattered_indices(points.size(), 15);
   std::vector<Eigen::Vector3d> sub;
-  sub.reserve(points.size() / kStride + 1);
-  for (size_t i = 0; i < points.size(); i += kStride) sub.push_back(points[i]);
+  sub.reserve(pick.size());
+  for (const size_t i : pick) sub.push_back(points[i]);
   // The subsample's own flags: the caller's are in use.
   std::vector<Eigen::Vector3d> sub_kept;
   std::vector<unsigned char> sub_keep;
@@ -226,7 +242,7 @@ void drop_inside_subsample_hull(const std::vector<Eigen::Vector3d>& points,
     if (keep[i] && star.certified_interior(points[i])) keep[i] = 0;
   std::vector<Eigen::Vector3d> verts = star.vertices();
   std::sort(verts.begin(), verts.end(), lexicographic_less);
-  for (size_t i = 0; i < points.size(); i += kStride)
+  for (const size_t i : pick)
     if (!keep[i] && std::binary_search(verts.begin(), verts.end(), points[i], lexicographic_less))
       keep[i] = 1;
 }
@@ -254,7 +270,12 @@ void candidates(const std::vector<Eigen::Vector3d>& points, bool second,
   if (second && points.size() >= kStarMinPoints) drop_inside_subsample_hull(points, keep);
   // Compacted without a branch: every point is written at the cursor, which moves on only for a
   // kept one (the flags are unpredictable: a branch per point mispredicted a fifth of the time).
-  out.resize(points.size());
+  // The output is sized to the kept count (plus the one slot the last writes may use): a
+  // returned vector with the input's capacity held memory that later allocations touched fresh
+  // (table1: 6 500 -> 14 600 page faults).
+  size_t kept = 0;
+  for (const unsigned char f : keep) kept += f;
+  out.resize(kept + 1);
   const unsigned char* k = keep.data();
   const Eigen::Vector3d* in = points.data();
   Eigen::Vector3d* o = out.data();

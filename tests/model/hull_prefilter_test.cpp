@@ -68,7 +68,8 @@ TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
 // The workspace's samples are scrambled Sobol' points in index order, and every 2^k-th of them
 // lies in one 2^−k slice of the first coordinate: a subsample taken with a stride of 8 spanned an
 // eighth of a joint's range, and the filter kept 66–92 % of a block (2^14 or 2^16 points; 5–25 %
-// with the odd stride). Checked per finger and replicate on the blocks as the workspace drew them.
+// with the scattered subsample). Checked per finger and replicate on the blocks as the workspace
+// drew them.
 TEST(HullPrefilter, FiltersSobolBlocksInIndexOrder) {
   WorkspaceOptions o;
   o.state = HandState::kCompliant;
@@ -83,5 +84,23 @@ TEST(HullPrefilter, FiltersSobolBlocksInIndexOrder) {
       const double kept = static_cast<double>(hull_candidates(rep).size()) / per;
       EXPECT_LT(kept, 0.4) << f.name << " replicate " << k;
     }
+  }
+}
+
+// Inputs with a period: every k-th point the same interior point (as when each posture adds a
+// group of points). A subsample with a fixed stride that k divides sees that one point, P0 is
+// flat and nothing is dropped (table1's groups of 7 with a stride of 7: 14 321 of 14 336 kept);
+// the scattered subsample still filters, for every period.
+TEST(HullPrefilter, FiltersInputsWithAPeriod) {
+  std::mt19937 rng(8);
+  for (int period : {2, 3, 5, 7, 8, 14, 15, 16}) {
+    auto p = cloud(0, 14336, rng);
+    const Eigen::Vector3d centre(0.01, 0.1, 0.02);  // the ball's (tests/support/point_clouds.hpp)
+    for (size_t i = 0; i < p.size(); i += static_cast<size_t>(period)) p[i] = centre;
+    const auto kept = hull_candidates(p);
+    EXPECT_LT(kept.size(), p.size() / 2) << "period " << period;
+    EXPECT_NEAR(convex_hull_3d(kept).volume_m3, qhull_hull_3d(p).volume_m3,
+                1e-12 * qhull_hull_3d(p).volume_m3)
+        << "period " << period;
   }
 }

@@ -16,9 +16,10 @@ using foldhand::testing::run_cli;
 const std::string kFull =
     (std::filesystem::path(FOLDHAND_CLI).parent_path() / "foldhand-full").string();
 
-std::string run_full(const std::string& args) {
+// The standard output of a shell command.
+std::string output_of(const std::string& command) {
   std::string out;
-  FILE* p = popen(("'" + kFull + "' " + args + " 2>/dev/null").c_str(), "r");
+  FILE* p = popen(command.c_str(), "r");
   if (!p) return out;
   char buf[4096];
   size_t n;
@@ -27,15 +28,12 @@ std::string run_full(const std::string& args) {
   return out;
 }
 
+std::string run_full(const std::string& args) {
+  return output_of("'" + kFull + "' " + args + " 2>/dev/null");
+}
+
 std::string ldd(const std::string& exe) {
-  std::string out;
-  FILE* p = popen(("ldd '" + exe + "' 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  pclose(p);
-  return out;
+  return output_of("ldd '" + exe + "' 2>&1");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/workspace/reachable_workspace.hpp"
 #include "tests/support/point_clouds.hpp"
+#include "tests/support/workspace_samples.hpp"
 
 using namespace foldhand::model;
 
@@ -43,11 +44,8 @@ TEST(HullPrefilter, FlatSetIsReturnedWhole) {
 }
 
 TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
-  WorkspaceOptions o;
-  o.state = HandState::kCompliant;
-  o.samples = 1 << 15;
-  o.keep_points = true;
-  const WorkspaceResult r = reachable_workspace(default_hand(), o);
+  const WorkspaceResult r = foldhand::testing::compliant_workspace_with_samples(1 << 15);
+  const WorkspaceOptions& o = r.options;
   std::vector<Eigen::Vector3d> all;
   for (const auto& f : r.fingers) {
     EXPECT_NEAR(f.volume.hull_m3, qhull_hull_3d(f.points).volume_m3, 1e-12 * f.volume.hull_m3)
@@ -71,11 +69,8 @@ TEST(HullPrefilter, WorkspaceHullsEqualQhullOnEverySample) {
 // with the scattered subsample). Checked per finger and replicate on the blocks as the workspace
 // drew them.
 TEST(HullPrefilter, FiltersSobolBlocksInIndexOrder) {
-  WorkspaceOptions o;
-  o.state = HandState::kCompliant;
-  o.samples = 1 << 16;
-  o.keep_points = true;
-  const WorkspaceResult r = reachable_workspace(default_hand(), o);
+  const WorkspaceResult r = foldhand::testing::compliant_workspace_with_samples(1 << 16);
+  const WorkspaceOptions& o = r.options;
   for (const auto& f : r.fingers) {
     const size_t per = f.points.size() / static_cast<size_t>(o.replicates);
     for (int k = 0; k < o.replicates; ++k) {

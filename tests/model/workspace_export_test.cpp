@@ -8,6 +8,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/workspace/reachable_workspace.hpp"
 #include "model/workspace/workspace_export.hpp"
+#include "tests/support/workspace_samples.hpp"
 
 using namespace foldhand::model;
 
@@ -16,11 +17,8 @@ using namespace foldhand::model;
 // the exported cloud spanned a quarter of that joint (a fraction of each finger's hull). An odd
 // stride thins without slicing: every finger's exported points span ≥ 90 % of its hull volume.
 TEST(WorkspaceExport, ThinnedPlyKeepsEachFingersExtent) {
-  WorkspaceOptions o;
-  o.state = HandState::kCompliant;
-  o.samples = 1 << 15;
-  o.keep_points = true;
-  const WorkspaceResult r = reachable_workspace(default_hand(), o);
+  const WorkspaceResult r = foldhand::testing::compliant_workspace_with_samples(1 << 15);
+  const WorkspaceOptions& o = r.options;
   std::istringstream ply(workspace_to_ply(r, o.samples / 4));
   std::string line;
   while (std::getline(ply, line) && line != "end_header") {

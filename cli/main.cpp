@@ -27,6 +27,7 @@
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
 #include "model/io/version.hpp"
+#include "model/util/executable_dir.hpp"
 
 namespace foldhand::cli {
 
@@ -63,14 +64,7 @@ bool registered_here(int argc, char** argv) {
 
 // Replaces this process with the full CLI beside this executable; returns only on failure.
 int run_full(char** argv) {
-  std::string self(4096, '\0');
-  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
-  std::string dir = ".";
-  if (n > 0) {
-    self.resize(static_cast<size_t>(n));
-    const size_t slash = self.rfind('/');
-    if (slash != std::string::npos) dir = self.substr(0, slash);
-  }
+  const std::string dir = foldhand::model::executable_dir();
   const std::string full = dir + "/" + FOLDHAND_FULL_CLI;
   execv(full.c_str(), argv);
   std::cerr << "foldhand: error: cannot run " << full << " (" << std::strerror(errno)

@@ -178,9 +178,9 @@ void outside_coarse_hull(const std::vector<Eigen::Vector3d>& points,
   // hull of all (the argument of the header needs no true extremes), and a 7th of them keep P0
   // nearly as large for a 7th of the cost.
   const std::vector<size_t> pick = scattered_indices(points.size(), 7);
-  static const std::array<std::vector<double>, 3> d = [] {
+  static const std::array<std::vector<double>, 3> d = [] {  // dirs by coordinate
     std::array<std::vector<double>, 3> c;
-    for (const Eigen::Vector3d& v : directions())
+    for (const Eigen::Vector3d& v : dirs)
       for (int a = 0; a < 3; ++a) c[static_cast<size_t>(a)].push_back(v[a]);
     return c;
   }();
@@ -219,10 +219,9 @@ bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 // Large blocks, second stage: the flagged points certified inside P1 = hull(about every 15th
-// point)
-// are unflagged (star_interior.hpp), and P1's vertices, points of the block, are flagged (the
-// first stage may have dropped some). Then P0's vertices are flagged or inside P1, so P0 and P1
-// both lie inside the hull of the flagged points, and so does every point either stage dropped.
+// point) are unflagged (star_interior.hpp), and P1's vertices, points of the block, are flagged
+// (the first stage may have dropped some). Then P0's vertices are flagged or inside P1, so P0 and
+// P1 both lie inside the hull of the flagged points, and so does every point either stage dropped.
 void candidates(const std::vector<Eigen::Vector3d>& points, bool second,
                 std::vector<Eigen::Vector3d>& out, std::vector<unsigned char>& keep);
 

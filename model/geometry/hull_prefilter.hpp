@@ -13,10 +13,11 @@
 
 namespace foldhand::model::inline geometry {
 
-// The points of `points` not strictly inside the hull P0 of the extremes of every 7th point along
-// 50 directions (the 26 towards the unit cube's faces, edges and corners and 24 more between them),
-// in their input order. From 2^19 points on, also without those certified strictly inside the
-// hull P1 of every 15th point (model/geometry/star_interior.hpp), P1's vertices kept: the same
+// The points of `points` not strictly inside the hull P0 of the extremes of about every 7th point
+// (irregular steps, so that Sobol' order or periodic groups do not line up with them) along 50
+// directions (the 26 towards the unit cube's faces, edges and corners and 24 more between them), in
+// their input order. From 2^19 points on, also without those certified strictly inside the hull P1
+// of about every 15th point (model/geometry/star_interior.hpp), P1's vertices kept: the same
 // argument with P0 ∪ P1. Returns all points when P0 is flat or there are fewer than 256 points.
 std::vector<Eigen::Vector3d> hull_candidates(const std::vector<Eigen::Vector3d>& points);
 // The same, into `out` (its storage reused: a workspace run filters dozens of blocks).

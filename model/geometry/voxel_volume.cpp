@@ -201,20 +201,35 @@ std::vector<uint64_t> voxel_keys(const std::vector<Eigen::Vector3d>& points, dou
   return keys;
 }
 
-std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_t>>& sets) {
+namespace {
+
+// The sets merged in turn into two buffers of the total size: no allocation (and no fresh pages)
+// per set.
+std::vector<uint64_t> merge_sets(const std::vector<const std::vector<uint64_t>*>& sets) {
   size_t total = 0;
-  for (const auto& s : sets) total += s.size();
-  // Two buffers of the total size, merged into in turn: no allocation (and no fresh pages) per
-  // set.
+  for (const std::vector<uint64_t>* s : sets) total += s->size();
   std::vector<uint64_t> out, merged;
   out.reserve(total);
   merged.reserve(total);
-  for (const auto& s : sets) {
+  for (const std::vector<uint64_t>* s : sets) {
     merged.clear();
-    std::set_union(out.begin(), out.end(), s.begin(), s.end(), std::back_inserter(merged));
+    std::set_union(out.begin(), out.end(), s->begin(), s->end(), std::back_inserter(merged));
     out.swap(merged);
   }
   return out;
+}
+
+std::vector<const std::vector<uint64_t>*> pointers(const std::vector<std::vector<uint64_t>>& sets) {
+  std::vector<const std::vector<uint64_t>*> out;
+  out.reserve(sets.size());
+  for (const auto& s : sets) out.push_back(&s);
+  return out;
+}
+
+}  // namespace
+
+std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_t>>& sets) {
+  return merge_sets(pointers(sets));
 }
 
 namespace {
@@ -256,20 +271,14 @@ bool union_bitmap(const std::vector<const std::vector<uint64_t>*>& sets, UnionGr
   return true;
 }
 
-std::vector<const std::vector<uint64_t>*> pointers(const std::vector<std::vector<uint64_t>>& sets) {
-  std::vector<const std::vector<uint64_t>*> out;
-  out.reserve(sets.size());
-  for (const auto& s : sets) out.push_back(&s);
-  return out;
-}
-
 }  // namespace
 
 std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets) {
   // A bitmap over the keys' bounding grid, read in order, is the sorted union: O(keys + cells)
   // instead of a merge per set.
   UnionGrid g;
-  if (!union_bitmap(pointers(sets), g)) return voxel_union_by_merge(sets);
+  const std::vector<const std::vector<uint64_t>*> p = pointers(sets);
+  if (!union_bitmap(p, g)) return merge_sets(p);
   std::vector<uint64_t> keys;
   keys.reserve(count_set_bits(g.bits));
   for_each_set_bit(g.bits, [&](uint64_t idx) {
@@ -281,11 +290,11 @@ std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets
 
 size_t voxel_union_size(const std::vector<const std::vector<uint64_t>*>& sets) {
   UnionGrid g;
-  if (union_bitmap(sets, g)) return count_set_bits(g.bits);
-  std::vector<std::vector<uint64_t>> copies;
-  copies.reserve(sets.size());
-  for (const std::vector<uint64_t>* s : sets) copies.push_back(*s);
-  return voxel_union_by_merge(copies).size();
+  return union_bitmap(sets, g) ? count_set_bits(g.bits) : merge_sets(sets).size();
+}
+
+size_t voxel_union_size(const std::vector<std::vector<uint64_t>>& sets) {
+  return voxel_union_size(pointers(sets));
 }
 
 }  // namespace foldhand::model::inline geometry

@@ -24,6 +24,7 @@ std::vector<uint64_t> voxel_union(const std::vector<std::vector<uint64_t>>& sets
 // workspace's merges no longer copy every block's keys or keep the unions' (issue 18: fresh
 // pages cost ≈ 9 µs each on the CI machine).
 size_t voxel_union_size(const std::vector<const std::vector<uint64_t>*>& sets);
+size_t voxel_union_size(const std::vector<std::vector<uint64_t>>& sets);
 // The same union by merging the sets in turn (voxel_union's fallback for sparse grids, and its
 // test oracle).
 std::vector<uint64_t> voxel_union_by_merge(const std::vector<std::vector<uint64_t>>& sets);

@@ -710,8 +710,8 @@ void reduce_blocks(std::vector<BlockResult>& blocks, std::vector<std::vector<Blo
   // Voxel η uses all contact candidates too; flat sets are thickened, so it is reported beside
   // the hull estimate, not instead of it.
   if (opt.voxel_estimate) {
-    res.grasp_voxel_m3 = voxel_volume(voxel_union(grasp_vox).size(), opt.voxel_size_m);
-    res.reach_voxel_m3 = voxel_volume(voxel_union(reach_vox).size(), opt.voxel_size_m);
+    res.grasp_voxel_m3 = voxel_volume(voxel_union_size(grasp_vox), opt.voxel_size_m);
+    res.reach_voxel_m3 = voxel_volume(voxel_union_size(reach_vox), opt.voxel_size_m);
     res.eta_voxel = res.reach_voxel_m3 > 0 ? res.grasp_voxel_m3 / res.reach_voxel_m3 : 0.0;
   }
   res.eta_se = standard_error(res.eta_replicates);

@@ -38,26 +38,15 @@ constexpr double kTwoPowMinus32 = 1.0 / kTwoPow32;
 constexpr double kTwoPowMinus53 = 1.0 / 9007199254740992.0;
 
 // Scrambles n Gray-code states (bit-reversed coordinates) into doubles in (0, 1): out[k] =
-// (reverse(LK(state[k], seed[k])) + 1/2)·2^−32, the operations of owen_scramble written as one
-// loop without branches or calls over arrays, which GCC vectorises (eight lanes with AVX2, whose
-// 32-bit multiplies and shifts give the same bits as the scalar code; the default clone keeps
-// SSE2). The conversion goes through int32: (double)(int32)(x − 2^31) + 2^31 is x exactly.
+// (reverse(LK(state[k], seed[k])) + 1/2)·2^−32, owen_scramble's operations as one loop without
+// branches over arrays (the two functions inline), which GCC vectorises (eight lanes with AVX2,
+// whose 32-bit multiplies and shifts give the same bits as the scalar code; the default clone
+// keeps SSE2). The conversion goes through int32: (double)(int32)(x − 2^31) + 2^31 is x exactly.
 __attribute__((target_clones("avx2", "default"))) void scramble_to_unit(const uint32_t* state,
                                                                         const uint32_t* seed,
-                                                                        const uint32_t* mult,
                                                                         size_t n, double* out) {
   for (size_t k = 0; k < n; ++k) {
-    uint32_t x = state[k];
-    x ^= x * 0x3d20adeau;
-    x += seed[k];
-    x *= mult[k];
-    x ^= x * 0x05526c56u;
-    x ^= x * 0x53a22864u;
-    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
-    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-    x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-    x = (x >> 16) | (x << 16);
+    const uint32_t x = reverse_bits(laine_karras(state[k], seed[k]));
     const auto centred = static_cast<int32_t>(x ^ 0x80000000u);
     out[k] = (static_cast<double>(centred) + 2147483648.5) * kTwoPowMinus32;
   }
@@ -72,14 +61,14 @@ __attribute__((target_clones("avx2", "default"))) void random_to_unit(uint64_t b
                                                                       uint64_t key, size_t n,
                                                                       double* out) {
   constexpr uint64_t kExp52 = 0x4330000000000000ull;  // the bits of 2^52
-  constexpr double kTwo52 = 4503599627370496.0, kTwo32 = 4294967296.0;
+  constexpr double kTwo52 = 4503599627370496.0;
   for (size_t k = 0; k < n; ++k) {
     const uint64_t r = splitmix64(key ^ splitmix64(base + offset[k])) >> 11;
     double hi, lo;
     const uint64_t hb = kExp52 | (r >> 32), lb = kExp52 | (r & 0xffffffffull);
     std::memcpy(&hi, &hb, sizeof hi);
     std::memcpy(&lo, &lb, sizeof lo);
-    out[k] = ((hi - kTwo52) * kTwo32 + (lo - kTwo52)) * kTwoPowMinus53;
+    out[k] = ((hi - kTwo52) * kTwoPow32 + (lo - kTwo52)) * kTwoPowMinus53;
   }
 }
 
@@ -151,12 +140,9 @@ void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
     // group's states in the output's layout, then one vectorised pass scrambles and converts
     // them, the per-dimension seeds laid out alike.
     constexpr size_t kGroup = 64;
-    std::vector<uint32_t> states(kGroup * D), seeds(kGroup * D), mults(kGroup * D);
+    std::vector<uint32_t> states(kGroup * D), seeds(kGroup * D);
     for (size_t i = 0; i < kGroup; ++i)
-      for (size_t d = 0; d < D; ++d) {
-        seeds[i * D + d] = scramble_seed_[d];
-        mults[i * D + d] = (scramble_seed_[d] >> 16) | 1u;
-      }
+      for (size_t d = 0; d < D; ++d) seeds[i * D + d] = scramble_seed_[d];
     for (uint64_t g0 = 0; g0 < count; g0 += kGroup) {
       const uint64_t m = std::min<uint64_t>(kGroup, count - g0);
       for (uint64_t j = 0; j < m; ++j) {
@@ -167,7 +153,7 @@ void UnitCubeSampler::fill(uint64_t begin, uint64_t count, double* out) const {
         }
         for (size_t d = 0; d < D; ++d) states[j * D + d] = state[d];
       }
-      scramble_to_unit(states.data(), seeds.data(), mults.data(), m * D, out + g0 * D);
+      scramble_to_unit(states.data(), seeds.data(), m * D, out + g0 * D);
     }
     return;
   }

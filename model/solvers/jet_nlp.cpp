@@ -3,7 +3,6 @@
 // absolute path), then beside the running executable and one folder up (an executable in
 // build/, build/tests/ or build/bench/).
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <mutex>
 #include <stdexcept>
@@ -11,18 +10,10 @@
 
 #include "model/solvers/jet_nlp.hpp"
 #include "model/solvers/jet_nlp_module.hpp"
+#include "model/util/executable_dir.hpp"
 
 namespace foldhand::model::inline solvers {
 namespace {
-
-std::string executable_dir() {
-  std::string self(4096, '\0');
-  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
-  if (n <= 0) return ".";
-  self.resize(static_cast<size_t>(n));
-  const size_t slash = self.rfind('/');
-  return slash == std::string::npos ? "." : self.substr(0, slash);
-}
 
 JetNlpModuleEntry load_entry() {
   const std::string name = "libfoldhand_ipopt.so";

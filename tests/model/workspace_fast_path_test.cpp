@@ -87,15 +87,6 @@ TEST(VoxelKeysFastPath, NonFiniteCoordinatesFallBackToTheSort) {
       }
 }
 
-namespace {
-// voxel_union_size: the count of the merge's union, the sets read in place.
-size_t union_size(const std::vector<std::vector<uint64_t>>& sets) {
-  std::vector<const std::vector<uint64_t>*> p;
-  for (const auto& s : sets) p.push_back(&s);
-  return voxel_union_size(p);
-}
-}  // namespace
-
 TEST(VoxelUnionFastPath, EqualsTheMergeOnOverlappingSparseAndWrappedSets) {
   std::mt19937 rng(13);
   // Overlapping clusters (the bitmap path), one set empty, duplicates across sets.
@@ -106,23 +97,24 @@ TEST(VoxelUnionFastPath, EqualsTheMergeOnOverlappingSparseAndWrappedSets) {
   sets.push_back({});
   sets.push_back(sets[2]);
   EXPECT_EQ(voxel_union(sets), voxel_union_by_merge(sets));
-  EXPECT_EQ(union_size(sets), voxel_union_by_merge(sets).size());
+  EXPECT_EQ(voxel_union_size(sets), voxel_union_by_merge(sets).size());
   EXPECT_GT(voxel_union(sets).size(), sets[0].size());
   // A set far away (the grid too sparse for a bitmap: the merge), and keys that wrapped.
   sets.push_back(voxel_keys(random_points(200, 0.01, Eigen::Vector3d(100, -50, 3), rng), 1e-3));
   sets.push_back(voxel_keys({Eigen::Vector3d(5000.0, -7000.0, 0.0)}, 1e-3));
   EXPECT_EQ(voxel_union(sets), voxel_union_by_merge(sets));
-  EXPECT_EQ(union_size(sets), voxel_union_by_merge(sets).size());
+  EXPECT_EQ(voxel_union_size(sets), voxel_union_by_merge(sets).size());
   // Wrapped keys within a bitmap-sized grid: the fields are read back from the keys.
   const std::vector<std::vector<uint64_t>> wrapped{
       voxel_keys({Eigen::Vector3d(2097.151, 0, 0), Eigen::Vector3d(2097.153, 0, 0)}, 1e-3),
       voxel_keys({Eigen::Vector3d(2097.152, 0.001, 0)}, 1e-3)};
   EXPECT_EQ(voxel_union(wrapped), voxel_union_by_merge(wrapped));
-  EXPECT_EQ(union_size(wrapped), voxel_union_by_merge(wrapped).size());
+  EXPECT_EQ(voxel_union_size(wrapped), voxel_union_by_merge(wrapped).size());
   EXPECT_TRUE(voxel_union({}).empty());
   EXPECT_TRUE(voxel_union({{}, {}}).empty());
-  EXPECT_EQ(union_size({}), 0u);
-  EXPECT_EQ(union_size({{}, {}}), 0u);
+  using Sets = std::vector<std::vector<uint64_t>>;
+  EXPECT_EQ(voxel_union_size(Sets{}), 0u);
+  EXPECT_EQ(voxel_union_size(Sets{{}, {}}), 0u);
 }
 
 TEST(WorkspaceFastPath, VolumesEqualQhullAndSortedVoxelsOnAllSamplesOnVariantHands) {

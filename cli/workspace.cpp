@@ -47,7 +47,7 @@ void run(const WorkspaceCli& o) {
   };
   const model::WorkspaceResult r = model::reachable_workspace(in.hand, w);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::fprintf(stderr, "foldhand workspace: %s, %llu samples per finger, %.3f s\n", o.state.c_str(),
+  std::fprintf(stderr, "foldhand workspace: %s, %llu samples per finger, %.4f s\n", o.state.c_str(),
                static_cast<unsigned long long>(o.samples), secs);
   if (!o.ply.empty()) cli::emit(model::workspace_to_ply(r), o.ply);
   if (!o.plot.empty())

@@ -10,7 +10,6 @@
 // for any other first word — another command, none, --help (--version it answers) — it executes
 // `foldhand-full` from its own directory with the same arguments, which then behaves exactly as
 // before (≈ 3 ms later).
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -23,6 +22,7 @@
 
 #include "cli/command.hpp"
 #include "cli/command_tree.hpp"
+#include "cli/heap_setup.hpp"
 #include "model/io/atomic_file.hpp"
 #include "model/io/input_error.hpp"
 #include "model/io/utf8.hpp"
@@ -86,14 +86,7 @@ namespace {
 
 int run(int argc, char** argv) {
   using namespace foldhand;
-  // glibc gives freed blocks above its mmap threshold, and heap tops above its trim threshold,
-  // back to the kernel. The grasp analysis and the workspace allocate and free 0.1–1 MB arrays
-  // per block of samples, so every block paid its page faults again (issue 18: a 2-thread
-  // `table1 --samples 100000` took 17 100 faults and 1.46 s CPU; with these two settings 6 500
-  // and 1.32 s, perf stat, same run). Setting either alone makes it worse: the fixed mmap
-  // threshold ends glibc's own adaptation of both. Memory kept is reused by the next block.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  cli::configure_heap();  // page faults: cli/heap_setup.hpp
   CLI::App app{
       "foldhand: design studies, spring/geometry tuning and sensor calibration for "
       "tendon-driven hands with a folding palm"};

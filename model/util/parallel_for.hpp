@@ -6,6 +6,8 @@
 #include <thread>
 #include <vector>
 
+#include "model/util/thread_heap.hpp"
+
 #if defined(__linux__)
 #include <pthread.h>
 #include <sched.h>
@@ -50,7 +52,10 @@ class Worker {
       }
     }
 #endif
-    thread_ = std::thread(body);
+    thread_ = std::thread([&body] {
+      mark_thread_heap_for_huge_pages();
+      body();
+    });
   }
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -73,6 +78,7 @@ class Worker {
     static void* run(void* p) {
       std::unique_ptr<Start> s(static_cast<Start*>(p));
       pthread_setaffinity_np(pthread_self(), sizeof s->allowed, &s->allowed);
+      mark_thread_heap_for_huge_pages();
       (*s->body)();
       return nullptr;
     }

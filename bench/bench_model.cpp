@@ -6,6 +6,7 @@
 
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/hull_prefilter.hpp"
+#include "model/geometry/voxel_volume.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/kinematics/analytic_jacobian.hpp"
 #include "model/kinematics/jacobian.hpp"
@@ -181,6 +182,55 @@ void block_hull(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(convex_hull_3d(pts).vertices.size());
 }
 
+// What two cores give on this machine, for issue 18's "two threads ≥ 1.8× one": each thread
+// runs its own copy of the work, at once (->Threads(2), real time), so the speed-up of two
+// threads is 2 × (time at 1 thread) / (time at 2 threads). `vector_fma`: eight independent AVX
+// multiply-adds per step, throughput-bound, no memory (the ceiling for vectorised code;
+// a latency-bound loop would hide a shared core). `workspace_block`: one block of the workspace
+// (index finger, 2^16 Sobol' postures: sampler, fingertips, hull filter, Quickhull, voxel keys),
+// as reachable_workspace draws it, with its own buffers per thread; the argument runs its first
+// stages only (0: sampling and fingertips … 3: all).
+void two_cores_vector_fma(benchmark::State& state) {
+  using Double4 = double __attribute__((vector_size(32)));
+  Double4 a[8];
+  for (int k = 0; k < 8; ++k) a[k] = Double4{1.0 + k, 2, 3, 4};
+  const Double4 m = Double4{} + 1.0000001, c = Double4{} + 1e-9;
+  for (auto _ : state) {
+    for (int i = 0; i < 1 << 20; ++i)
+      for (int k = 0; k < 8; ++k) a[k] = a[k] * m + c;
+    benchmark::DoNotOptimize(a);
+  }
+}
+
+void two_cores_workspace_block(benchmark::State& state) {
+  const Hand h = default_hand();
+  const FingerChain c = make_finger_chain(h, h.finger_index("index"));
+  const PostureSampler ps{
+      &c, HandState::kCompliant, nullptr,
+      closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
+  const UnitCubeSampler sampler(SamplerKind::kSobol, ps.dims(), 1,
+                                static_cast<uint64_t>(state.thread_index()));
+  constexpr size_t kN = size_t(1) << 16, kChunk = 4096;
+  std::vector<Eigen::Vector3d> pts(kN), kept;
+  std::vector<double> u(kChunk * static_cast<size_t>(ps.dims())), q(kChunk * kPostureStride);
+  const int stages = static_cast<int>(state.range(0));  // the block's first stages only: which
+                                                        // of them scale worse than the FMA
+  for (auto _ : state) {
+    for (size_t start = 0; start < kN; start += kChunk) {
+      sampler.fill(start, kChunk, u.data());
+      for (size_t i = 0; i < kChunk; ++i)
+        ps.posture(&u[i * static_cast<size_t>(ps.dims())], &q[i * kPostureStride]);
+      fingertip_positions(c, q.data(), kChunk, &pts[start]);
+    }
+    if (stages >= 1) hull_candidates(pts, kept);
+    if (stages >= 2) benchmark::DoNotOptimize(convex_hull_3d(kept).volume_m3);
+    if (stages >= 3) benchmark::DoNotOptimize(voxel_keys(pts, 2e-3).size());
+  }
+  static const char* const kLabels[] = {"sample + fingertips", "+ hull filter", "+ Quickhull",
+                                        "+ voxel keys (the whole block)"};
+  state.SetLabel(kLabels[stages]);
+}
+
 // One cold equilibrium (mid-travel start) at half the release: the dense SQP (the default) and
 // Ipopt at its pre-issue-18 tolerance, the same problem in one run.
 void palm_equilibrium(benchmark::State& state) {
@@ -245,6 +295,17 @@ BENCHMARK(workspace_compliant)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(block_hull)
     ->ArgsProduct({{1 << 15, 1 << 16, 1 << 17, 1 << 18, 1 << 20}, {0, 1, 2, 3, 4}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(two_cores_vector_fma)
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(two_cores_workspace_block)
+    ->DenseRange(0, 3)
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(palm_equilibrium)->Unit(benchmark::kMicrosecond);
 BENCHMARK(palm_equilibrium_ipopt)->Unit(benchmark::kMicrosecond);

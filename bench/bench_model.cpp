@@ -141,6 +141,12 @@ void workspace_compliant(benchmark::State& state) {
                           static_cast<int64_t>(h.fingers.size()));
 }
 
+// The compliant workspace's postures of chain c (palm closed), as reachable_workspace draws them.
+PostureSampler compliant_postures(const Hand& h, const FingerChain& c) {
+  return {&c, HandState::kCompliant, nullptr,
+          closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
+}
+
 // One workspace block's hull: range(0) compliant index fingertips, uniform postures; range(1) 0 =
 // Qhull on every point, 1 = hull_candidates (model/geometry/hull_prefilter.hpp) then Qhull, 2 =
 // this project's Quickhull (model/geometry/quickhull.hpp) on every point, 3 = the filter's first
@@ -150,9 +156,7 @@ void workspace_compliant(benchmark::State& state) {
 void block_hull(benchmark::State& state) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index("index"));
-  const PostureSampler ps{
-      &c, HandState::kCompliant, nullptr,
-      closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
+  const PostureSampler ps = compliant_postures(h, c);
   // Scrambled Sobol' postures in index order, as the workspace draws them (an i.i.d. sample
   // hid that every 8th Sobol' point spans an eighth of the first joint's range).
   const UnitCubeSampler sampler(SamplerKind::kSobol, ps.dims(), 1, 0);
@@ -205,9 +209,7 @@ void two_cores_vector_fma(benchmark::State& state) {
 void two_cores_workspace_block(benchmark::State& state) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index("index"));
-  const PostureSampler ps{
-      &c, HandState::kCompliant, nullptr,
-      closed_palm(make_palm_geometry(h)).frame_angles[static_cast<size_t>(c.frame)]};
+  const PostureSampler ps = compliant_postures(h, c);
   const UnitCubeSampler sampler(SamplerKind::kSobol, ps.dims(), 1,
                                 static_cast<uint64_t>(state.thread_index()));
   constexpr size_t kN = size_t(1) << 16, kChunk = 4096;

@@ -18,6 +18,7 @@
 
 #if defined(__linux__) && defined(__GLIBC__)
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace foldhand::model::inline util {
@@ -38,7 +39,12 @@ inline HeapRange mark_thread_heap_for_huge_pages() {
   constexpr uintptr_t kHeapMax = uintptr_t(64) << 20, kHuge = uintptr_t(2) << 20;
   void* volatile p = std::malloc(64);  // the thread's first block: its arena exists from here
   const uintptr_t at = reinterpret_cast<uintptr_t>(static_cast<void*>(p));
-  if (at == 0) return {};
+  // A block below the break is on the main heap (the thread was given the main arena: glibc's
+  // arena count is capped), which cli/heap_setup.hpp has marked already.
+  if (at == 0 || at < reinterpret_cast<uintptr_t>(sbrk(0))) {
+    std::free(p);
+    return {};
+  }
   struct Free {
     void* p;
     ~Free() { std::free(p); }

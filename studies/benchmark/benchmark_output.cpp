@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "model/io/atomic_file.hpp"
@@ -253,12 +254,12 @@ std::string timing_markdown(const GraspBenchmarkResult& r) {
   return s.str();
 }
 
-// One run's scene, trace and displacement plot.
-void write_run_files(const BenchmarkCell& c, const RunResult& run, const std::string& dir,
-                     double fall_mm) {
+// One run's scene and trace; its displacement plot is returned, to be drawn with others.
+std::optional<io::PngJob> write_run_files(const BenchmarkCell& c, const RunResult& run,
+                                          const std::string& dir, double fall_mm) {
   const std::string id = run_id(c, run.repeat);
   if (!run.scene_xml.empty()) io::write_file_atomic(dir + "/scenes/" + id + ".xml", run.scene_xml);
-  if (run.trace.empty()) return;
+  if (run.trace.empty()) return std::nullopt;
   std::string dat =
       "# t_s displacement_mm rotation_deg (object in the hand frame, from its "
       "pose at the lift)\n";
@@ -286,7 +287,7 @@ void write_run_files(const BenchmarkCell& c, const RunResult& run, const std::st
       "plot 'trace.dat' using 1:2 with lines lw 2 title 'displacement (mm)', "
       "'trace.dat' using 1:3 axes x1y2 with lines lw 1 title 'rotation (deg)', " +
       fmt("%g", fall_mm) + " with lines dt 3 lc rgb 'red' title 'dropped beyond'\n";
-  io::render_png(dir + "/plots/" + id + ".png", script, {{"trace.dat", dat}}, 900, 560);
+  return io::PngJob{dir + "/plots/" + id + ".png", script, {{"trace.dat", dat}}, 900, 560};
 }
 
 void write_benchmark(const GraspBenchmarkResult& r, const std::string& dir,
@@ -298,8 +299,10 @@ void write_benchmark(const GraspBenchmarkResult& r, const std::string& dir,
     return j.dump(2) + "\n";
   };
   // Plots first: a failing gnuplot stops the command before the tables claim a complete run.
-  // One gnuplot process a run, side by side on the benchmark's threads (each run writes its own
-  // files; the first failure in run order is the one reported).
+  // The runs are split into one contiguous share per thread, each share's plots drawn by one
+  // gnuplot process (io::render_pngs: a process a plot paid gnuplot's start-up 96 times in
+  // `study paper`, ≈ 5 s of CPU), side by side; every run writes its own files, and the first
+  // failure in run order is the one reported.
   std::vector<std::pair<const BenchmarkCell*, const RunResult*>> runs;
   for (const auto& c : r.cells)
     for (const auto& run : c.runs) runs.emplace_back(&c, &run);
@@ -309,16 +312,24 @@ void write_benchmark(const GraspBenchmarkResult& r, const std::string& dir,
   if (scenes) io::make_directories(dir + "/scenes");
   if (traces) io::make_directories(dir + "/traces");
   if (traces) io::make_directories(dir + "/plots");
-  std::vector<std::exception_ptr> failed(runs.size());
-  model::parallel_for(
-      static_cast<int>(runs.size()), model::resolve_threads(r.options.threads), [&](int i) {
-        try {
-          write_run_files(*runs[static_cast<size_t>(i)].first, *runs[static_cast<size_t>(i)].second,
-                          dir, r.options.thresholds.fall_mm);
-        } catch (...) {
-          failed[static_cast<size_t>(i)] = std::current_exception();
-        }
-      });
+  const int threads = std::max(
+      1, std::min(model::resolve_threads(r.options.threads), static_cast<int>(runs.size())));
+  std::vector<std::exception_ptr> failed(static_cast<size_t>(threads));
+  model::parallel_for(threads, threads, [&](int t) {
+    try {
+      std::vector<io::PngJob> plots;
+      const size_t begin = runs.size() * static_cast<size_t>(t) / static_cast<size_t>(threads);
+      const size_t end = runs.size() * static_cast<size_t>(t + 1) / static_cast<size_t>(threads);
+      for (size_t i = begin; i < end; ++i) {
+        std::optional<io::PngJob> plot =
+            write_run_files(*runs[i].first, *runs[i].second, dir, r.options.thresholds.fall_mm);
+        if (plot) plots.push_back(std::move(*plot));
+      }
+      io::render_pngs(plots);
+    } catch (...) {
+      failed[static_cast<size_t>(t)] = std::current_exception();
+    }
+  });
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
   io::write_file_atomic(dir + "/benchmark.json", with_provenance(benchmark_json(r)));

@@ -241,7 +241,8 @@ std::string benchmark_markdown(const GraspBenchmarkResult& r) {
 
 std::string timing_markdown(const GraspBenchmarkResult& r) {
   std::ostringstream s;
-  s << "# Grasp benchmark wall time\n\nMuJoCo, each object on one thread (objects side by side), "
+  s << "# Grasp benchmark wall time\n\nMuJoCo, each object and configuration a task (tasks side by "
+       "side on the threads), "
     << r.options.repeats << " run(s) a cell; total " << fmt("%.1f", r.wall_s)
     << " s (including the hand's export).\n\n"
     << "| object | configuration | palm | runs | wall s | s per run |\n|---|---|---|---|---|---|\n";

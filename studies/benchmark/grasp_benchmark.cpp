@@ -96,7 +96,7 @@ struct StartPose {
 
 StartPose place_object(Sim& s, const std::vector<FingerIds>& fids, const std::vector<int>& config,
                        const BenchmarkObject& obj, RunResult& r) {
-  mjModel* m = s.model.get();
+  const mjModel* m = s.model.get();
   mjData* d = s.data.get();
   mj_resetData(m, d);
   for (int i : config)
@@ -148,7 +148,7 @@ StartPose place_object(Sim& s, const std::vector<FingerIds>& fids, const std::ve
 void drive(Sim& s, const std::vector<FingerIds>& fids, const std::vector<int>& config,
            model::grasp::PalmMode palm, const GraspBenchmarkOptions& opt, const Timeline& tl,
            const std::array<double, 3>& arm0, double t) {
-  mjModel* m = s.model.get();
+  const mjModel* m = s.model.get();
   mjData* d = s.data.get();
   const GraspProtocol& p = opt.protocol;
   const double close = smooth(t / p.close_s);
@@ -262,7 +262,7 @@ RunResult simulate_run(Sim& s, const std::vector<FingerIds>& fids, const std::ve
                        model::grasp::PalmMode palm, const BenchmarkObject& obj,
                        const GraspBenchmarkOptions& opt, int repeat, uint64_t run_key,
                        const HandParts& hp, double mu, const std::string& run_comment) {
-  mjModel* m = s.model.get();
+  const mjModel* m = s.model.get();
   mjData* d = s.data.get();
   const GraspProtocol& p = opt.protocol;
   RunResult r;
@@ -349,54 +349,51 @@ struct Column {
   std::string not_applicable;
 };
 
-// Object oi's cells (every column, U then F, its repeats) on its own simulation, in order.
-std::vector<BenchmarkCell> object_cells_of(size_t oi, const std::vector<Column>& cols, Sim& sim,
-                                           const std::vector<FingerIds>& fids,
-                                           const model::Hand& hand, const HandParts& hp, double mu,
-                                           const GraspBenchmarkOptions& options,
-                                           std::mutex& progress_mutex) {
+// Object oi in configuration column ci: its U and F cells (each its repeats), in order.
+std::vector<BenchmarkCell> column_cells(size_t oi, size_t ci, const Column& col, Sim& sim,
+                                        const std::vector<FingerIds>& fids, const model::Hand& hand,
+                                        const HandParts& hp, double mu,
+                                        const GraspBenchmarkOptions& options,
+                                        std::mutex& progress_mutex) {
   using model::grasp::PalmMode;
   std::vector<BenchmarkCell> out;
   const BenchmarkObject& obj = options.objects[oi];
-  for (size_t ci = 0; ci < cols.size(); ++ci) {
-    const Column& col = cols[ci];
-    for (PalmMode pm : {PalmMode::kAdducted, PalmMode::kFolding}) {
-      BenchmarkCell cell;
-      cell.object = obj.name;
-      cell.config_label = col.label;
-      cell.fingers = col.fingers;
-      cell.palm = pm;
-      cell.paper_score = paper_score(obj.name, col.names, pm);
-      cell.not_applicable = col.not_applicable;
-      if (cell.not_applicable.empty())
-        cell.not_applicable = model::grasp::configuration_not_applicable({col.fingers, pm}, hand);
-      const char* pl = pm == PalmMode::kAdducted ? "U" : "F";
-      if (!cell.not_applicable.empty()) {
-        out.push_back(cell);
-        continue;
-      }
-      if (options.progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(obj.name + " " + col.label + " " + pl);
-      }
-      const auto t0 = Clock::now();
-      double sum = 0;
-      for (int rep = 1; rep <= options.repeats; ++rep) {
-        // The same perturbations for U and F: the pair differs in the palm only.
-        const uint64_t key = splitmix(oi * 1000003ull + ci);
-        const std::string comment = "Object " + obj.name + ", configuration " + col.label +
-                                    ", palm " + pl + ", repeat " + std::to_string(rep) + ", seed " +
-                                    std::to_string(options.seed) +
-                                    "; keyframe 'start' is this run's start pose.";
-        RunResult run =
-            simulate_run(sim, fids, col.fingers, pm, obj, options, rep, key, hp, mu, comment);
-        sum += run.total;
-        cell.runs.push_back(std::move(run));
-      }
-      cell.mean_score = sum / options.repeats;
-      cell.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-      out.push_back(std::move(cell));
+  for (PalmMode pm : {PalmMode::kAdducted, PalmMode::kFolding}) {
+    BenchmarkCell cell;
+    cell.object = obj.name;
+    cell.config_label = col.label;
+    cell.fingers = col.fingers;
+    cell.palm = pm;
+    cell.paper_score = paper_score(obj.name, col.names, pm);
+    cell.not_applicable = col.not_applicable;
+    if (cell.not_applicable.empty())
+      cell.not_applicable = model::grasp::configuration_not_applicable({col.fingers, pm}, hand);
+    const char* pl = pm == PalmMode::kAdducted ? "U" : "F";
+    if (!cell.not_applicable.empty()) {
+      out.push_back(cell);
+      continue;
     }
+    if (options.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(obj.name + " " + col.label + " " + pl);
+    }
+    const auto t0 = Clock::now();
+    double sum = 0;
+    for (int rep = 1; rep <= options.repeats; ++rep) {
+      // The same perturbations for U and F: the pair differs in the palm only.
+      const uint64_t key = splitmix(oi * 1000003ull + ci);
+      const std::string comment = "Object " + obj.name + ", configuration " + col.label +
+                                  ", palm " + pl + ", repeat " + std::to_string(rep) + ", seed " +
+                                  std::to_string(options.seed) +
+                                  "; keyframe 'start' is this run's start pose.";
+      RunResult run =
+          simulate_run(sim, fids, col.fingers, pm, obj, options, rep, key, hp, mu, comment);
+      sum += run.total;
+      cell.runs.push_back(std::move(run));
+    }
+    cell.mean_score = sum / options.repeats;
+    cell.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    out.push_back(std::move(cell));
   }
   return out;
 }
@@ -483,23 +480,29 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
         make_sim(scene_xml(hp, obj, mu, options.protocol, o, object_rest_quat(obj, 0), "", {})));
     object_fids.push_back(finger_ids(sims.back(), hand));
   }
-  std::vector<std::vector<BenchmarkCell>> object_cells(n_objects);
-  std::vector<std::exception_ptr> failed(n_objects);
+  // One task per object and configuration, each stepping its own data of the object's model
+  // (fork_sim): every run starts from mj_resetData, so a task's cells are what one sim stepping
+  // them all in turn gave. (Per object, the cube's two-finger cells held one thread for 6.3 s of
+  // `study paper`'s 6.3 s benchmark while the other finished the three other objects in 4.5.)
+  const size_t n_tasks = n_objects * cols.size();
+  std::vector<std::vector<BenchmarkCell>> task_cells(n_tasks);
+  std::vector<std::exception_ptr> failed(n_tasks);
   std::mutex progress_mutex;
-  const auto run_object = [&](int index) {
-    const auto oi = static_cast<size_t>(index);
+  const auto run_task = [&](int index) {
+    const auto t = static_cast<size_t>(index);
+    const size_t oi = t / cols.size(), ci = t % cols.size();
     try {
-      object_cells[oi] = object_cells_of(oi, cols, sims[oi], object_fids[oi], hand, hp, mu, options,
-                                         progress_mutex);
+      Sim sim = fork_sim(sims[oi]);
+      task_cells[t] = column_cells(oi, ci, cols[ci], sim, object_fids[oi], hand, hp, mu, options,
+                                   progress_mutex);
     } catch (...) {
-      failed[oi] = std::current_exception();
+      failed[t] = std::current_exception();
     }
   };
-  model::parallel_for(static_cast<int>(n_objects), model::resolve_threads(options.threads),
-                      run_object);
+  model::parallel_for(static_cast<int>(n_tasks), model::resolve_threads(options.threads), run_task);
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
-  for (auto& cells : object_cells)
+  for (auto& cells : task_cells)
     for (auto& cell : cells) res.cells.push_back(std::move(cell));
   res.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;

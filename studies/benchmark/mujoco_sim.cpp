@@ -35,9 +35,10 @@ std::unique_ptr<mjModel, ModelDeleter> load_from_string(const std::string& xml) 
 
 Sim make_sim(const std::string& xml) {
   Sim s;
-  s.model = load_from_string(xml);
-  mjModel* m = s.model.get();
+  std::unique_ptr<mjModel, ModelDeleter> loaded = load_from_string(xml);
+  mjModel* m = loaded.get();
   s.data.reset(mj_makeData(m));
+  s.model = std::shared_ptr<const mjModel>(loaded.release(), ModelDeleter{});
   auto id = [&](mjtObj t, const std::string& n) {
     const int i = mj_name2id(m, t, n.c_str());
     if (i < 0) throw std::runtime_error("grasp benchmark: the scene has no " + n);
@@ -67,6 +68,21 @@ Sim make_sim(const std::string& xml) {
       s.frame_servos.push_back(a);
   }
   return s;
+}
+
+Sim fork_sim(const Sim& s) {
+  Sim f;
+  f.model = s.model;
+  f.data.reset(mj_makeData(s.model.get()));
+  if (!f.data) throw std::runtime_error("grasp benchmark: MuJoCo could not allocate its data");
+  f.obj_body = s.obj_body, f.obj_geom = s.obj_geom, f.obj_q = s.obj_q, f.obj_v = s.obj_v;
+  f.table_geom = s.table_geom, f.hand_body = s.hand_body;
+  std::copy(std::begin(s.arm_q), std::end(s.arm_q), std::begin(f.arm_q));
+  std::copy(std::begin(s.arm_v), std::end(s.arm_v), std::begin(f.arm_v));
+  f.hand_geom = s.hand_geom;
+  f.palm_fold = s.palm_fold;
+  f.frame_servos = s.frame_servos;
+  return f;
 }
 
 RelPose relative_pose(const Sim& s) {

@@ -21,9 +21,10 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-// One object's scene loaded, with the ids the protocol needs.
+// One object's scene loaded, with the ids the protocol needs. The model is shared and never
+// written (mj_step reads it): sims forked from one step in parallel, each with its own data.
 struct Sim {
-  std::unique_ptr<mjModel, ModelDeleter> model;
+  std::shared_ptr<const mjModel> model;
   std::unique_ptr<mjData, DataDeleter> data;
   int obj_body = -1, obj_geom = -1, obj_q = -1, obj_v = -1, table_geom = -1, hand_body = -1;
   int arm_q[5], arm_v[5];
@@ -35,6 +36,10 @@ struct Sim {
 // Loads the scene text (through MuJoCo's virtual file system: nothing is written to disk).
 // Throws std::runtime_error when MuJoCo refuses it or a name the protocol needs is missing.
 Sim make_sim(const std::string& xml);
+
+// The same scene with fresh data of its own (the model shared): no XML compile, which is not
+// known to be thread-safe.
+Sim fork_sim(const Sim& s);
 
 // The object's pose in the hand's base frame (palm frame b_h).
 struct RelPose {

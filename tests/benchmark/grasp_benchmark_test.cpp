@@ -198,6 +198,20 @@ TEST(GraspBenchmark, JsonIsByteIdenticalForAFixedSeed) {
   EXPECT_NE(a, cells());
 }
 
+// Each object and configuration is a task stepping its own data of the object's shared model
+// (fork_sim): the cells are the same on one thread as on three, whichever thread ran what.
+TEST(GraspBenchmark, CellsDoNotDependOnTheThreadCount) {
+  const model::Hand hand = tripod_hand();
+  bm::GraspBenchmarkOptions o = quick({sphere(75, 24), sphere(65, 11)}, {{0, 1, 3}, {0, 1}});
+  auto cells = [&](int threads) {
+    o.threads = threads;
+    return bm::benchmark_json(bm::run_grasp_benchmark(hand, o))["cells"].dump(2);
+  };
+  const std::string one = cells(1);
+  EXPECT_EQ(one, cells(3));
+  EXPECT_NE(one.find("\"runs\""), std::string::npos);
+}
+
 // A bad objects file: exit 2, the file, line and key named, nothing written; the reader refuses
 // unknown and missing keys, bad shapes and a length on a sphere.
 TEST(GraspBenchmark, BadObjectsFileIsRefusedWithTheKeyNamed) {

@@ -367,9 +367,11 @@ void plot_points_with_hand(const Hand* hand, const std::vector<PointSet>& sets,
     Layer pts;
     pts.kind = Layer::kPoints;
     pts.lines.push_back(strided(sets[i].points_m, max_points_per_set));
-    // Sparse sets (a grasp's few hundred contacts) drawn larger than dense clouds.
+    // Sparse sets (a grasp's few hundred contacts) drawn larger than dense clouds. Dense clouds
+    // as squares: at 2–3 px a disc and a square look alike, and cairo draws 120 000 antialiased
+    // discs (a workspace plot) in ≈ 1.2 s, squares in half that (gnuplot 5.4, this VM).
     const size_t n = pts.lines.back().size();
-    pts.style = std::string("points pt 7 ps ") +
+    pts.style = std::string(n < 2000 ? "points pt 7 ps " : "points pt 5 ps ") +
                 (n < 2000   ? "0.6"
                  : n < 8000 ? "0.35"
                             : "0.25") +

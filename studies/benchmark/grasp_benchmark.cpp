@@ -469,8 +469,8 @@ GraspBenchmarkResult run_grasp_benchmark(const model::Hand& hand,
   const HandParts hp = split_hand_mjcf(exported.text);
   const double mu = hand.contact.friction_mu;
 
-  // One MuJoCo model and data per object, loaded here one after the other (the XML compiler is
-  // not known to be thread-safe); stepping separate models in parallel is.
+  // One MuJoCo model per object, compiled here one after the other (the XML compiler is not
+  // known to be thread-safe); the tasks below step their own data of it in parallel.
   const size_t n_objects = options.objects.size();
   std::vector<Sim> sims;
   std::vector<std::vector<FingerIds>> object_fids;

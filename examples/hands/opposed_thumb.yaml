@@ -94,7 +94,7 @@ fingers:
     frame: thumb
     mount:
       position_mm: [22, 40, 14]
-      # Opposed thumb (the only change from `foldhand hand default`, which has rpy [0, -60, 0]):
+      # Opposed thumb (the only change from thumb_along_fingers.yaml, which has rpy [0, -60, 0]):
       # a yaw of 180° about the palm normal. The thumb then points along -y (towards the wrist)
       # and flexes in the same y-z plane as index and middle; its pad normal under flexion θ is
       # cos(θ)·(+z) + sin(θ)·(+y), so it closes towards the fingers (+y) while index and middle

@@ -102,8 +102,9 @@ fingers:
       # ones where the grasp search finds balanced tripods of the 65 mm sphere, then refined by
       # hand towards the anatomical posture; only grasp existence was looked at, never Table III's
       # figures. Everything else is the built-in hand. With it tripod grasps of the 65 and
-      # 75 mm spheres exist and the in-hand simulation runs (model/inhand/README.md); Table I on
-      # this hand loses the paper's "folding raises η" trend (η U ≈ F), so it is not the default.
+      # 75 mm spheres exist and the in-hand simulation runs (model/inhand/README.md). The
+      # built-in thumb (since 0.4) is another opposing mount, chosen from public hand models and
+      # anthropometry, that holds the same spheres.
       rpy_deg: [60, 0, -165]
     base:
       axis: [0, 0, 1]

@@ -160,23 +160,34 @@ Hand default_hand() {
   // [E] lengths, thicknesses, widths and positions: anthropometric proportions scaled so the
   // adducted, extended hand fits 203 mm × 72 mm × 45 mm: its reference-posture extent
   // (model/hand/hand_extent.hpp) is 180 mm from the axis hub to the middle tip (the wrist part of
-  // the 203 mm is not modelled), 62.5 mm wide and 24 mm thick measured the anthropometric way,
-  // without the thumb (little finger at x = −30.5 mm, whose 14 mm width reaches −37.5 mm; the
-  // index's box reaches +25 mm), 71.8 mm wide and 36.3 mm thick with it (the thumb's pitched box
-  // reaches +34.3 mm) (tests/hand/hand_extent_test.cpp). Without the thumb the four fingers are
-  // 9.5 mm narrower than the published breadth.
+  // the 203 mm is not modelled), 62.5 mm wide and 20 mm thick measured the anthropometric way,
+  // without the thumb's phalanges (its mount point counts; little finger at x = −30.5 mm, whose
+  // 14 mm width reaches −37.5 mm; the index's box reaches +25 mm)
+  // (tests/hand/hand_extent_test.cpp). The straight opposing thumb stands 55° out of the palm: with
+  // it the box is 73.4 mm wide and 102 mm thick, which is why breadth and thickness are measured
+  // without it. Without the thumb the four fingers are 9.5 mm narrower than the published breadth.
   // [E] tendon moment arms 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7.
-  // [E] Thumb mount: the pitched thumb below points along +y and never opposes (its pad's distal
-  // component is −sin θ). Issue 16's evidence-based opposing mounts (MODEL-NOTES §6: MuJoCo
-  // Menagerie shadow_hand "three finger pinch", inspire/allegro/leap hands; Buchholz et al. 1992;
-  // Taylor & Schwarz 1955; CT studies of first-metacarpal rotation), [22, 40, 14] / [90, −20, −135]
-  // and [17, 38, 6] / [90, −30, −135], were checked with the in-hand grasp search and give no
-  // tripod of the 65, 75 or 100 mm sphere on this hand; the nearest mount that does grasp two of
-  // them costs Table I's "folding raises η". Both are recorded in model/inhand/README.md ("Thumb
-  // opposition check"); the choice is left to the lab, so the mount is unchanged.
+  // [E] Thumb mount (issue 16, model/inhand/README.md "Thumb opposition check"): the real hand
+  // pinches and holds spheres between thumb, index and middle (Fig. 1, Sec. III.C), so its thumb
+  // opposes; the paper does not give its mount. Position [17, 38, 6] mm: the thumb base of public
+  // robot hands scaled to this palm (MODEL-NOTES §6: MuJoCo Menagerie shadow_hand, inspire_hand,
+  // wonik_allegro, leap_hand: x 0–17, y 25–38, z 6–24 mm) and Buchholz, Armstrong & Goldstein
+  // 1992 (CMC ≈ 0.37 hand lengths proximal of the third MCP, ≈ 0.2 breadths radial). Orientation
+  // rpy [55, 0, −170]°: the straight thumb stands 55° out of the palm plane (Taylor & Schwarz
+  // 1955: 45–60° in palmar, tip and spherical prehension; Menagerie's opposition elevations
+  // 52–86°) leaning proximal, its pad facing the index and middle pads, its flexion axis 170°
+  // from the fingers' (Menagerie's robot hands: 123–179°). Chosen, among the evidence's mounts,
+  // by the criterion fixed before any run: the in-hand grasp search must find, and stage G hold,
+  // fingertip tripods of the paper's spheres with the palm adducted. This mount holds the 65 and
+  // 75 mm spheres and not the 100 mm one (no placement within 45° of the pads); Shadow's own
+  // angles ([90, −20, −135]) and Taylor–Schwarz's ([90, −30, −135]) hold none, because their pads
+  // face ulnar and index and middle, flexing in parallel planes on soft bases, cannot take that
+  // sideways force. Until version 0.3 the thumb was pitched −60° about y at [22, 40, 14] mm,
+  // pointing along the fingers: it never faces them (its pad's distal component is −sin θ), so
+  // no tripod exists; that hand is examples/hands/thumb_along_fingers.yaml.
   using V = Eigen::Vector3d;
   h.fingers = {
-      finger("thumb", "thumb", V(22, 40, 14), V(0, -60, 0),
+      finger("thumb", "thumb", V(17, 38, 6), V(55, 0, -170),
              {phalanx(40, 18, 18, 116, 0.5, 6), phalanx(32, 16, 17, 111, 0.5, 5.5),
               phalanx(28, 15, 16, 106, 0.7, 5)},
              "thumb_servo"),

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/inhand/inhand_driver.hpp"
+#include "model/util/parallel_for.hpp"
 
 namespace foldhand::model::inhand {
 
@@ -64,10 +65,15 @@ std::vector<Table3Object> table3_objects() {
           {"sphere", {0.100, 0.100}, 13.0, 15.2}};
 }
 
-std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options) {
-  std::vector<InHandTableRow> out;
-  for (const Table3Object& t : table3_objects()) {
-    InHandTableRow row;
+std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options,
+                                          int threads) {
+  const std::vector<Table3Object> objects = table3_objects();
+  std::vector<InHandTableRow> out(objects.size());
+  // One object per task: the runs share nothing but the hand (read only), and each writes its
+  // own row, so the rows do not depend on the thread count.
+  util::parallel_for(static_cast<int>(objects.size()), util::resolve_threads(threads), [&](int i) {
+    const Table3Object& t = objects[static_cast<size_t>(i)];
+    InHandTableRow& row = out[static_cast<size_t>(i)];
     row.name = t.name;
     row.object = t.object;
     row.paper_rotation_rad = t.paper_rotation_deg * kDeg;
@@ -76,8 +82,7 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
       const InHandOutcome o = run_inhand(hand, t.object, options);
       if (!o.grasped()) {
         row.note = o.no_grasp.message();
-        out.push_back(row);
-        continue;
+        return;
       }
       const InHandResult& r = *o.result;
       row.simulated = !r.steps.empty();
@@ -99,8 +104,7 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
     } catch (const std::exception& e) {  // options the model refuses (invalid_argument)
       row.note = e.what();
     }
-    out.push_back(row);
-  }
+  });
   return out;
 }
 

@@ -268,6 +268,8 @@ struct InHandTableRow {
   std::string note;               // without a grasp: NoGrasp::message()
   std::vector<InHandStep> steps;  // the simulated steps (empty without a grasp)
 };
-std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {});
+// The objects run side by side on `threads` threads (0: every core); the rows do not depend on it.
+std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {},
+                                          int threads = 0);
 
 }  // namespace foldhand::model::inhand

@@ -3,6 +3,7 @@
 #include "model/inhand/inhand_applicability.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
+#include "model/inhand/rotation_centre.hpp"
 #include "model/io/text_format.hpp"
 #include "studies/sections/section.hpp"
 
@@ -33,19 +34,73 @@ Json simulate(const StudyContext& ctx) {
     model::inhand::plot_inhand(series, ctx.file(kPng),
                                "In-hand rotation of the Table III spheres, " + hand.name);
   for (const auto& r : table3) {
-    j.push_back({{"object", r.name},
-                 {"diameter_mm", r.object.diameter_m * 1e3},
-                 {"mass_g", r.object.mass_kg * 1e3},
-                 {"simulated", r.simulated},
-                 {"completed", r.completed},
-                 {"rotation_deg", r.rotation_rad * kRadToDeg},
-                 {"translation_mm", r.translation_m * 1e3},
-                 {"max_residual_n", r.max_residual_n},
-                 {"paper_rotation_deg", r.paper_rotation_rad * kRadToDeg},
-                 {"paper_translation_mm", r.paper_translation_m * 1e3},
-                 {"note", r.note}});
+    // Where the last equilibrium's turn is centred (rotation_centre.hpp): the mechanism's figure.
+    Json centre = nullptr;
+    if (r.simulated && r.steps.size() >= 2) {
+      const auto& a = r.steps.front();
+      const auto& b = r.steps.back();
+      const model::inhand::PlanarRotationCentre c = model::inhand::planar_rotation_centre(
+          a.center_m, b.center_m, b.rotation_rad - a.rotation_rad);
+      if (c.defined)
+        centre = {{"point_mm", {c.point_m.x() * 1e3, c.point_m.y() * 1e3}},
+                  {"from_object_mm", c.from_object_m * 1e3},
+                  {"from_fan_axis_mm", c.from_fan_axis_m * 1e3},
+                  {"object_from_fan_axis_mm", a.center_m.head<2>().norm() * 1e3}};
+    }
+    j.push_back(
+        {{"object", r.name},
+         {"diameter_mm", r.object.diameter_m * 1e3},
+         {"mass_g", r.object.mass_kg * 1e3},
+         {"simulated", r.simulated},
+         {"completed", r.completed},
+         {"rotation_deg", r.rotation_rad * kRadToDeg},
+         {"translation_mm", r.translation_m * 1e3},
+         {"max_residual_n", r.max_residual_n},
+         {"paper_rotation_deg", r.paper_rotation_rad * kRadToDeg},
+         {"paper_translation_mm", r.paper_translation_m * 1e3},
+         {"rotation_centre", centre},
+         {"paper_rotation_radius_mm",
+          model::inhand::rotation_radius_m(r.paper_rotation_rad, r.paper_translation_m) * 1e3},
+         {"note", r.note}});
   }
   return j;
+}
+
+// What the simulated turns are centred on, beside what the paper's figures imply: a rigid turn by
+// α that moves the centre by t is a turn about a point t / (2 sin(α/2)) from it.
+void render_mechanism(const Json& j, ReportDocument& doc) {
+  std::vector<std::vector<std::string>> rows;
+  int centred = 0, near_axis = 0;
+  for (const auto& row : j) {
+    const Json c = row.value("rotation_centre", Json());
+    if (!c.is_null()) {
+      ++centred;
+      if (c["from_fan_axis_mm"].get<double>() < c["from_object_mm"].get<double>()) ++near_axis;
+    }
+    rows.push_back(
+        {row["object"].get<std::string>(),
+         c.is_null() ? "–" : io::fmt("%.1f", c["from_object_mm"].get<double>()),
+         io::fmt("%.1f", row["paper_rotation_radius_mm"].get<double>()),
+         c.is_null() ? "–" : io::fmt("%.1f", c["from_fan_axis_mm"].get<double>()),
+         c.is_null() ? "–" : io::fmt("%.1f", c["object_from_fan_axis_mm"].get<double>())});
+  }
+  if (centred == 0) return;  // no simulated turn to centre
+  std::string text =
+      "Where each turn is centred (model/inhand/rotation_centre.hpp), from the lift-off to the "
+      "last equilibrium: in the palm plane a turn by α that moves the object's centre by t is a "
+      "turn about one point, t / (2 sin(α/2)) from the centre. The paper's figures put that "
+      "point close to the 65 mm object (a turn about the object itself) and further out for the "
+      "larger ones.";
+  if (near_axis == centred)
+    text +=
+        " Here every simulated turn is centred nearer the fan's axis than the object: the "
+        "sticking pads of the thumb and index, whose frames the fan turns about that axis, carry "
+        "the sphere with them, and the middle finger on the fixed frame follows only on its "
+        "compliant base.";
+  doc.paragraph(text);
+  doc.table({"object", "turn centre from the object [mm]", "paper's figures imply [mm]",
+             "turn centre from the fan axis [mm]", "object from the fan axis [mm]"},
+            rows);
 }
 
 // Table III's trend (rotation falls, translation grows with size), judged only when all three
@@ -63,18 +118,13 @@ void render_trend(const Json& j, ReportDocument& doc, Json& results) {
                   (grows ? "holds" : "does not hold") + "**.");
     results["inhand_rotation_falls_with_size"] = falls;
     results["inhand_translation_grows_with_size"] = grows;
+    render_mechanism(j, doc);
     return;
   }
   doc.paragraph(
-      "Not every object could be simulated to the end on this hand (see the notes), "
-      "so Table III's trend is not checked here. On the built-in hand the thumb (pointing "
-      "along the fingers) never faces index and middle, so no tripod grasp exists; "
-      "examples/hands/tripod_thumb.yaml turns it into palmar abduction and grasps the 65 and "
-      "75 mm spheres (`foldhand inhand --hand examples/hands/tripod_thumb.yaml`, "
-      "model/inhand/README.md). Where the grasp holds depends on geometry the paper does not "
-      "publish: examples/sweeps/inhand_fan_radius.yaml moves the finger bases towards the "
-      "fan axis, and only once the sphere sits near that axis does the tripod hold over the "
-      "whole travel.");
+      "Not every object could be simulated to the end on this hand (see the notes), so Table "
+      "III's trend (rotation falls and translation grows with size) is not checked here.");
+  render_mechanism(j, doc);
 }
 
 class InHand : public Section {

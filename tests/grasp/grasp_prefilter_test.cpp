@@ -11,6 +11,7 @@
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/grasp/radix_voxel_keys.hpp"
 #include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
 #include "model/palm/palm_folds.hpp"
 #include "tests/support/variant_hands.hpp"
 
@@ -140,10 +141,16 @@ TEST(GraspAdaptiveEstimator, AgreesWithPlainAtLargeN) {
     std::vector<int> fingers;
     PalmMode palm;
   };
-  const std::vector<Case> cases = {
-      {default_hand(), {0, 1, 2}, PalmMode::kFolding},
-      {default_hand(), {0, 4}, PalmMode::kFolding},
-      {foldhand::testing::variant_three_phalanges(), {0, 1, 2}, PalmMode::kAdducted}};
+  // Grasps are rare (≈ 1 % of postures) on the hand whose thumb points along the fingers (the
+  // built-in hand until 0.3), where the estimator pays; the built-in thumb opposes and grasps
+  // are common.
+  const Hand along =
+      load_hand_file(std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml");
+  Hand three_phalanges_along = foldhand::testing::variant_three_phalanges();
+  three_phalanges_along.fingers[0].mount = along.fingers[0].mount;
+  const std::vector<Case> cases = {{along, {0, 1, 2}, PalmMode::kFolding},
+                                   {along, {0, 4}, PalmMode::kFolding},
+                                   {three_phalanges_along, {0, 1, 2}, PalmMode::kAdducted}};
   for (const auto& c : cases) {
     GraspOptions o;
     o.samples = 1 << 17;
@@ -192,6 +199,11 @@ TEST(GraspReachFilter, SameHullsAsQhullOnEveryCandidate) {
     Hand hand;
     std::vector<int> fingers;
   };
+  // Grasps are rare (≈ 1 % of postures) on the hand whose thumb points along the fingers (the
+  // built-in hand until 0.3), where the estimator pays; the built-in thumb opposes and grasps
+  // are common.
+  const Hand along =
+      load_hand_file(std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml");
   const std::vector<Case> cases = {{default_hand(), {0, 1, 2, 3, 4}},
                                    {default_hand(), {0, 1}},
                                    {foldhand::testing::variant_three_phalanges(), {0, 1, 2}},

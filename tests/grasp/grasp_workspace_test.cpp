@@ -1,8 +1,10 @@
-// Grasping workspace, η and the Table I trends on the default hand.
+// Grasping workspace, η and the Table I trends on the default hand (and "folding raises η" on the
+// hand whose thumb points along the fingers, the built-in hand until 0.3).
 #include <gtest/gtest.h>
 
 #include "model/grasp/grasp_workspace.hpp"
 #include "model/hand/default_hand.hpp"
+#include "model/hand/hand_yaml.hpp"
 #include "model/io/input_error.hpp"
 #include "model/palm/palm_table.hpp"
 #include "tests/support/variant_hands.hpp"
@@ -26,6 +28,11 @@ GraspResult analyse(std::vector<int> fingers, PalmMode palm, uint64_t samples = 
   o.samples = samples;
   o.seed = seed;
   return grasp_analysis(the_hand(), c, o, &table());
+}
+const Hand& along_hand() {
+  static const Hand h =
+      load_hand_file(std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml");
+  return h;
 }
 }  // namespace
 
@@ -57,11 +64,18 @@ TEST(GraspWorkspace, SameSeedSameResult) {
   EXPECT_EQ(a.quality.ssv.mean, b.quality.ssv.mean);
 }
 
-// The paper's Table I trends (Sec. III.B) on the default hand.
+// The paper's Table I trend "folding raises η" (Sec. III.B) holds in this model for a thumb that
+// points along the fingers; on the built-in hand, whose thumb opposes with the palm adducted, it
+// does not (the study's Table I section gives the verdict; model/inhand/README.md, "Thumb
+// opposition check", the mechanism).
 TEST(GraspWorkspace, FoldingRaisesEtaInEveryPaperConfiguration) {
+  const PalmTable t = palm_fold_table(along_hand(), GraspOptions().palm_table_rows);
   for (std::vector<int> c :
        std::vector<std::vector<int>>{{0, 1, 2, 3, 4}, {0, 1, 2, 3}, {0, 1, 3}, {0, 1, 2}, {0, 4}}) {
-    const GraspResult u = analyse(c, PalmMode::kAdducted), f = analyse(c, PalmMode::kFolding);
+    GraspOptions o;
+    o.samples = 1 << 13;
+    const GraspResult u = grasp_analysis(along_hand(), {c, PalmMode::kAdducted}, o, &t);
+    const GraspResult f = grasp_analysis(along_hand(), {c, PalmMode::kFolding}, o, &t);
     EXPECT_GT(f.eta, u.eta) << "configuration of " << c.size() << " fingers";
   }
 }

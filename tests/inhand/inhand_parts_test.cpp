@@ -122,12 +122,14 @@ TEST(InHandParts, TemplatedDorsalTorqueIsTheStaticsOne) {
   EXPECT_GT(checked, 0);
 }
 
-// No grasp is an outcome with its counts, not an exception: on the built-in hand (no tripod:
-// its thumb never faces index and middle, model/inhand/README.md) the counts fall along the
-// criteria to 0 balanced, nothing is tried, and simulate_inhand's exception carries the same
-// sentence (the second route).
+// No grasp is an outcome with its counts, not an exception: on the hand whose thumb points along
+// the fingers (examples/hands/thumb_along_fingers.yaml, the built-in hand until 0.3: its thumb
+// never faces index and middle, model/inhand/README.md) the counts fall along the criteria to 0
+// balanced, nothing is tried, and simulate_inhand's exception carries the same sentence (the
+// second route).
 TEST(InHandParts, NoGraspIsAnOutcomeWithItsCounts) {
-  const foldhand::model::Hand h = foldhand::model::default_hand();
+  const foldhand::model::Hand h = foldhand::model::load_hand_file(
+      std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml");
   const ih::InHandOptions opt;
   const ih::InHandOutcome o = ih::run_inhand(h, {0.065, 0.011}, opt);
   ASSERT_FALSE(o.grasped());

@@ -1,6 +1,7 @@
-// In-hand rotation (model/inhand, Sec. III.C, Eq. 10–12). The simulation tests run on
-// examples/hands/tripod_thumb.yaml, the one shipped hand on which tripod grasps exist; on the
-// built-in hand and the opposed-thumb example the search finds none (model/inhand/README.md).
+// In-hand rotation (model/inhand, Sec. III.C, Eq. 10–12). The simulation tests run on the
+// built-in hand (its thumb opposes since 0.4: tripods of the 65 and 75 mm spheres) and on
+// examples/hands/tripod_thumb.yaml; on the thumb-along-the-fingers and opposed-thumb examples the
+// search finds none (model/inhand/README.md).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/inhand/inhand_simulation.hpp"
+#include "model/inhand/rotation_centre.hpp"
 #include "model/kinematics/finger_chain.hpp"
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/statics/dorsal_spring.hpp"
@@ -33,6 +35,14 @@ const std::string kOpposed =
 
 Hand opposed_hand() {
   return foldhand::model::load_hand_file(kOpposed);
+}
+
+const std::string kAlong =
+    std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml";
+
+// The built-in hand until 0.3: its thumb points along the fingers and never faces them.
+Hand along_hand() {
+  return foldhand::model::load_hand_file(kAlong);
 }
 
 const std::string kTripod = std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/tripod_thumb.yaml";
@@ -99,7 +109,7 @@ TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
       "([0-9]+) candidate placements, ([0-9]+) touch the sphere with all three pads, ([0-9]+) "
       "clear the palm, ([0-9]+) touch within ([0-9]+) deg of the pad normals, ([0-9]+) leave the "
       "thumb servo its margin, ([0-9]+) are balanced within the friction cones");
-  for (const Hand& h : {foldhand::model::default_hand(), opposed_hand()}) {
+  for (const Hand& h : {along_hand(), opposed_hand()}) {
     std::string m;
     try {
       ih::simulate_inhand(h, {0.065, 0.011}, opt);
@@ -124,10 +134,11 @@ TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
 // inhand_table3 against a second route to the same figures: each row is simulate_inhand of that
 // Table III object on the same hand (a grasp found: its rotation, translation and steps; none:
 // the search's own message as the note), with the paper's degrees and millimetres converted to
-// SI once. On the tripod-thumb hand (short runs) the 65 mm sphere is grasped and the 100 mm one
-// is not (model/inhand/README.md), so both branches are exercised.
+// SI once. On the built-in hand (short runs) the 65 mm sphere is grasped and the 100 mm one is
+// not (model/inhand/README.md), so both branches are exercised; one thread and three give the
+// same rows.
 TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
-  const Hand h = tripod_hand();
+  const Hand h = foldhand::model::default_hand();
   ih::InHandOptions opt;
   opt.steps = 1;  // short runs: the comparison, not the rotation, is the point here
   opt.substeps = 1;
@@ -135,7 +146,14 @@ TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
   opt.grasp_periods = 5;
   opt.continuation_increment_deg = 0.2;
   const auto objects = ih::table3_objects();
-  const auto rows = ih::inhand_table3(h, opt);
+  const auto rows = ih::inhand_table3(h, opt, 3);
+  const auto serial = ih::inhand_table3(h, opt, 1);
+  ASSERT_EQ(serial.size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(serial[i].note, rows[i].note);
+    EXPECT_EQ(serial[i].rotation_rad, rows[i].rotation_rad);
+    EXPECT_EQ(serial[i].translation_m, rows[i].translation_m);
+  }
   ASSERT_EQ(rows.size(), objects.size());
   ASSERT_EQ(rows.size(), 3u);
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -247,7 +265,7 @@ TEST(InHand, IndexAndMiddleComplyByFingerStaticsAtAFixedTendonLength) {
 // earlier gains k_p = 1.5 deg/N, k_d = 0.05 deg s/N the loop was unstable on this plant: the
 // force swung between 0.1 and 4.2 N at the clamp).
 TEST(InHand, ThumbForceLoopHoldsItsSetpointAfterTheGrasp) {
-  const Hand h = tripod_hand();
+  const Hand h = foldhand::model::default_hand();
   const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
   ASSERT_FALSE(r.steps.empty());
   const double f_set = h.control.thumb_force_setpoint_n;
@@ -284,11 +302,12 @@ TEST(InHand, PalmHeldStillDoesNotRotateTheObject) {
 
 // Opening the palm turns the object about z (Sec. III.C): the first palm step already does.
 TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
-  const ih::InHandResult r = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
+  const Hand h = foldhand::model::default_hand();
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
   ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
   EXPECT_GT(std::abs(r.steps[1].rotation_rad), 1.0 * M_PI / 180) << r.steps[1].rotation_rad;
   // The run is deterministic (no random draw anywhere).
-  const ih::InHandResult again = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
+  const ih::InHandResult again = ih::simulate_inhand(h, {0.065, 0.011});
   ASSERT_EQ(again.steps.size(), r.steps.size());
   EXPECT_EQ(again.rotation_rad, r.rotation_rad);
 }
@@ -297,30 +316,86 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
 // fan carries the sphere about its own axis. The palm base frame's z is the fan axis and the thumb
 // and index frames turn by Rz(−φ) (side +1), so a point they carry from the lift-off centre c0
 // moves along −ẑ × c0 and at most 2‖c0_xy‖ sin(φ_max / 2), φ_max the larger frame angle (the
-// middle frame stays put). Checked at every palm step the tripod example holds: the centre's
-// displacement in the palm plane points along that tangent, stays within that chord, and the
-// sphere's twist has the frames' sense. None of it is read from the simulation's own geometry.
+// middle frame stays put). Checked at every palm step the grasp holds, on the built-in hand and
+// on the tripod example: the centre's displacement in the palm plane points along that tangent,
+// stays within that chord, and the sphere's twist has the frames' sense. None of it is read from
+// the simulation's own geometry.
 TEST(InHand, TheFanCarriesTheSphereAboutItsAxis) {
-  const ih::InHandResult r = ih::simulate_inhand(tripod_hand(), {0.065, 0.011});
-  ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
-  const Eigen::Vector3d c0 = r.steps[0].center_m;
-  const Eigen::Vector2d c0xy(c0.x(), c0.y());
-  const Eigen::Vector2d tangent = Eigen::Vector2d(c0.y(), -c0.x()).normalized();  // −ẑ × c0
-  for (size_t k = 1; k < r.steps.size(); ++k) {
-    const ih::InHandStep& s = r.steps[k];
-    const Eigen::Vector2d d(s.center_m.x() - c0.x(), s.center_m.y() - c0.y());
-    ASSERT_GT(d.norm(), 1e-4) << "step " << s.step;  // the fan moved it
-    EXPECT_GT(d.normalized().dot(tangent), std::cos(15.0 * M_PI / 180)) << "step " << s.step;
-    const double phi_max = std::max(s.thumb_frame_rad, s.index_frame_rad);
-    EXPECT_GT(phi_max, 0.0);
-    EXPECT_LE(d.norm(), 2 * c0xy.norm() * std::sin(0.5 * phi_max)) << "step " << s.step;
-    EXPECT_LT(s.rotation_rad, 0.0) << "step " << s.step;  // Rz(−φ): the frames' sense
+  for (const Hand& h : {foldhand::model::default_hand(), tripod_hand()}) {
+    SCOPED_TRACE(h.name);
+    const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+    ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+    const Eigen::Vector3d c0 = r.steps[0].center_m;
+    const Eigen::Vector2d c0xy(c0.x(), c0.y());
+    const Eigen::Vector2d tangent = Eigen::Vector2d(c0.y(), -c0.x()).normalized();  // −ẑ × c0
+    for (size_t k = 1; k < r.steps.size(); ++k) {
+      const ih::InHandStep& s = r.steps[k];
+      const Eigen::Vector2d d(s.center_m.x() - c0.x(), s.center_m.y() - c0.y());
+      ASSERT_GT(d.norm(), 1e-4) << "step " << s.step;  // the fan moved it
+      EXPECT_GT(d.normalized().dot(tangent), std::cos(15.0 * M_PI / 180)) << "step " << s.step;
+      const double phi_max = std::max(s.thumb_frame_rad, s.index_frame_rad);
+      EXPECT_GT(phi_max, 0.0);
+      EXPECT_LE(d.norm(), 2 * c0xy.norm() * std::sin(0.5 * phi_max)) << "step " << s.step;
+      EXPECT_LT(s.rotation_rad, 0.0) << "step " << s.step;  // Rz(−φ): the frames' sense
+    }
   }
+}
+
+// The fixed point of a planar rigid motion (rotation_centre.hpp) against motions built by hand:
+// a turn by α about a chosen P recovers P and both distances; a pure translation, or a turn below
+// the threshold, has no centre; the published-figure form t / (2 sin(α/2)) agrees with it.
+TEST(InHand, RotationCentreOfAPlanarMotion) {
+  const Eigen::Vector2d p(0.012, -0.030);
+  const Eigen::Vector3d c0(0.009, 0.088, 0.064);
+  for (double alpha : {-25.1, -7.0, 3.0, 40.0}) {
+    const double a = alpha * M_PI / 180;
+    const Eigen::Vector2d moved = p + Eigen::Rotation2Dd(a) * (c0.head<2>() - p);
+    const Eigen::Vector3d c1(moved.x(), moved.y(), c0.z() + 0.002);  // z is ignored
+    const ih::PlanarRotationCentre r = ih::planar_rotation_centre(c0, c1, a);
+    ASSERT_TRUE(r.defined);
+    EXPECT_NEAR((r.point_m - p).norm(), 0.0, 1e-12) << alpha;
+    EXPECT_NEAR(r.from_object_m, (c0.head<2>() - p).norm(), 1e-12);
+    EXPECT_NEAR(r.from_fan_axis_m, p.norm(), 1e-12);
+    EXPECT_NEAR(ih::rotation_radius_m(a, (moved - c0.head<2>()).norm()), r.from_object_m, 1e-12);
+  }
+  EXPECT_FALSE(ih::planar_rotation_centre(c0, c0 + Eigen::Vector3d(0.01, 0, 0), 0.0).defined);
+  EXPECT_FALSE(ih::planar_rotation_centre(c0, c0, 0.05 * M_PI / 180).defined);
+  // The paper's 65 mm row (25.1°, 5.66 mm): a turn about a point ≈ 13 mm from the object's
+  // centre.
+  EXPECT_NEAR(ih::rotation_radius_m(25.1 * M_PI / 180, 5.66e-3), 0.0130, 0.0001);
+}
+
+// The tripod the paper's Sec. III.C starts from exists on the built-in hand for the 65 and 75 mm
+// spheres (issue 16): stage G holds all three pads with the thumb at its setpoint. The 100 mm
+// sphere has none: no placement touches within the pad half-angle (model/inhand/README.md).
+// On both held spheres the first palm step turns the sphere about a point outside it and nearer
+// the fan axis than its own centre: the fan carries it (the mechanism the study reports beside
+// Table III).
+TEST(InHand, BuiltInHandHoldsTheSmallSpheresInATripod) {
+  const Hand h = foldhand::model::default_hand();
+  for (const ih::InHandObject& o : {ih::InHandObject{0.065, 0.011}, {0.075, 0.024}}) {
+    SCOPED_TRACE(o.diameter_m);
+    const ih::InHandOutcome out = ih::run_inhand(h, o);
+    ASSERT_TRUE(out.grasped()) << out.no_grasp.message();
+    const ih::InHandResult& r = *out.result;
+    ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+    for (const auto& f : r.steps[0].fingers) EXPECT_GT(f.normal_force_n, 0.1);
+    EXPECT_TRUE(r.steps[0].force_held);
+    const ih::PlanarRotationCentre c =
+        ih::planar_rotation_centre(r.steps[0].center_m, r.steps[1].center_m,
+                                   r.steps[1].rotation_rad - r.steps[0].rotation_rad);
+    ASSERT_TRUE(c.defined);
+    EXPECT_LT(c.from_fan_axis_m, c.from_object_m);
+    EXPECT_GT(c.from_object_m, 0.5 * o.diameter_m);  // not a turn about the sphere itself
+  }
+  const ih::InHandOutcome big = ih::run_inhand(h, {0.100, 0.100});
+  ASSERT_FALSE(big.grasped());
+  EXPECT_EQ(big.no_grasp.search.on_pads, 0) << big.no_grasp.message();
 }
 
 // The sweep's in-hand metrics (optimize/objective/design_metrics.hpp) are the simulation's own
 // figures in the labelled units: travel = the palm fraction the grasp held to, rotation in
-// degrees, translation in mm; no grasp (the built-in hand) is travel 0 and no rotation.
+// degrees, translation in mm; no grasp (the thumb along the fingers) is travel 0 and no rotation.
 TEST(InHand, SweepMetricsAreTheSimulationsFigures) {
   namespace opt = foldhand::optimize;
   std::vector<opt::MetricSpec> m(3);
@@ -339,7 +414,7 @@ TEST(InHand, SweepMetricsAreTheSimulationsFigures) {
   EXPECT_GT(v[0], 0.0);
   EXPECT_DOUBLE_EQ(v[1], r.rotation_rad * 180.0 / M_PI);
   EXPECT_DOUBLE_EQ(v[2], r.translation_norm_m * 1e3);
-  const auto none = opt::evaluate_metrics(foldhand::model::default_hand(), m, {});
+  const auto none = opt::evaluate_metrics(along_hand(), m, {});
   EXPECT_EQ(none[0], 0.0);
   EXPECT_FALSE(std::isfinite(none[1]));
   EXPECT_FALSE(std::isfinite(none[2]));

@@ -61,14 +61,20 @@ TEST(ForwardKinematics, IndexFrameAbductionMovesAwayFromMiddle) {
 }
 
 TEST(ForwardKinematics, ThumbOpposition) {
-  // Thumb mount (22, 40, 14) mm, rpy (0, −60°, 0), phalanges 40 + 32 + 28 = 100 mm.
+  // Thumb mount (17, 38, 6) mm, rpy (55°, 0, −170°) (R = Rz(yaw)·Ry(pitch)·Rx(roll)), phalanges
+  // 40 + 32 + 28 = 100 mm. Straight, it points along R·y = (−cos 55° sin(−170°),
+  // cos 55° cos(−170°), sin 55°): out of the palm (+z) and back towards the wrist (−y).
   const FingerChain c = chain("thumb");
+  const double ca = std::cos(55 * kDeg), sa = std::sin(55 * kDeg);
+  const double cy = std::cos(-170 * kDeg), sy = std::sin(-170 * kDeg);
   const double straight[5] = {0, 0, 0, 0, 0};
-  expect_mm(fingertip_position(c, straight), 22, 140, 14);
-  // θ1 = 90°: the thumb points along its local z = Ry(−60°)·z = (−sin 60°, 0, cos 60°).
+  expect_mm(fingertip_position(c, straight), 17 - 100 * ca * sy, 38 + 100 * ca * cy, 6 + 100 * sa);
+  // θ1 = 90°: it points along its local z = R·z = (sin 55° sin(−170°), −sin 55° cos(−170°),
+  // cos 55°): towards the fingers (+y) and palmar (+z), the opposition the old mount lacked.
   const double flexed[5] = {0, 0, 90 * kDeg, 0, 0};
-  expect_mm(fingertip_position(c, flexed), 22 - 100 * std::sin(60 * kDeg), 40,
-            14 + 100 * std::cos(60 * kDeg));
+  const Eigen::Vector3d tip = fingertip_position(c, flexed);
+  expect_mm(tip, 17 + 100 * sa * sy, 38 - 100 * sa * cy, 6 + 100 * ca);
+  EXPECT_GT(tip.y(), 0.038 + 0.08);
 }
 
 TEST(ForwardKinematics, ContactCandidatesOnThePalmarFace) {

@@ -225,11 +225,13 @@ TEST(KillAndResume, StudyPaper) {
   const fs::path d = scratch("study");
   const std::string hand =
       foldhand::testing::write_variant(foldhand::testing::variant_three_fingers(), "rel_study");
-  // The study writes DIR.partial and swaps it in: both must be whole after every kill.
+  // The study writes DIR.partial and swaps it in: both must be whole after every kill. 6 kills:
+  // since 0.4 the in-hand section grasps on this hand (its thumb opposes) and takes 4 of the
+  // run's 5 s, so most kills land in it and each resumed run repeats it; 20 kills took 195 s.
   kill_and_resume(
       "study paper",
       {"study", "paper", "--quick", "--samples", "2048", "--grasp-samples", "4096", "--hand", hand},
-      {}, d, 23);
+      {}, d, 23, 6);
   fs::remove_all(d);
 }
 

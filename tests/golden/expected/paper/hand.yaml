@@ -93,8 +93,8 @@ fingers:
   - name: thumb
     frame: thumb
     mount:
-      position_mm: [22, 40, 14]
-      rpy_deg: [0, -60, 0]
+      position_mm: [17, 38, 6]
+      rpy_deg: [55, 0, -170]
     base:
       axis: [0, 0, 1]
       min_deg: -18

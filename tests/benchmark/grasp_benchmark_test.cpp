@@ -59,53 +59,56 @@ fs::path temp_dir(const std::string& tag) {
   return p;
 }
 
-// A 75 mm, 24 g sphere in a four-finger power grasp (thumb, index, middle, ring) of the tripod-
-// thumb hand, palm adducted, lifted and then held with gravity only (no shaking): it goes up with
-// the hand (world height = the lift, within 5 mm) and moves less than the visible-motion threshold
-// in the hand in every stage; the run's scene file loads in MuJoCo with its start keyframe.
+// A 75 mm, 24 g sphere in a four-finger power grasp (thumb, index, middle, ring), palm adducted,
+// lifted and then held with gravity only (no shaking), on the built-in hand and on the tripod-
+// thumb example: it goes up with the hand (world height = the lift, within 5 mm) and moves less
+// than the visible-motion threshold in the hand in every stage; the run's scene file loads in
+// MuJoCo with its start keyframe.
 TEST(GraspBenchmark, GraspedSphereStaysPutUnderGravity) {
-  const model::Hand hand = tripod_hand();
-  bm::GraspBenchmarkOptions o = quick({sphere(75, 24)}, {{0, 1, 2, 3}});
-  o.protocol.shake_amplitude_rad = 0;  // gravity only: stages 2 and 3 are holds
-  o.keep_traces = true;
-  const bm::GraspBenchmarkResult r = bm::run_grasp_benchmark(hand, o);
-  const bm::BenchmarkCell& u = cell(r, PalmMode::kAdducted);
-  ASSERT_TRUE(u.not_applicable.empty()) << u.not_applicable;
-  ASSERT_EQ(u.runs.size(), 1u);
-  const bm::RunResult& run = u.runs[0];
-  EXPECT_NEAR(run.object_rise_stage1_mm, o.protocol.lift_m * 1e3, 5.0);
-  for (const auto& s : run.stages) {
-    EXPECT_FALSE(s.fell) << s.name << ": " << s.reason;
-    EXPECT_LT(s.max_displacement_mm, o.thresholds.visible_mm) << s.name;
-    EXPECT_EQ(s.score, 2) << s.name << ": " << s.reason;
-  }
-  EXPECT_EQ(run.total, 6);
-  ASSERT_FALSE(run.trace.empty());
-  double worst = 0;
-  for (const auto& tp : run.trace) worst = std::max(worst, tp.displacement_mm);
-  EXPECT_LT(worst, o.thresholds.visible_mm);
+  for (const model::Hand& hand : {model::default_hand(), tripod_hand()}) {
+    SCOPED_TRACE(hand.name);
+    bm::GraspBenchmarkOptions o = quick({sphere(75, 24)}, {{0, 1, 2, 3}});
+    o.protocol.shake_amplitude_rad = 0;  // gravity only: stages 2 and 3 are holds
+    o.keep_traces = true;
+    const bm::GraspBenchmarkResult r = bm::run_grasp_benchmark(hand, o);
+    const bm::BenchmarkCell& u = cell(r, PalmMode::kAdducted);
+    ASSERT_TRUE(u.not_applicable.empty()) << u.not_applicable;
+    ASSERT_EQ(u.runs.size(), 1u);
+    const bm::RunResult& run = u.runs[0];
+    EXPECT_NEAR(run.object_rise_stage1_mm, o.protocol.lift_m * 1e3, 5.0);
+    for (const auto& s : run.stages) {
+      EXPECT_FALSE(s.fell) << s.name << ": " << s.reason;
+      EXPECT_LT(s.max_displacement_mm, o.thresholds.visible_mm) << s.name;
+      EXPECT_EQ(s.score, 2) << s.name << ": " << s.reason;
+    }
+    EXPECT_EQ(run.total, 6);
+    ASSERT_FALSE(run.trace.empty());
+    double worst = 0;
+    for (const auto& tp : run.trace) worst = std::max(worst, tp.displacement_mm);
+    EXPECT_LT(worst, o.thresholds.visible_mm);
 
-  // The scene file is MuJoCo-loadable and its keyframe puts the object where the run started.
-  const fs::path dir = temp_dir("scene");
-  fs::create_directories(dir);
-  const std::string path = (dir / "scene.xml").string();
-  { std::ofstream(path) << run.scene_xml; }
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-  ASSERT_TRUE(m) << err;
-  EXPECT_EQ(m->nkey, 1);
-  const int obj = mj_name2id(m, mjOBJ_JOINT, "object_free");
-  ASSERT_GE(obj, 0);
-  EXPECT_NEAR(m->key_qpos[m->jnt_qposadr[obj] + 2], 0.0375 + 5e-4, 1e-9);  // on the table
-  mj_deleteModel(m);
-  fs::remove_all(dir);
+    // The scene file is MuJoCo-loadable and its keyframe puts the object where the run started.
+    const fs::path dir = temp_dir("scene");
+    fs::create_directories(dir);
+    const std::string path = (dir / "scene.xml").string();
+    { std::ofstream(path) << run.scene_xml; }
+    char err[1000] = "";
+    mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+    ASSERT_TRUE(m) << err;
+    EXPECT_EQ(m->nkey, 1);
+    const int obj = mj_name2id(m, mjOBJ_JOINT, "object_free");
+    ASSERT_GE(obj, 0);
+    EXPECT_NEAR(m->key_qpos[m->jnt_qposadr[obj] + 2], 0.0375 + 5e-4, 1e-9);  // on the table
+    mj_deleteModel(m);
+    fs::remove_all(dir);
+  }
 }
 
 // One finger cannot hold a 100 mm, 100 g sphere: the thumb alone closes on it, the hand lifts
 // and the object stays on the table (world height within 20 mm of its start): stage 1 scores 0 as
 // a drop, and the later stages 0.
 TEST(GraspBenchmark, OneFingerGraspDrops) {
-  const model::Hand hand = tripod_hand();
+  const model::Hand hand = model::default_hand();
   const bm::GraspBenchmarkResult r =
       bm::run_grasp_benchmark(hand, quick({sphere(100, 100)}, {{0}}));
   for (PalmMode p : {PalmMode::kAdducted, PalmMode::kFolding}) {

@@ -1,5 +1,9 @@
 // In-hand rotation, Sec. III.C and Table III: the three spheres simulated through the palm's travel
 // (model/inhand/), beside the paper's rotation and translation, and its trend with object size.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
 #include "model/inhand/inhand_applicability.hpp"
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
@@ -47,6 +51,11 @@ Json simulate(const StudyContext& ctx) {
                   {"from_fan_axis_mm", c.from_fan_axis_m * 1e3},
                   {"object_from_fan_axis_mm", a.center_m.head<2>().norm() * 1e3}};
     }
+    Json path = Json::array();  // the palm steps the grasp held, for the trend at a common step
+    for (const auto& st : r.steps)
+      path.push_back({{"palm_fraction", st.palm_fraction},
+                      {"rotation_deg", st.rotation_rad * kRadToDeg},
+                      {"translation_mm", st.translation_norm_m * 1e3}});
     j.push_back(
         {{"object", r.name},
          {"diameter_mm", r.object.diameter_m * 1e3},
@@ -59,6 +68,7 @@ Json simulate(const StudyContext& ctx) {
          {"paper_rotation_deg", r.paper_rotation_rad * kRadToDeg},
          {"paper_translation_mm", r.paper_translation_m * 1e3},
          {"rotation_centre", centre},
+         {"path", path},
          {"paper_rotation_radius_mm",
           model::inhand::rotation_radius_m(r.paper_rotation_rad, r.paper_translation_m) * 1e3},
          {"note", r.note}});
@@ -121,9 +131,49 @@ void render_trend(const Json& j, ReportDocument& doc, Json& results) {
     render_mechanism(j, doc);
     return;
   }
-  doc.paragraph(
+  // Not every run reached the end: the trend among the grasped objects at the furthest palm step
+  // all of them held, which is as far as their figures are comparable.
+  std::vector<const Json*> held;
+  for (const auto& r : j)
+    if (r["simulated"].get<bool>() && r.contains("path") && r["path"].size() >= 2)
+      held.push_back(&r);
+  std::string text =
       "Not every object could be simulated to the end on this hand (see the notes), so Table "
-      "III's trend (rotation falls and translation grows with size) is not checked here.");
+      "III's trend (rotation falls and translation grows with size) is not checked over the "
+      "whole travel.";
+  if (held.size() >= 2) {
+    size_t common = SIZE_MAX;
+    for (const Json* r : held) common = std::min(common, (*r)["path"].size() - 1);
+    bool falls = true, grows = true;
+    std::string figures;
+    for (size_t i = 0; i < held.size(); ++i) {
+      const Json& at = (*held[i])["path"][common];
+      if (i > 0) {
+        const Json& prev = (*held[i - 1])["path"][common];
+        falls = falls && std::abs(at["rotation_deg"].get<double>()) <
+                             std::abs(prev["rotation_deg"].get<double>());
+        grows = grows && at["translation_mm"].get<double>() > prev["translation_mm"].get<double>();
+        figures += "; ";
+      }
+      figures +=
+          io::fmt("%.0f mm: %.1f° / %.2f mm", (*held[i])["diameter_mm"].get<double>(),
+                  std::abs(at["rotation_deg"].get<double>()), at["translation_mm"].get<double>());
+    }
+    const double fraction = (*held[0])["path"][common]["palm_fraction"].get<double>();
+    text += io::fmt(
+        " Among the %d grasped objects, at palm fraction %.2f (the furthest step all of them "
+        "held): ",
+        static_cast<int>(held.size()), fraction);
+    text += figures + ". Rotation falls with size — **" + (falls ? "holds" : "does not hold") +
+            "**; translation grows — **" + (grows ? "holds" : "does not hold") + "** (" +
+            std::to_string(j.size() - held.size()) + " of " + std::to_string(j.size()) +
+            " objects not compared).";
+    results["inhand_partial_trend"] = {{"palm_fraction", fraction},
+                                       {"objects", held.size()},
+                                       {"rotation_falls_with_size", falls},
+                                       {"translation_grows_with_size", grows}};
+  }
+  doc.paragraph(text);
   render_mechanism(j, doc);
 }
 

@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +96,31 @@ TEST(PaperStudy, InHandSectionPlotsTheSimulatedSpheres) {
   const auto j = nlohmann::json::parse(slurp(d / "results.json"));
   ASSERT_EQ(j["inhand"].size(), 3u);
   EXPECT_TRUE(j["inhand"][0]["simulated"].get<bool>());  // the 65 mm sphere is grasped
+  // Not every run reaches the end here, so the trend is judged at the furthest step every
+  // grasped object held: recomputed from the rows' own paths (the second route), and the turn
+  // centre is reported for each grasped row.
+  std::vector<nlohmann::json> held;
+  for (const auto& r : j["inhand"])
+    if (r["simulated"].get<bool>()) {
+      held.push_back(r);
+      EXPECT_FALSE(r["rotation_centre"].is_null()) << r["object"];
+    }
+  ASSERT_GE(held.size(), 2u);
+  size_t common = SIZE_MAX;
+  for (const auto& r : held) common = std::min(common, r["path"].size() - 1);
+  const auto& trend = j["inhand_partial_trend"];
+  EXPECT_EQ(trend["objects"].get<size_t>(), held.size());
+  EXPECT_EQ(trend["palm_fraction"], held[0]["path"][common]["palm_fraction"]);
+  bool falls = true, grows = true;
+  for (size_t i = 1; i < held.size(); ++i) {
+    const auto &a = held[i - 1]["path"][common], &b = held[i]["path"][common];
+    falls = falls &&
+            std::abs(b["rotation_deg"].get<double>()) < std::abs(a["rotation_deg"].get<double>());
+    grows = grows && b["translation_mm"].get<double>() > a["translation_mm"].get<double>();
+  }
+  EXPECT_EQ(trend["rotation_falls_with_size"].get<bool>(), falls);
+  EXPECT_EQ(trend["translation_grows_with_size"].get<bool>(), grows);
+  EXPECT_NE(slurp(d / "report.md").find("the furthest step all of them held"), std::string::npos);
   fs::remove(d / "inhand.png");
   const CliRun b = run_cli(cmd);
   ASSERT_EQ(b.status, 0) << b.out;

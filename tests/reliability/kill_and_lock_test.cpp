@@ -22,6 +22,7 @@
 #include <regex>
 #include <thread>
 
+#include "model/hand/hand_yaml.hpp"
 #include "model/io/output_lock.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/variant_hands.hpp"
@@ -223,15 +224,22 @@ TEST(KillAndResume, StudySweep) {
 
 TEST(KillAndResume, StudyPaper) {
   const fs::path d = scratch("study");
-  const std::string hand =
-      foldhand::testing::write_variant(foldhand::testing::variant_three_fingers(), "rel_study");
-  // The study writes DIR.partial and swaps it in: both must be whole after every kill. 6 kills:
-  // since 0.4 the in-hand section grasps on this hand (its thumb opposes) and takes 4 of the
-  // run's 5 s, so most kills land in it and each resumed run repeats it; 20 kills took 195 s.
+  // Thumb, index and middle with the thumb along the fingers (examples/hands/
+  // thumb_along_fingers.yaml): every section runs and the in-hand one refuses at once (no tripod),
+  // so the seeded kills spread over all the sections. With the built-in opposing thumb the
+  // in-hand step takes 4 of the run's 5 s: most kills landed in it and every resumed run repeated
+  // it (20 kills: 195 s).
+  foldhand::model::Hand h = foldhand::testing::variant_three_fingers();
+  h.fingers[0].mount = foldhand::model::load_hand_file(std::string(FOLDHAND_SOURCE_DIR) +
+                                                       "/examples/hands/thumb_along_fingers.yaml")
+                           .fingers[0]
+                           .mount;
+  const std::string hand = foldhand::testing::write_variant(h, "rel_study");
+  // The study writes DIR.partial and swaps it in: both must be whole after every kill.
   kill_and_resume(
       "study paper",
       {"study", "paper", "--quick", "--samples", "2048", "--grasp-samples", "4096", "--hand", hand},
-      {}, d, 23, 6);
+      {}, d, 23);
   fs::remove_all(d);
 }
 

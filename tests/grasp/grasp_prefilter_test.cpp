@@ -199,11 +199,6 @@ TEST(GraspReachFilter, SameHullsAsQhullOnEveryCandidate) {
     Hand hand;
     std::vector<int> fingers;
   };
-  // Grasps are rare (≈ 1 % of postures) on the hand whose thumb points along the fingers (the
-  // built-in hand until 0.3), where the estimator pays; the built-in thumb opposes and grasps
-  // are common.
-  const Hand along =
-      load_hand_file(std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/thumb_along_fingers.yaml");
   const std::vector<Case> cases = {{default_hand(), {0, 1, 2, 3, 4}},
                                    {default_hand(), {0, 1}},
                                    {foldhand::testing::variant_three_phalanges(), {0, 1, 2}},

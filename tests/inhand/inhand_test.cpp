@@ -95,7 +95,7 @@ TEST(InHand, RejectsBadInput) {
   EXPECT_THROW(ih::simulate_inhand(h, {0.065, 0.011}, o), std::invalid_argument);
 }
 
-// On the built-in hand and the opposed-thumb example no tripod fingertip grasp exists
+// On the thumb-along-the-fingers and opposed-thumb examples no tripod fingertip grasp exists
 // (model/inhand/README.md: the thumb never faces index and middle), so the search must refuse,
 // and its message must count what each criterion kept: the grid is 2 sphere placements for each
 // of grasp_grid_thumb thumb postures × grasp_grid_fingers² index/middle postures, and every

@@ -200,6 +200,11 @@ foldhand_library(foldhand_studies studies foldhand_model foldhand_optimize foldh
 # other command it executes foldhand-full (cli/main.cpp). A command is light only with its parent
 # and children.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+# The command files read options and hand the work to the libraries (compiled at the build type's
+# level); CLI11 2.1 is header-only, and its inline code is compiled again in each of them: -O1 in
+# Release keeps the build shorter (the same results: no -ffast-math, so no -O level changes the
+# arithmetic).
+set_source_files_properties(${cli_srcs} PROPERTIES COMPILE_OPTIONS $<$<CONFIG:Release>:-O1>)
 set(FOLDHAND_LIGHT_COMMANDS firmware grasp hand hand_export hand_plot palm quality springs table1
   version workspace)
 set(cli_light_srcs "")

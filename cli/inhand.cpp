@@ -128,8 +128,9 @@ void run(const InHandCliOptions& o) {
     throw InputError("", 0, "--diameter-mm", e.what());
   }
   // No grasp of this sphere on this hand: exit 2 with the search's counts, criterion by
-  // criterion, and how each candidate tried in stage G lost the object; nothing is written.
-  if (!outcome.grasped()) throw InputError("", 0, "--diameter-mm", outcome.no_grasp.message());
+  // criterion, and how each candidate tried in stage G lost the object; nothing is written. It
+  // names the hand, not an option: every option was valid.
+  if (!outcome.grasped()) throw InputError(in.source + ": " + outcome.no_grasp.message());
   const ih::InHandResult& r = *outcome.result;
   if (r.steps.empty())  // lost while lifting (stage G): the weight is beyond the grasp
     throw InputError("", 0, "--mass-g",

@@ -260,6 +260,8 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
     return d * d;
   };
   int n_total = 0, n_reach = 0, n_palm = 0, n_pad = 0, n_servo = 0, n_balance = 0;
+  double nearest_cos = -2;  // below any cosine: no placement cleared the palm
+  int nearest_finger = -1;
   std::vector<GraspCandidate> out;
   grasp::FeasibilityOptions fo;
   fo.friction_mu = P.mu;
@@ -302,13 +304,16 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
           ++n_palm;
           std::array<Eigen::Vector3d, kF> u;
           bool on_pad = true;
-          double facing = 0;
+          double facing = 0, worst_cos = 2;
+          int worst = 0;
           for (int i = 0; i < kF; ++i) {
             u[i] = (o - t[i]).normalized();  // inward normal at the contact
             const double cf = n[i].dot(u[i]);
             on_pad = on_pad && cf >= cos_pad;
             facing += (1 - cf) * (1 - cf);
+            if (cf < worst_cos) worst_cos = cf, worst = i;
           }
+          if (worst_cos > nearest_cos) nearest_cos = worst_cos, nearest_finger = worst;
           if (!on_pad) continue;
           ++n_pad;
           double exc = 0;
@@ -333,8 +338,19 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
             [](const GraspCandidate& a, const GraspCandidate& b) { return a.score < b.score; });
   GraspSearch search;
   search.candidates = std::move(out);
-  search.counts = {n_total, n_reach, n_palm, n_pad, n_servo, n_balance, opt.pad_half_angle_deg,
-                   P.mu};
+  GraspSearchCounts& counts = search.counts;
+  counts.placements = n_total;
+  counts.touching = n_reach;
+  counts.clear_palm = n_palm;
+  counts.on_pads = n_pad;
+  counts.servo_margin = n_servo;
+  counts.balanced = n_balance;
+  counts.pad_half_angle_deg = opt.pad_half_angle_deg;
+  counts.friction_mu = P.mu;
+  if (nearest_finger >= 0) {
+    counts.nearest_pad_angle_deg = std::acos(std::clamp(nearest_cos, -1.0, 1.0)) / kDeg;
+    counts.nearest_pad_finger = fingers[nearest_finger].chain.name;
+  }
   return search;
 }
 

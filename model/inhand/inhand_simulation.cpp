@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/inhand/inhand_driver.hpp"
+#include "model/io/text_format.hpp"
 #include "model/util/parallel_for.hpp"
 
 namespace foldhand::model::inhand {
@@ -16,8 +17,12 @@ std::string GraspSearchCounts::summary() const {
   return std::to_string(placements) + " candidate placements, " + std::to_string(touching) +
          " touch the sphere with all three pads, " + std::to_string(clear_palm) +
          " clear the palm, " + std::to_string(on_pads) + " touch within " +
-         std::to_string(static_cast<int>(pad_half_angle_deg)) + " deg of the pad normals, " +
-         std::to_string(servo_margin) + " leave the thumb servo its margin, " +
+         std::to_string(static_cast<int>(pad_half_angle_deg)) + " deg of the pad normals" +
+         (on_pads == 0 && nearest_pad_angle_deg >= 0
+              ? " (the nearest has the " + nearest_pad_finger + "'s contact " +
+                    io::fmt("%.1f", nearest_pad_angle_deg) + " deg off its pad normal)"
+              : std::string()) +
+         ", " + std::to_string(servo_margin) + " leave the thumb servo its margin, " +
          std::to_string(balanced) + " are balanced within the friction cones (mu " +
          std::to_string(friction_mu).substr(0, 4) + ")";
 }

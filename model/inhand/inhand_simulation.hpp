@@ -208,7 +208,12 @@ struct GraspSearchCounts {
   int balanced = 0;      // balanced within the friction cones: the candidates for stage G
   double pad_half_angle_deg = 0;
   double friction_mu = 0;
-  std::string summary() const;  // "864 candidate placements, 648 touch … (mu 0.80)"
+  // Over the placements that clear the palm, the smallest worst angle between a contact's inward
+  // normal and its pad normal: how far the nearest placement is from the pad criterion (negative
+  // when none clears the palm).
+  double nearest_pad_angle_deg = -1;
+  std::string nearest_pad_finger;  // the finger of that worst contact
+  std::string summary() const;     // "864 candidate placements, 648 touch … (mu 0.80)"
 };
 
 // "No grasp": an outcome of the model on this hand and sphere, not an input error. Either no

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <regex>
 #include <set>
 #include <string>
@@ -15,6 +16,7 @@
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/inhand/state_view.hpp"
 #include "model/statics/dorsal_spring.hpp"
+#include "tests/inhand/no_grasp_counts.hpp"
 
 namespace ih = foldhand::model::inhand;
 
@@ -146,10 +148,7 @@ TEST(InHandParts, NoGraspIsAnOutcomeWithItsCounts) {
   // The sentence states each count beside its criterion.
   const std::string m = o.no_grasp.message();
   EXPECT_EQ(m.rfind("no tripod fingertip grasp of a 65", 0), 0u) << m;
-  const std::regex counts(
-      "([0-9]+) candidate placements, ([0-9]+) touch the sphere with all three pads, ([0-9]+) "
-      "clear the palm, ([0-9]+) touch within ([0-9]+) deg of the pad normals, ([0-9]+) leave the "
-      "thumb servo its margin, ([0-9]+) are balanced within the friction cones");
+  const std::regex& counts = foldhand::testing::no_grasp_counts();
   std::smatch mc;
   ASSERT_TRUE(std::regex_search(m, mc, counts)) << m;
   const int stated[] = {std::stoi(mc[1]), std::stoi(mc[2]), std::stoi(mc[3]),
@@ -164,6 +163,49 @@ TEST(InHandParts, NoGraspIsAnOutcomeWithItsCounts) {
   }
   // Bad input is still refused as such.
   EXPECT_THROW(ih::run_inhand(h, {0.0, 0.011}, opt), std::invalid_argument);
+}
+
+// When no placement touches within the pad half-angle, the search says how far the nearest one
+// is: its worst contact's angle to its pad normal, which is then the criterion's threshold. The
+// placements do not depend on the half-angle, so a half-angle just above that angle lets at least
+// one through and one just below lets none; the sentence states the angle. The 100 mm sphere on
+// the built-in hand (Table III, no grasp there: model/inhand/README.md).
+TEST(InHandParts, NearestPadAngleIsThePadCriterionsThreshold) {
+  const foldhand::model::Hand h = foldhand::model::default_hand();
+  ih::InHandOptions opt;
+  const ih::InHandOutcome o = ih::run_inhand(h, {0.100, 0.100}, opt);
+  ASSERT_FALSE(o.grasped());
+  const ih::GraspSearchCounts& c = o.no_grasp.search;
+  ASSERT_GT(c.clear_palm, 0);
+  ASSERT_EQ(c.on_pads, 0);
+  const double a = c.nearest_pad_angle_deg;
+  ASSERT_GT(a, opt.pad_half_angle_deg);
+  ASSERT_LT(a, 90.0);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", a);
+  EXPECT_NE(c.nearest_pad_finger, "");
+  EXPECT_NE(
+      o.no_grasp.message().find("the nearest has the " + c.nearest_pad_finger + "'s contact " +
+                                std::string(text) + " deg off its pad normal"),
+      std::string::npos)
+      << o.no_grasp.message();
+  // Just below and just above: only the on-pads count and what follows it move. The stage G
+  // budget is kept small: a candidate let through need not be simulated for this.
+  opt.solve_budget = 100;
+  for (const double da : {-0.01, 0.01}) {
+    opt.pad_half_angle_deg = a + da;
+    const ih::InHandOutcome p = ih::run_inhand(h, {0.100, 0.100}, opt);
+    const ih::GraspSearchCounts& q = p.no_grasp.search;
+    ASSERT_FALSE(p.grasped()) << da;
+    EXPECT_EQ(q.placements, c.placements);
+    EXPECT_EQ(q.clear_palm, c.clear_palm);
+    EXPECT_DOUBLE_EQ(q.nearest_pad_angle_deg, a);
+    EXPECT_EQ(q.nearest_pad_finger, c.nearest_pad_finger);
+    if (da < 0)
+      EXPECT_EQ(q.on_pads, 0);
+    else
+      EXPECT_GE(q.on_pads, 1);
+  }
 }
 
 // Candidates that exist but are lost in stage G: one reason per candidate tried (here every one

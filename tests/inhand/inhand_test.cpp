@@ -23,6 +23,7 @@
 #include "model/kinematics/forward_kinematics.hpp"
 #include "model/statics/dorsal_spring.hpp"
 #include "optimize/objective/design_metrics.hpp"
+#include "tests/inhand/no_grasp_counts.hpp"
 #include "tests/support/cli_run.hpp"
 
 namespace ih = foldhand::model::inhand;
@@ -105,10 +106,7 @@ TEST(InHand, RejectsBadInput) {
 TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
   const ih::InHandOptions opt;
   const long grid = 2L * opt.grasp_grid_thumb * opt.grasp_grid_fingers * opt.grasp_grid_fingers;
-  const std::regex counts(
-      "([0-9]+) candidate placements, ([0-9]+) touch the sphere with all three pads, ([0-9]+) "
-      "clear the palm, ([0-9]+) touch within ([0-9]+) deg of the pad normals, ([0-9]+) leave the "
-      "thumb servo its margin, ([0-9]+) are balanced within the friction cones");
+  const std::regex& counts = foldhand::testing::no_grasp_counts();
   for (const Hand& h : {along_hand(), opposed_hand()}) {
     std::string m;
     try {
@@ -432,7 +430,10 @@ TEST(InHand, CliJsonAndBadInput) {
   r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kOpposed + " --out " + file);
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_FALSE(std::ifstream(file).good());
-  EXPECT_NE(r.out.find("grasp"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("foldhand: error: " + kOpposed + ": no tripod fingertip grasp"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("--diameter-mm"), std::string::npos) << r.out;  // no option is at fault
   // With a grasp (the tripod example) the JSON carries the documented keys.
   r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file);
   ASSERT_EQ(r.status, 0) << r.out;

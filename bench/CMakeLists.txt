@@ -8,3 +8,8 @@ foreach(src ${bench_srcs})
     foldhand_calibrate foldhand_model benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE FOLDHAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# bench_kdl times the fingertip and its Jacobian beside Orocos KDL, the kinematics library of ROS
+# (issue 18, aim 2): Debian's liborocos-kdl-dev, linked by this program only.
+find_package(orocos_kdl REQUIRED)
+target_include_directories(bench_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(bench_kdl PRIVATE ${orocos_kdl_LIBRARIES})

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "calibrate/models.hpp"
 #include "model/io/atomic_file.hpp"
@@ -118,11 +119,17 @@ std::string report_markdown(const CalibrationRun& run, bool plots) {
   return md.str();
 }
 
-void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
+namespace {
+
+void require_gnuplot() {
   if (!gnuplot_available())
     throw std::runtime_error(
         "gnuplot not found on PATH: plots need gnuplot with the pngcairo terminal (Debian: apt "
         "install gnuplot); omit --report to fit without plots");
+}
+
+// Sensor k's figure as a gnuplot job: its data, its script and its PNG path in `dir`.
+io::PngJob sensor_plot_job(const CalibrationRun& run, size_t k, const std::string& dir) {
   const SensorCalibration& c = run.set.sensors[k];
   const SensorSeries& s = run.series[k];
   // Every sample of a long log, thinned to one a pixel cell per series (the picture is the same;
@@ -185,24 +192,38 @@ void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
      << "  '' using 1:($3<0?$2:1/0) with points pt 6 ps 0.3 lc rgb 'red' title 'unloading', \\\n"
      << "  0 with lines lc rgb 'black' notitle\n"
      << "unset multiplot\n";
-  io::make_directories(dir);
   const std::string target = (std::filesystem::path(dir) / (safe_name(c.sensor) + ".png")).string();
+  return {target,
+          gp.str(),
+          {{"load.dat", load.str()},
+           {"unload.dat", unload.str()},
+           {"sat.dat", sat.str()},
+           {"res.dat", res.str()},
+           {"fit.dat", curve.str()}},
+          1100,
+          900};
+}
+
+}  // namespace
+
+void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
+  require_gnuplot();
+  io::make_directories(dir);
   try {
-    io::render_png(target, gp.str(),
-                   {{"load.dat", load.str()},
-                    {"unload.dat", unload.str()},
-                    {"sat.dat", sat.str()},
-                    {"res.dat", res.str()},
-                    {"fit.dat", curve.str()}},
-                   1100, 900);
+    io::render_pngs({sensor_plot_job(run, k, dir)});
   } catch (const std::exception& e) {
-    throw std::runtime_error("sensor '" + c.sensor + "': " + e.what());
+    throw std::runtime_error("sensor '" + run.set.sensors[k].sensor + "': " + e.what());
   }
 }
 
 void write_report(const CalibrationRun& run, const std::string& dir) {
+  require_gnuplot();
   io::make_directories(dir);
-  for (size_t k = 0; k < run.set.sensors.size(); ++k) plot_sensor(run, k, dir);
+  // Every sensor's figure in one gnuplot process (io::render_pngs: the same PNGs, gnuplot's
+  // start-up paid once); its error names the first PNG not drawn, which names the sensor.
+  std::vector<io::PngJob> jobs;
+  for (size_t k = 0; k < run.set.sensors.size(); ++k) jobs.push_back(sensor_plot_job(run, k, dir));
+  io::render_pngs(jobs);
   io::write_file_atomic(dir + "/report.md", report_markdown(run, true));
 }
 

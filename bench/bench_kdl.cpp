@@ -13,10 +13,10 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "bench/chain_postures.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/kinematics/analytic_jacobian.hpp"
 #include "model/kinematics/finger_chain.hpp"
@@ -47,15 +47,6 @@ KDL::Chain kdl_chain(const FingerChain& c) {
   return ch;
 }
 
-// bench_model's postures: every slot uniform in [0, 1.5) rad from one seed.
-std::vector<double> postures() {
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0, 1.5);
-  std::vector<double> q(static_cast<size_t>(kN * kMaxDofs));
-  for (double& v : q) v = u(rng);
-  return q;
-}
-
 struct Case {
   FingerChain chain;
   KDL::Chain kdl;
@@ -66,7 +57,7 @@ struct Case {
 
 Case make_case(const char* finger) {
   const Hand h = default_hand();
-  Case k{make_finger_chain(h, h.finger_index(finger)), {}, {}, postures()};
+  Case k{make_finger_chain(h, h.finger_index(finger)), {}, {}, foldhand::bench::chain_postures(kN)};
   k.kdl = kdl_chain(k.chain);
   const int dofs = k.chain.dofs();
   KDL::ChainFkSolverPos_recursive fk(k.kdl);

@@ -2,8 +2,7 @@
 // the palm equilibrium (dense SQP beside Ipopt).
 #include <benchmark/benchmark.h>
 
-#include <random>
-
+#include "bench/chain_postures.hpp"
 #include "model/geometry/convex_hull_3d.hpp"
 #include "model/geometry/hull_prefilter.hpp"
 #include "model/geometry/voxel_volume.hpp"
@@ -22,20 +21,11 @@ using namespace foldhand::model;
 
 namespace {
 
-std::vector<double> random_postures(const FingerChain& c, int n) {
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0, 1.5);
-  std::vector<double> q(static_cast<size_t>(n * kMaxDofs));
-  for (double& v : q) v = u(rng);
-  (void)c;
-  return q;
-}
-
 void chain_double(benchmark::State& state, const char* finger) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 4096;
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   for (auto _ : state) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_position(c, &q[i * kMaxDofs]));
   }
@@ -49,7 +39,7 @@ void chain_batch(benchmark::State& state, const char* finger) {
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 4096;
   static_assert(kPostureStride == kMaxDofs);
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   std::vector<Eigen::Vector3d> out(kN);
   for (auto _ : state) {
     fingertip_positions(c, q.data(), kN, out.data());
@@ -63,7 +53,7 @@ void chain_pose_double(benchmark::State& state, const char* finger) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 1024;
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   for (auto _ : state) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(finger_pose(c, &q[i * kMaxDofs]));
   }
@@ -76,7 +66,7 @@ void chain_pose_batch(benchmark::State& state, const char* finger) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 1024, kBatch = 32;
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   std::vector<double> a(kBatch * kPoseAngles, 0.0), s(a.size()), co(a.size());
   for (auto _ : state) {
     for (int i0 = 0; i0 < kN; i0 += kBatch) {
@@ -96,7 +86,7 @@ void chain_jet(benchmark::State& state, const char* finger) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 1024;
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   for (auto _ : state) {
     for (int i = 0; i < kN; ++i) benchmark::DoNotOptimize(fingertip_jacobian(c, &q[i * kMaxDofs]));
   }
@@ -108,7 +98,7 @@ void chain_analytic(benchmark::State& state, const char* finger) {
   const Hand h = default_hand();
   const FingerChain c = make_finger_chain(h, h.finger_index(finger));
   constexpr int kN = 1024;
-  const auto q = random_postures(c, kN);
+  const auto q = foldhand::bench::chain_postures(kN);
   for (auto _ : state) {
     for (int i = 0; i < kN; ++i)
       benchmark::DoNotOptimize(fingertip_jacobian_analytic(c, &q[i * kMaxDofs]));

@@ -8,6 +8,8 @@
 // difference above 1e-12 m (or m/rad) ends the benchmark with an error instead of a figure.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>

@@ -206,16 +206,6 @@ io::PngJob sensor_plot_job(const CalibrationRun& run, size_t k, const std::strin
 
 }  // namespace
 
-void plot_sensor(const CalibrationRun& run, size_t k, const std::string& dir) {
-  require_gnuplot();
-  io::make_directories(dir);
-  try {
-    io::render_pngs({sensor_plot_job(run, k, dir)});
-  } catch (const std::exception& e) {
-    throw std::runtime_error("sensor '" + run.set.sensors[k].sensor + "': " + e.what());
-  }
-}
-
 void write_report(const CalibrationRun& run, const std::string& dir) {
   require_gnuplot();
   io::make_directories(dir);

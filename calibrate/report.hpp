@@ -12,10 +12,8 @@ namespace foldhand::calibrate {
 // Markdown text of the report; `plots` says whether per-sensor images are linked.
 std::string report_markdown(const CalibrationRun& run, bool plots);
 
-// Draws `<dir>/<sensor>.png`. Throws std::runtime_error if gnuplot is missing or fails.
-void plot_sensor(const CalibrationRun& run, size_t sensor_index, const std::string& dir);
-
-// Writes report.md and one PNG per sensor into `dir` (created if needed).
+// Writes report.md and one PNG per sensor, `<dir>/<sensor>.png`, into `dir` (created if needed).
+// Throws std::runtime_error if gnuplot is missing or fails (naming the first PNG not drawn).
 void write_report(const CalibrationRun& run, const std::string& dir);
 
 // True if `gnuplot` is an executable on PATH.

@@ -161,7 +161,9 @@ std::string EquilibriumPath::base_motion(const StateVector& from) const {
 bool EquilibriumPath::solve() {
   if (out_of_budget()) return false;
   if (!solve_fixed_anchors()) {
-    lost = "no equilibrium (residual " + std::to_string(residual) + " N)";
+    char buf[64];  // %.3g: a residual just above the 1e-8 N tolerance must not print as 0.000000
+    std::snprintf(buf, sizeof buf, "no equilibrium (residual %.3g N)", residual);
+    lost = buf;
     return false;
   }
   max_residual = std::max(max_residual, residual);

@@ -2,9 +2,11 @@
 #include "model/inhand/grasp_search.hpp"
 
 #include <ceres/ceres.h>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/grasp/grasp_feasibility.hpp"
 #include "model/palm/servo_map.hpp"
@@ -15,19 +17,34 @@ namespace {
 
 constexpr double kNoExcursionLimit = 1e30;
 
+// The radius the sphere is placed with through the pads, r − δ_pre: the real sphere then presses
+// every pad δ_pre into its skin (index and middle commanded that far past first touch).
+double placement_radius(const ContactParams& P, const InHandOptions& opt) {
+  return P.r - opt.grasp_preload_m;
+}
+
+// A refined tripod with its pads on a great circle of the placement sphere has a circumradius
+// equal to ρ up to the refinement's tolerance; up to this much wider it is placed at the
+// circumcentre (1 µm: far below the 0.25 mm preload and the pads' size).
+constexpr double kCircumradiusSlack = 1e-6;
+
 // Refinement of one grid start towards normal contact (Sec. III.C: "in the initial state … the
 // fingertips of all three fingers are in normal contact with the object"): least squares of
-//   (o − t_i − r n_i)/r                      normal contact of every pad, 3 rows a finger
+//   (o − t_i − ρ n_i)/ρ                      normal contact of every pad, 3 rows a finger
 //   w (q − q_mid)/q_half                     mid-range joints and bases (Liégeois), 1 + 4 a finger
 //   (T r_j + τ_dorsal,j(θ_j))/τ_scale        the thumb on its free closing path, 4 rows
-// over o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0) and T. Joint limits are
+// over o, β_1..3, θ (3 × kMaxPhalanges, unused joints pinned at 0) and T. ρ = r − δ_pre is the
+// radius the sphere is placed with through the pads (search_grasps): refined towards r instead, a
+// tripod whose pads lie on a great circle has its pads r from the centre, no sphere of radius
+// r − δ_pre passes through them, and exactly the best tripods near a size limit were dropped
+// (session 16: 78 mm grasped with 467 placements clearing the palm, 79 mm none). Joint limits are
 // parameter bounds. One residual block per finger (parameters o, β_i, θ_i) and one for the thumb's
 // path (θ_1, T): each block's Jets carry only its own parameters. Exact normal contact may not
 // exist; the pads are then put on the sphere afterwards (Eq. 10) and the candidate judged by the
 // criteria of grasp_candidates.
 struct PadRefineResidual {
   const FingerModel* finger = nullptr;
-  double phi = 0, r = 0, w_mid = 0;
+  double phi = 0, r = 0, w_mid = 0;  // r: the placement radius ρ
 
   template <typename T>
   bool operator()(const T* o_, const T* beta, const T* th, T* res) const {
@@ -81,8 +98,9 @@ struct ThumbPathResidual {
 void refine(const Fingers& fingers, const std::array<double, kF>& phi, const ContactParams& P,
             const InHandOptions& opt, GraspCandidate& c, std::array<Eigen::Vector3d, kF>& t,
             std::array<Eigen::Vector3d, kF>& n) {
+  const double rho = placement_radius(P, opt);
   Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  for (int i = 0; i < kF; ++i) o += (t[i] + P.r * n[i]) / kF;
+  for (int i = 0; i < kF; ++i) o += (t[i] + rho * n[i]) / kF;
   std::array<double, kF> beta = c.beta;
   std::array<std::array<double, kMaxPhalanges>, kF> theta{};
   for (int i = 0; i < kF; ++i)
@@ -98,7 +116,7 @@ void refine(const Fingers& fingers, const std::array<double, kF>& phi, const Con
     auto* fn = new PadRefineResidual;
     fn->finger = &fingers[i];
     fn->phi = phi[i];
-    fn->r = P.r;
+    fn->r = rho;
     fn->w_mid = opt.grasp_mid_range_weight;
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<PadRefineResidual, 4 + kMaxPhalanges, 3, 1, kMaxPhalanges>(
@@ -138,14 +156,18 @@ void refine(const Fingers& fingers, const std::array<double, kF>& phi, const Con
 }  // namespace
 
 int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                   double r, Eigen::Vector3d out[2]) {
+                   double r, Eigen::Vector3d out[2], double slack) {
   const Eigen::Vector3d ab = b - a, ac = c - a, n = ab.cross(ac);
   const double n2 = n.squaredNorm();
   if (!(n2 > 1e-18)) return 0;
   const Eigen::Vector3d cc =
       a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n2);
   const double rho2 = (cc - a).squaredNorm();
-  if (rho2 > r * r) return 0;
+  if (rho2 > r * r) {
+    if (!(std::sqrt(rho2) <= r + slack)) return 0;
+    out[0] = cc;  // within the slack: the one sphere centred on the circle
+    return 1;
+  }
   const double h = std::sqrt(r * r - rho2);
   const Eigen::Vector3d nh = n / std::sqrt(n2);
   out[0] = cc + h * nh;
@@ -193,29 +215,88 @@ ThumbGrid thumb_grid(const FingerModel& th, const InHandOptions& opt) {
   return g;
 }
 
-// Normal forces: the thumb at its setpoint, index and middle any pair on a small grid (from
-// min_force_share to 3× the setpoint, plus the least-squares pair that best cancels the thumb);
-// the grasp exists if for one of them friction closes the wrench within the cones (object rows;
-// the compliant bases settle in the equilibrium of item 3: with β held at this start their rows
-// would over-determine the tangential forces).
+// Maximum of a function concave on [lo, hi] by golden-section search (`iterations` steps shrink
+// the bracket by 0.618 each: 48 steps leave 1e-10 of it).
+template <class F>
+double golden_argmax(double lo, double hi, const F& f, int iterations = 48) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double a = lo, b = hi, x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  for (int k = 0; k < iterations; ++k) {
+    if (f1 < f2) {
+      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = f(x2);
+    } else {
+      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = f(x1);
+    }
+  }
+  return f1 < f2 ? x2 : x1;
+}
+
+}  // namespace
+
+bool widest_margin_pair(const std::array<Eigen::Vector3d, kF>& t,
+                        const std::array<Eigen::Vector3d, kF>& u, const Eigen::Vector3d& o,
+                        double f_set, double mu, double lo, double hi, Eigen::Vector2d& out) {
+  double L = 0;
+  for (int k = 0; k < kF; ++k) L = std::max(L, (t[k] - o).norm());
+  if (!(L > 0)) return false;
+  Eigen::Matrix<double, 6, 6> A;
+  Eigen::Matrix<double, 6, 3> N;
+  for (int k = 0; k < kF; ++k) {
+    const Eigen::Vector3d r = t[k] - o;
+    const Eigen::Vector3d a =
+        std::abs(u[k].x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d e1 = u[k].cross(a).normalized(), e2 = u[k].cross(e1);
+    A.col(2 * k) << e1, r.cross(e1) / L;
+    A.col(2 * k + 1) << e2, r.cross(e2) / L;
+    N.col(k) << u[k], r.cross(u[k]) / L;
+  }
+  Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  if (!(sv(5) > 1e-9 * sv(0))) return false;
+  const Eigen::Matrix<double, 6, 3> C = svd.solve(-N);  // τ(f) = C f
+  auto margin = [&](double f1, double f2) {
+    const Eigen::Vector3d f(f_set, f1, f2);
+    const Eigen::Matrix<double, 6, 1> tau = C * f;
+    double m = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kF; ++k) m = std::min(m, mu * f[k] - tau.segment<2>(2 * k).norm());
+    return m;
+  };
+  auto best_f2 = [&](double f1) {
+    return golden_argmax(lo, hi, [&](double f2) { return margin(f1, f2); });
+  };
+  const double f1 = golden_argmax(lo, hi, [&](double x) { return margin(x, best_f2(x)); });
+  out = Eigen::Vector2d(f1, best_f2(f1));
+  return true;
+}
+
+namespace {
+
+// Normal forces: the thumb at its setpoint, index and middle the pair of widest friction margin
+// (widest_margin_pair), then the least-squares pair that best cancels the thumb and a small grid
+// from min_force_share to 3× the setpoint (where the pair does not determine the friction); the
+// grasp exists if for one of them friction closes the wrench within the cones (object rows; the
+// compliant bases settle in the equilibrium of item 3: with β held at this start their rows
+// would over-determine the tangential forces). The grid alone missed balances that need one
+// narrow pair (session 16: the best of 37 pairs left 1.10 % of the grip force unbalanced on 65 mm
+// placements that balance exactly).
 bool balanced_within_cones(const std::array<Eigen::Vector3d, kF>& t,
                            const std::array<Eigen::Vector3d, kF>& u, const Eigen::Vector3d& o,
                            double f_set, const InHandOptions& opt,
                            const grasp::FeasibilityOptions& fo) {
+  const double lo = opt.min_force_share * f_set, hi = 3.0 * f_set;
+  std::vector<Eigen::Vector2d> pairs;
+  Eigen::Vector2d widest;
+  if (widest_margin_pair(t, u, o, f_set, fo.friction_mu, lo, hi, widest)) pairs.push_back(widest);
   Eigen::Matrix<double, 3, 2> A;
   A << u[1], u[2];
   Eigen::Vector2d fl = A.colPivHouseholderQr().solve(-f_set * u[0]);
-  std::vector<Eigen::Vector2d> pairs;
-  for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], opt.min_force_share * f_set);
+  for (int j = 0; j < 2; ++j) fl[j] = std::max(fl[j], lo);
   pairs.push_back(fl);
   const int ng = 6;
   for (int a = 0; a < ng; ++a)
-    for (int b2 = 0; b2 < ng; ++b2) {
-      const double lo = opt.min_force_share, hi = 3.0;
-      pairs.emplace_back(f_set * (lo + (hi - lo) * a / (ng - 1)),
-                         f_set * (lo + (hi - lo) * b2 / (ng - 1)));
-    }
-  grasp::Feasibility fz;
+    for (int b2 = 0; b2 < ng; ++b2)
+      pairs.emplace_back(lo + (hi - lo) * a / (ng - 1), lo + (hi - lo) * b2 / (ng - 1));
   for (const Eigen::Vector2d& pr : pairs) {
     std::vector<grasp::LoadedContact> lc(kF);
     for (int i = 0; i < kF; ++i) {
@@ -223,10 +304,9 @@ bool balanced_within_cones(const std::array<Eigen::Vector3d, kF>& t,
       lc[static_cast<size_t>(i)].normal = u[i];
       lc[static_cast<size_t>(i)].normal_force_n = i == 0 ? f_set : pr[i - 1];
     }
-    fz = grasp::wrench_balance(lc, {}, o, fo);
-    if (fz.feasible) break;
+    if (grasp::wrench_balance(lc, {}, o, fo).feasible) return true;
   }
-  return fz.feasible;
+  return false;
 }
 
 }  // namespace
@@ -293,9 +373,8 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
           pad(th.chain, q.data(), t[0], n[0]);
         }
         Eigen::Vector3d centres[2];
-        // Placed through the pads with radius r − δ_pre: the real sphere then presses every pad
-        // δ_pre into its skin (index and middle commanded that far past first touch).
-        const int nc = sphere_through(t[0], t[1], t[2], P.r - opt.grasp_preload_m, centres);
+        const int nc =
+            sphere_through(t[0], t[1], t[2], placement_radius(P, opt), centres, kCircumradiusSlack);
         n_total += 2;
         for (int s = 0; s < nc; ++s) {
           const Eigen::Vector3d o = centres[s];

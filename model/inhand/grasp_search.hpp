@@ -38,8 +38,23 @@ GraspSearch search_grasps(const Hand& hand, const Fingers& fingers,
                           const InHandOptions& opt);
 
 // Sphere of radius r through three points: the two centres, or none when the points are
-// collinear or their circumcircle is wider than the sphere.
+// collinear or their circumcircle is wider than the sphere. A circumcircle wider by at most
+// `slack` gives one centre, the circumcentre (the sphere then misses the points by < slack).
 int sphere_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                   double r, Eigen::Vector3d out[2]);
+                   double r, Eigen::Vector3d out[2], double slack = 0);
+
+// The index and middle normal-force pair (f_1, f_2) in [lo, hi] that leaves the most friction to
+// spare, for the thumb's force f_0 = f_set. With three contacts the object's six balance rows
+// A τ = −Σ f_k N_k (N_k the normal force's unit wrench, columns of A each contact's two tangent
+// directions and their torques about o, torque rows ÷ L) determine the tangential forces: τ(f) =
+// f_0 a_0 + f_1 a_1 + f_2 a_2 is affine in the pair, so the worst cone margin
+//   m(f) = min_k (μ f_k − ‖τ_k(f)‖)
+// is concave (a minimum of affine functions minus norms of affine ones) and its maximum over the
+// box is found by nested golden sections (the inner maximum is concave in f_1 too). False when A
+// is singular (σ_min < 1e-9 σ_max: the tangential forces are not determined by the pair).
+// `t` the contact points (thumb, index, middle), `u` their inward unit normals, `o` the centre.
+bool widest_margin_pair(const std::array<Eigen::Vector3d, kF>& t,
+                        const std::array<Eigen::Vector3d, kF>& u, const Eigen::Vector3d& o,
+                        double f_set, double mu, double lo, double hi, Eigen::Vector2d& out);
 
 }  // namespace foldhand::model::inhand

@@ -28,12 +28,13 @@ std::string GraspSearchCounts::summary() const {
 }
 
 std::string NoGrasp::message() const {
-  if (tried == 0)
-    return "no tripod fingertip grasp of a " + std::to_string(diameter_m * 1e3).substr(0, 5) +
-           " mm sphere with the palm adducted: " + search.summary();
+  const std::string head = "no tripod fingertip grasp of a " +
+                           std::to_string(diameter_m * 1e3).substr(0, 5) +
+                           " mm sphere with the palm adducted: " + search.summary();
+  if (tried == 0) return head;
   std::string reasons;
   for (const std::string& l : losses) reasons += (reasons.empty() ? "" : "; ") + l;
-  return search.summary() + "; the " + std::to_string(tried) +
+  return head + "; the " + std::to_string(tried) +
          " nearest mid-range tried lost the object while closing or lifting (" + reasons + ")";
 }
 

@@ -1,8 +1,11 @@
 // The in-hand simulator's parts (model/inhand/): the state view's layout, the contact law
 // against its closed forms, the templated dorsal-spring torque against the statics' double one
-// and a finite difference, and the no-grasp outcome's counts and reasons.
+// and a finite difference, the no-grasp outcome's counts and reasons, and the grasp search's
+// geometry (sphere_through) and normal-force pair (widest_margin_pair).
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/QR>
 
 #include <cmath>
 #include <cstdio>
@@ -10,9 +13,11 @@
 #include <set>
 #include <string>
 
+#include "model/grasp/grasp_feasibility.hpp"
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
 #include "model/inhand/contact_law.hpp"
+#include "model/inhand/grasp_search.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/inhand/state_view.hpp"
 #include "model/statics/dorsal_spring.hpp"
@@ -237,4 +242,71 @@ TEST(InHandParts, StageGLossesAreListedPerCandidate) {
     EXPECT_EQ(rows[i].note, no.no_grasp.message());
     EXPECT_FALSE(rows[i].simulated);
   }
+}
+
+// sphere_through against the circle's own geometry: three points on a circle of radius ρ about
+// c in the plane z = 0. A sphere of radius r > ρ has its two centres on the axis at ±√(r² − ρ²),
+// each r from every point; a circle up to `slack` wider than the sphere gives the circumcentre
+// alone; wider still, none.
+TEST(InHandParts, SphereThroughThreePointsAndItsSlack) {
+  const Eigen::Vector3d c(0.01, -0.02, 0.03);
+  const double rho = 0.04;
+  Eigen::Vector3d p[3];
+  for (int k = 0; k < 3; ++k) {
+    const double a = 0.3 + 2.1 * k;  // uneven spacing: not an equilateral triangle
+    p[k] = c + rho * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+  }
+  Eigen::Vector3d out[2];
+  ASSERT_EQ(ih::sphere_through(p[0], p[1], p[2], 0.05, out), 2);
+  for (const Eigen::Vector3d& o : out) {
+    EXPECT_NEAR(std::abs(o.z() - c.z()), std::sqrt(0.05 * 0.05 - rho * rho), 1e-12);
+    for (const Eigen::Vector3d& q : p) EXPECT_NEAR((q - o).norm(), 0.05, 1e-12);
+  }
+  EXPECT_EQ(ih::sphere_through(p[0], p[1], p[2], rho - 0.5e-6, out), 0);  // no slack
+  ASSERT_EQ(ih::sphere_through(p[0], p[1], p[2], rho - 0.5e-6, out, 1e-6), 1);
+  EXPECT_NEAR((out[0] - c).norm(), 0, 1e-12);
+  EXPECT_EQ(ih::sphere_through(p[0], p[1], p[2], rho - 2e-6, out, 1e-6), 0);
+  EXPECT_EQ(ih::sphere_through(p[0], p[1], p[0] + 2 * (p[1] - p[0]), 0.05, out), 0);  // collinear
+}
+
+// widest_margin_pair on a tripod that balances by its normal forces alone: three contacts on the
+// equator of a sphere, normals towards the centre. With μ = 0.01 (friction can cancel almost
+// nothing) only pairs within ≈ 1 % of the normal-force balance f_0 u_0 + f_1 u_1 + f_2 u_2 = 0
+// (solved here by hand) are feasible: the pair found is one (wrench_balance says so), none of
+// the 6 × 6 grid the search used to try is, and the pair lies near the hand-solved one.
+TEST(InHandParts, WidestMarginPairFindsTheNarrowBalance) {
+  const Eigen::Vector3d o(0.0, 0.05, 0.06);
+  const double r = 0.035, f_set = 1.96;
+  const double ang[3] = {M_PI / 2, M_PI / 2 + 2.2, M_PI / 2 + 4.3};
+  std::array<Eigen::Vector3d, ih::kF> t, u;
+  for (int k = 0; k < 3; ++k) {
+    t[k] = o + r * Eigen::Vector3d(std::cos(ang[k]), std::sin(ang[k]), 0);
+    u[k] = (o - t[k]).normalized();
+  }
+  Eigen::Matrix<double, 3, 2> A;
+  A << u[1], u[2];
+  const Eigen::Vector2d exact = A.colPivHouseholderQr().solve(-f_set * u[0]);
+  ASSERT_GT(exact.minCoeff(), 0);
+  const double lo = 0.1 * f_set, hi = 3 * f_set, mu = 0.01;
+  Eigen::Vector2d pair;
+  ASSERT_TRUE(ih::widest_margin_pair(t, u, o, f_set, mu, lo, hi, pair));
+  EXPECT_LT((pair - exact).norm(), 0.05 * exact.norm()) << pair.transpose();
+  foldhand::model::grasp::FeasibilityOptions fo;
+  fo.friction_mu = mu;
+  auto feasible = [&](const Eigen::Vector2d& f) {
+    std::vector<foldhand::model::grasp::LoadedContact> lc(3);
+    for (int k = 0; k < 3; ++k) {
+      lc[static_cast<size_t>(k)].position_m = t[k];
+      lc[static_cast<size_t>(k)].normal = u[k];
+      lc[static_cast<size_t>(k)].normal_force_n = k == 0 ? f_set : f[k - 1];
+    }
+    return foldhand::model::grasp::wrench_balance(lc, {}, o, fo).feasible;
+  };
+  EXPECT_TRUE(feasible(pair));
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b)
+      EXPECT_FALSE(feasible({lo + (hi - lo) * a / 5, lo + (hi - lo) * b / 5})) << a << " " << b;
+  // A degenerate tripod (two contacts at one point) leaves the friction undetermined: refused.
+  t[2] = t[1], u[2] = u[1];
+  EXPECT_FALSE(ih::widest_margin_pair(t, u, o, f_set, mu, lo, hi, pair));
 }

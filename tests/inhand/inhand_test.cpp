@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -96,13 +97,13 @@ TEST(InHand, RejectsBadInput) {
   EXPECT_THROW(ih::simulate_inhand(h, {0.065, 0.011}, o), std::invalid_argument);
 }
 
-// On the thumb-along-the-fingers and opposed-thumb examples no tripod fingertip grasp exists
-// (model/inhand/README.md: the thumb never faces index and middle), so the search must refuse,
-// and its message must count what each criterion kept: the grid is 2 sphere placements for each
-// of grasp_grid_thumb thumb postures × grasp_grid_fingers² index/middle postures, and every
-// criterion only removes candidates, so the counts never rise along the chain and the last
-// (balanced within the friction cones) is 0. No NaN on the way: the search is closed-form
-// geometry, Ceres and wrench_balance.
+// On the thumb-along-the-fingers and opposed-thumb examples no tripod fingertip grasp holds
+// (model/inhand/README.md: the first thumb never faces index and middle, the second's pads face
+// ulnar), so the simulation must refuse, and its message must count what each criterion kept:
+// the grid is 2 sphere placements for each of grasp_grid_thumb thumb postures ×
+// grasp_grid_fingers² index/middle postures, and every criterion only removes candidates, so the
+// counts never rise along the chain; then one loss per candidate tried in stage G. No NaN on the
+// way: the search is closed-form geometry, Ceres and wrench_balance.
 TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
   const ih::InHandOptions opt;
   const long grid = 2L * opt.grasp_grid_thumb * opt.grasp_grid_fingers * opt.grasp_grid_fingers;
@@ -125,7 +126,22 @@ TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
     const long chain[] = {std::stol(c[1]), std::stol(c[2]), std::stol(c[3]),
                           std::stol(c[4]), std::stol(c[6]), std::stol(c[7])};
     for (int i = 1; i < 6; ++i) EXPECT_LE(chain[i], chain[i - 1]) << "criterion " << i << ": " << m;
-    EXPECT_EQ(chain[5], 0) << m;
+    // The thumb along the fingers never faces them: nothing balances. The opposed example's pads
+    // face ulnar: placements balance (with friction) and every one tried is lost in stage G, one
+    // reason each.
+    const long tried = std::min<long>(chain[5], opt.grasp_attempts);
+    if (h.name == along_hand().name) {
+      EXPECT_EQ(chain[5], 0) << m;
+    }
+    const std::string lost =
+        "; the " + std::to_string(tried) + " nearest mid-range tried lost the object";
+    if (tried > 0) {
+      EXPECT_NE(m.find(lost), std::string::npos) << m;
+      const std::string tail = m.substr(m.find(lost) + lost.size());
+      EXPECT_EQ(std::count(tail.begin(), tail.end(), ';'), tried - 1) << m;
+    } else {
+      EXPECT_EQ(m.find("tried lost"), std::string::npos) << m;
+    }
   }
 }
 

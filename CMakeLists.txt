@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(foldhand VERSION 0.4.0 LANGUAGES C CXX)
+project(foldhand VERSION 0.5.0 LANGUAGES C CXX)
 
 # C++20 throughout; Qhull is used through its reentrant C API (libqhull_r), so no C++17 island.
 set(CMAKE_CXX_STANDARD 20)

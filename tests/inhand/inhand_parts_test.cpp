@@ -174,9 +174,10 @@ TEST(InHandParts, NoGraspIsAnOutcomeWithItsCounts) {
 // is: its worst contact's angle to its pad normal, which is then the criterion's threshold. The
 // placements do not depend on the half-angle, so a half-angle just above that angle lets at least
 // one through and one just below lets none; the sentence states the angle. The 100 mm sphere on
-// the built-in hand (Table III, no grasp there: model/inhand/README.md).
+// the tripod example (no grasp there: model/inhand/README.md).
 TEST(InHandParts, NearestPadAngleIsThePadCriterionsThreshold) {
-  const foldhand::model::Hand h = foldhand::model::default_hand();
+  const foldhand::model::Hand h = foldhand::model::load_hand_file(
+      std::string(FOLDHAND_SOURCE_DIR) + "/examples/hands/tripod_thumb.yaml");
   ih::InHandOptions opt;
   const ih::InHandOutcome o = ih::run_inhand(h, {0.100, 0.100}, opt);
   ASSERT_FALSE(o.grasped());

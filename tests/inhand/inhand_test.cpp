@@ -15,6 +15,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "model/hand/default_hand.hpp"
 #include "model/hand/hand_yaml.hpp"
@@ -148,9 +149,9 @@ TEST(InHand, GraspSearchReportsWhyNoGraspExists) {
 // inhand_table3 against a second route to the same figures: each row is simulate_inhand of that
 // Table III object on the same hand (a grasp found: its rotation, translation and steps; none:
 // the search's own message as the note), with the paper's degrees and millimetres converted to
-// SI once. On the built-in hand (short runs) the 65 mm sphere is grasped and the 100 mm one is
-// not (model/inhand/README.md), so both branches are exercised; one thread and three give the
-// same rows.
+// SI once. On the built-in hand (short runs) all three spheres are grasped since version 0.5
+// (model/inhand/README.md); the no-grasp branch, a row noting the outcome's message, is
+// InHandParts.StageGLossesAreListedPerCandidate. One thread and three give the same rows.
 TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
   const Hand h = foldhand::model::default_hand();
   ih::InHandOptions opt;
@@ -193,8 +194,7 @@ TEST(InHand, Table3FunctionReturnsThreeRowsBesideThePaper) {
       EXPECT_EQ(row.note, e.what()) << row.name;
     }
   }
-  EXPECT_TRUE(rows[0].simulated) << rows[0].note;
-  EXPECT_FALSE(rows[2].simulated);
+  for (const auto& row : rows) EXPECT_TRUE(row.simulated) << row.name << ": " << row.note;
 }
 
 // Equilibrium, Eq. 10 and the friction cones at every recorded step.
@@ -314,14 +314,16 @@ TEST(InHand, PalmHeldStillDoesNotRotateTheObject) {
   EXPECT_LT(r.translation_norm_m, 1e-5);
 }
 
-// Opening the palm turns the object about z (Sec. III.C): the first palm step already does.
+// Opening the palm turns the object about z (Sec. III.C): the first palm step already does. The
+// 75 mm sphere: on the built-in hand the 65 mm one is lost within the first step (its tripod
+// snaps; model/inhand/README.md).
 TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
   const Hand h = foldhand::model::default_hand();
-  const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+  const ih::InHandResult r = ih::simulate_inhand(h, {0.075, 0.024});
   ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
   EXPECT_GT(std::abs(r.steps[1].rotation_rad), 1.0 * M_PI / 180) << r.steps[1].rotation_rad;
   // The run is deterministic (no random draw anywhere).
-  const ih::InHandResult again = ih::simulate_inhand(h, {0.065, 0.011});
+  const ih::InHandResult again = ih::simulate_inhand(h, {0.075, 0.024});
   ASSERT_EQ(again.steps.size(), r.steps.size());
   EXPECT_EQ(again.rotation_rad, r.rotation_rad);
 }
@@ -333,11 +335,14 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
 // middle frame stays put). Checked at every palm step the grasp holds, on the built-in hand and
 // on the tripod example: the centre's displacement in the palm plane points along that tangent,
 // stays within that chord, and the sphere's twist has the frames' sense. None of it is read from
-// the simulation's own geometry.
+// the simulation's own geometry. The built-in hand with the 75 mm sphere (its 65 mm grasp is lost
+// within the first step), the tripod example with the 65 mm one.
 TEST(InHand, TheFanCarriesTheSphereAboutItsAxis) {
-  for (const Hand& h : {foldhand::model::default_hand(), tripod_hand()}) {
+  const std::pair<Hand, ih::InHandObject> cases[] = {
+      {foldhand::model::default_hand(), {0.075, 0.024}}, {tripod_hand(), {0.065, 0.011}}};
+  for (const auto& [h, object] : cases) {
     SCOPED_TRACE(h.name);
-    const ih::InHandResult r = ih::simulate_inhand(h, {0.065, 0.011});
+    const ih::InHandResult r = ih::simulate_inhand(h, object);
     ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
     const Eigen::Vector3d c0 = r.steps[0].center_m;
     const Eigen::Vector2d c0xy(c0.x(), c0.y());
@@ -379,22 +384,25 @@ TEST(InHand, RotationCentreOfAPlanarMotion) {
   EXPECT_NEAR(ih::rotation_radius_m(25.1 * M_PI / 180, 5.66e-3), 0.0130, 0.0001);
 }
 
-// The tripod the paper's Sec. III.C starts from exists on the built-in hand for the 65 and 75 mm
-// spheres (issue 16): stage G holds all three pads with the thumb at its setpoint. The 100 mm
-// sphere has none: no placement touches within the pad half-angle (model/inhand/README.md).
-// On both held spheres the first palm step turns the sphere about a point outside it and nearer
-// the fan axis than its own centre: the fan carries it (the mechanism the study reports beside
-// Table III).
-TEST(InHand, BuiltInHandHoldsTheSmallSpheresInATripod) {
+// The tripod the paper's Sec. III.C starts from exists on the built-in hand for the 65, 75 and
+// 100 mm spheres (issue 16): stage G holds all three pads with the thumb at its setpoint. On
+// each sphere that holds a palm step (75 and 100 mm; the 65 mm tripod snaps within the first,
+// model/inhand/README.md) that step turns the sphere about a point outside it and nearer the fan
+// axis than its own centre: the fan carries it (the mechanism the study reports beside Table III).
+TEST(InHand, BuiltInHandHoldsTheTable3SpheresInATripod) {
   const Hand h = foldhand::model::default_hand();
-  for (const ih::InHandObject& o : {ih::InHandObject{0.065, 0.011}, {0.075, 0.024}}) {
+  int stepped = 0;
+  for (const ih::InHandObject& o :
+       {ih::InHandObject{0.065, 0.011}, {0.075, 0.024}, {0.100, 0.100}}) {
     SCOPED_TRACE(o.diameter_m);
     const ih::InHandOutcome out = ih::run_inhand(h, o);
     ASSERT_TRUE(out.grasped()) << out.no_grasp.message();
     const ih::InHandResult& r = *out.result;
-    ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
+    ASSERT_GE(r.steps.size(), 1u) << r.lost_reason;
     for (const auto& f : r.steps[0].fingers) EXPECT_GT(f.normal_force_n, 0.1);
     EXPECT_TRUE(r.steps[0].force_held);
+    if (r.steps.size() < 2) continue;
+    ++stepped;
     const ih::PlanarRotationCentre c =
         ih::planar_rotation_centre(r.steps[0].center_m, r.steps[1].center_m,
                                    r.steps[1].rotation_rad - r.steps[0].rotation_rad);
@@ -402,9 +410,7 @@ TEST(InHand, BuiltInHandHoldsTheSmallSpheresInATripod) {
     EXPECT_LT(c.from_fan_axis_m, c.from_object_m);
     EXPECT_GT(c.from_object_m, 0.5 * o.diameter_m);  // not a turn about the sphere itself
   }
-  const ih::InHandOutcome big = ih::run_inhand(h, {0.100, 0.100});
-  ASSERT_FALSE(big.grasped());
-  EXPECT_EQ(big.no_grasp.search.on_pads, 0) << big.no_grasp.message();
+  EXPECT_GE(stepped, 2);
 }
 
 // The sweep's in-hand metrics (optimize/objective/design_metrics.hpp) are the simulation's own

@@ -61,20 +61,20 @@ TEST(ForwardKinematics, IndexFrameAbductionMovesAwayFromMiddle) {
 }
 
 TEST(ForwardKinematics, ThumbOpposition) {
-  // Thumb mount (17, 38, 6) mm, rpy (55°, 0, −170°) (R = Rz(yaw)·Ry(pitch)·Rx(roll)), phalanges
-  // 40 + 32 + 28 = 100 mm. Straight, it points along R·y = (−cos 55° sin(−170°),
-  // cos 55° cos(−170°), sin 55°): out of the palm (+z) and back towards the wrist (−y).
+  // Thumb mount (12, 25, 6) mm, rpy (50°, 0, −175°) (R = Rz(yaw)·Ry(pitch)·Rx(roll)), phalanges
+  // 40 + 32 + 28 = 100 mm. Straight, it points along R·y = (−cos 50° sin(−175°),
+  // cos 50° cos(−175°), sin 50°): out of the palm (+z) and back towards the wrist (−y).
   const FingerChain c = chain("thumb");
-  const double ca = std::cos(55 * kDeg), sa = std::sin(55 * kDeg);
-  const double cy = std::cos(-170 * kDeg), sy = std::sin(-170 * kDeg);
+  const double ca = std::cos(50 * kDeg), sa = std::sin(50 * kDeg);
+  const double cy = std::cos(-175 * kDeg), sy = std::sin(-175 * kDeg);
   const double straight[5] = {0, 0, 0, 0, 0};
-  expect_mm(fingertip_position(c, straight), 17 - 100 * ca * sy, 38 + 100 * ca * cy, 6 + 100 * sa);
-  // θ1 = 90°: it points along its local z = R·z = (sin 55° sin(−170°), −sin 55° cos(−170°),
-  // cos 55°): towards the fingers (+y) and palmar (+z), the opposition the old mount lacked.
+  expect_mm(fingertip_position(c, straight), 12 - 100 * ca * sy, 25 + 100 * ca * cy, 6 + 100 * sa);
+  // θ1 = 90°: it points along its local z = R·z = (sin 50° sin(−175°), −sin 50° cos(−175°),
+  // cos 50°): towards the fingers (+y) and palmar (+z), the opposition the old mount lacked.
   const double flexed[5] = {0, 0, 90 * kDeg, 0, 0};
   const Eigen::Vector3d tip = fingertip_position(c, flexed);
-  expect_mm(tip, 17 + 100 * sa * sy, 38 - 100 * sa * cy, 6 + 100 * ca);
-  EXPECT_GT(tip.y(), 0.038 + 0.08);
+  expect_mm(tip, 12 + 100 * sa * sy, 25 - 100 * sa * cy, 6 + 100 * ca);
+  EXPECT_GT(tip.y(), 0.025 + 0.07);
 }
 
 TEST(ForwardKinematics, ContactCandidatesOnThePalmarFace) {

@@ -1,4 +1,4 @@
-<!-- Folding Hand (paper default), written by foldhand (foldhand 0.4.0, hand <default>, sha256 579235d7a4e15116894906f048169063b7d2aa542e87401a6675cf486eba7823).
+<!-- Folding Hand (paper default), written by foldhand (foldhand 0.5.0, hand <default>, sha256 1b07b47c6b653a2d816b5ebf12acc045152bb9298bdd401e430291df02b4a130).
      SI units, radians. Joint angles as in foldhand: <frame>_abduction = φ, <finger>_base
      = β, <finger>_jk = θ_k. Tendon <finger>_tendon: length Σ r_j θ_j, the excursion the
      finger servo pulls in. The palm: hinge palm_servo (the servo's pulley) and its actuator palm_fold;
@@ -18,8 +18,8 @@
       <geom name="palm_box" type="box" size="0.02 0.02 0.0115" pos="0 0 0" quat="1 0 0 0"/>
       <body name="thumb_frame" pos="0 0 0" quat="1 0 0 0">
         <joint name="thumb_abduction" type="hinge" axis="0 0 -1" limited="true" range="0 0.6806784082777885" damping="1e-04"/>
-        <geom name="thumb_frame_box" type="box" size="0.006 0.02081465829649865 0.0015" pos="0.0085 0.019 0.01" quat="0.9779617200828774 0 0 -0.20878427635370378"/>
-        <body name="thumb_base_link" pos="0.017 0.038 0.006" quat="0.077308087990867 0.04024404334920051 -0.4599915203559568 -0.8836354891620862">
+        <geom name="thumb_frame_box" type="box" size="0.006 0.013865424623862048 0.0015" pos="0.006 0.0125 0.01" quat="0.9750700122217567 0 0 -0.22189743411284235"/>
+        <body name="thumb_base_link" pos="0.012 0.025 0.006" quat="0.039532590434972086 0.01843434966653253 -0.4222160228000619 -0.9054451828447543">
           <joint name="thumb_base" type="hinge" axis="0 0 1" limited="true" range="-0.3141592653589793 0.3141592653589793" damping="1e-04" stiffness="0.006000000000000001" springref="0"/>
           <geom name="thumb_base_link_box" type="box" size="0.009000000000000001 0.003 0.003" pos="0 -0.003 0" quat="1 0 0 0"/>
           <body name="thumb_p1" pos="0 0 0" quat="1 0 0 0">

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Folding Hand (paper default), written by foldhand (foldhand 0.4.0, hand <default>, sha256 579235d7a4e15116894906f048169063b7d2aa542e87401a6675cf486eba7823).
+<!-- Folding Hand (paper default), written by foldhand (foldhand 0.5.0, hand <default>, sha256 1b07b47c6b653a2d816b5ebf12acc045152bb9298bdd401e430291df02b4a130).
      SI units. Joint angles as in foldhand: <frame>_abduction = φ (Rz(−side·φ)),
      <finger>_base = β (compliant base), <finger>_jk = θ_k (flexion, about x).
      Not expressible in URDF, see the MJCF export: the base torsion springs, the dorsal
@@ -19,9 +19,9 @@
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.04 0.04 0.023"/></geometry></collision>
   </link>
   <link name="thumb_frame">
-    <inertial><origin xyz="0.0085 0.019 0.01" rpy="0 0 -0.42066334913303505"/><mass value="0.0018583326927113996"/><inertia ixx="2.697679625586048e-07" ixy="0" ixz="0" iyy="2.369374183207035e-08" iyz="0" izz="2.906742053516081e-07"/></inertial>
-    <visual><origin xyz="0.0085 0.019 0.01" rpy="0 0 -0.42066334913303505"/><geometry><box size="0.012 0.0416293165929973 0.003"/></geometry></visual>
-    <collision><origin xyz="0.0085 0.019 0.01" rpy="0 0 -0.42066334913303505"/><geometry><box size="0.012 0.0416293165929973 0.003"/></geometry></collision>
+    <inertial><origin xyz="0.006 0.0125 0.01" rpy="0 0 -0.44751997515716985"/><mass value="0.0012379051104184037"/><inertia ixx="8.025751465879318e-08" ixy="0" ixz="0" iyy="1.5783290157834647e-08" iyz="0" izz="9.418394715100022e-08"/></inertial>
+    <visual><origin xyz="0.006 0.0125 0.01" rpy="0 0 -0.44751997515716985"/><geometry><box size="0.012 0.027730849247724097 0.003"/></geometry></visual>
+    <collision><origin xyz="0.006 0.0125 0.01" rpy="0 0 -0.44751997515716985"/><geometry><box size="0.012 0.027730849247724097 0.003"/></geometry></collision>
   </link>
   <link name="index_frame">
     <inertial><origin xyz="0.0085 0.043000000000000003 0.005" rpy="0 0 -0.1951584271166701"/><mass value="0.003913326842470484"/><inertia ixx="2.509094727163993e-06" ixy="0" ixz="0" iyy="4.9894917241498676e-08" iyz="0" izz="2.553119654141786e-06"/></inertial>
@@ -163,7 +163,7 @@
   </joint>
   <joint name="thumb_base" type="revolute">
     <parent link="thumb_frame"/><child link="thumb_base_link"/>
-    <origin xyz="0.017 0.038 0.006" rpy="0.9599310885968813 0 -2.9670597283903604"/>
+    <origin xyz="0.012 0.025 0.006" rpy="0.8726646259971648 0 -3.0543261909900767"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.3141592653589793" upper="0.3141592653589793" effort="0" velocity="10"/>
   </joint>

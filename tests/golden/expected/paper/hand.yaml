@@ -93,8 +93,8 @@ fingers:
   - name: thumb
     frame: thumb
     mount:
-      position_mm: [17, 38, 6]
-      rpy_deg: [55, 0, -170]
+      position_mm: [12, 25, 6]
+      rpy_deg: [50, 0, -175]
     base:
       axis: [0, 0, 1]
       min_deg: -18

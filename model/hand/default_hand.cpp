@@ -163,33 +163,34 @@ Hand default_hand() {
   // the 203 mm is not modelled), 62.5 mm wide and 20 mm thick measured the anthropometric way,
   // without the thumb's phalanges (its mount point counts; little finger at x = −30.5 mm, whose
   // 14 mm width reaches −37.5 mm; the index's box reaches +25 mm)
-  // (tests/hand/hand_extent_test.cpp). The straight opposing thumb stands 55° out of the palm: with
-  // it the box is 73.4 mm wide and 102 mm thick, which is why breadth and thickness are measured
-  // without it. Without the thumb the four fingers are 9.5 mm narrower than the published breadth.
-  // [E] tendon moment arms 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7.
-  // [E] Thumb mount (issue 16, model/inhand/README.md "Thumb opposition check"): the real hand
-  // pinches and holds spheres between thumb, index and middle (Fig. 1, Sec. III.C), so its thumb
-  // opposes; the paper does not give its mount. Position [12, 25, 6] mm: within the thumb bases
-  // of public robot hands scaled to this palm (MODEL-NOTES §6: MuJoCo Menagerie shadow_hand,
-  // inspire_hand, wonik_allegro, leap_hand: x 0–17, y 25–38, z 6–24 mm) and near Buchholz,
-  // Armstrong & Goldstein 1992 (CMC ≈ 0.37 hand lengths proximal of the third MCP, ≈ 0.2
-  // breadths radial: y ≈ 88 − 0.37 · 190 ≈ 18 mm, x ≈ 0.2 · 72 ≈ 14 mm). Orientation rpy
-  // [50, 0, −175]°: the straight thumb stands 50° out of the palm plane (Taylor & Schwarz 1955:
-  // 45–60° in palmar, tip and spherical prehension; Menagerie's opposition elevations 52–86°)
-  // leaning 40° proximal, its pad facing the index and middle pads, its flexion axis 175° from
-  // the fingers' (Menagerie's robot hands: 123–179°). Chosen by the criterion fixed before any
-  // run (session 6): the in-hand grasp search must find, and stage G hold, fingertip tripods of
-  // the paper's 65, 75 and 100 mm spheres with the palm adducted; ties by pad opposition, then
-  // nearness to the evidence. Of the 324 mounts of the evidence family searched (x 12/17/22,
-  // y 25/32/38, z 6/14/24 mm, axis 165/170/175°, leaning back 20–50°) six hold all three once
-  // the search no longer drops great-circle tripods (version 0.5); one has bases on their stops
-  // and this one has the best pad opposition (every contact within 15° of its pad normal). Table
-  // III's figures played no part. Version 0.4's mount [17, 38, 6] / [55, 0, −170] held 65 and
-  // 75 mm only; Shadow's own angles ([90, −20, −135]) and Taylor–Schwarz's ([90, −30, −135])
-  // hold none, because their pads face ulnar and index and middle, flexing in parallel planes on
-  // soft bases, cannot take that sideways force. Until version 0.3 the thumb was pitched −60°
-  // about y at [22, 40, 14] mm, pointing along the fingers: it never faces them (its pad's distal
-  // component is −sin θ), so no tripod exists; that hand is examples/hands/thumb_along_fingers.yaml.
+  // (tests/hand/hand_extent_test.cpp). The straight opposing thumb stands 50° out of the palm,
+  // leaning towards the wrist: with it the box is 63.6 mm wide, 97.4 mm thick and reaches 45.5 mm
+  // behind the axis hub, which is why breadth and thickness are measured without it. Without the
+  // thumb the four fingers are 9.5 mm narrower than the published breadth. [E] tendon moment arms
+  // 6/5 mm; contact candidates mid-phalanx, fingertip pad at 0.7. [E] Thumb mount (issue 16,
+  // model/inhand/README.md "Thumb opposition check"): the real hand pinches and holds spheres
+  // between thumb, index and middle (Fig. 1, Sec. III.C), so its thumb opposes; the paper does not
+  // give its mount. Position [12, 25, 6] mm: within the thumb bases of public robot hands scaled to
+  // this palm (MODEL-NOTES §6: MuJoCo Menagerie shadow_hand, inspire_hand, wonik_allegro,
+  // leap_hand: x 0–17, y 25–38, z 6–24 mm) and near Buchholz, Armstrong & Goldstein 1992 (CMC ≈
+  // 0.37 hand lengths proximal of the third MCP, ≈ 0.2 breadths radial: y ≈ 88 − 0.37 · 190 ≈ 18
+  // mm, x ≈ 0.2 · 72 ≈ 14 mm). Orientation rpy [50, 0, −175]°: the straight thumb stands 50° out of
+  // the palm plane (Taylor & Schwarz 1955: 45–60° in palmar, tip and spherical prehension;
+  // Menagerie's opposition elevations 52–86°) leaning 40° proximal, its pad facing the index and
+  // middle pads, its flexion axis 175° from the fingers' (Menagerie's robot hands: 123–179°).
+  // Chosen by the criterion fixed before any run (session 6): the in-hand grasp search must find,
+  // and stage G hold, fingertip tripods of the paper's 65, 75 and 100 mm spheres with the palm
+  // adducted; ties by pad opposition, then nearness to the evidence. Of the 324 mounts of the
+  // evidence family searched (x 12/17/22, y 25/32/38, z 6/14/24 mm, axis 165/170/175°, leaning back
+  // 20–50°) six hold all three once the search no longer drops great-circle tripods (version 0.5);
+  // one has bases on their stops and this one has the best pad opposition (every contact within 15°
+  // of its pad normal). Table III's figures played no part. Version 0.4's mount [17, 38, 6] / [55,
+  // 0, −170] held 65 and 75 mm only; Shadow's own angles ([90, −20, −135]) and Taylor–Schwarz's
+  // ([90, −30, −135]) hold none, because their pads face ulnar and index and middle, flexing in
+  // parallel planes on soft bases, cannot take that sideways force. Until version 0.3 the thumb was
+  // pitched −60° about y at [22, 40, 14] mm, pointing along the fingers: it never faces them (its
+  // pad's distal component is −sin θ), so no tripod exists; that hand is
+  // examples/hands/thumb_along_fingers.yaml.
   using V = Eigen::Vector3d;
   h.fingers = {
       finger("thumb", "thumb", V(12, 25, 6), V(50, 0, -175),

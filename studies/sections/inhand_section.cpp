@@ -209,7 +209,9 @@ class InHand : public Section {
         "their compliant bases (model/inhand/README.md). Paper: Table III.");
     std::vector<std::vector<std::string>> rows;
     for (const auto& row : j) {
-      const bool ok = row["simulated"].get<bool>();
+      // A grasp lost within the first palm step has no figure to set beside the paper's (its
+      // 0° / 0 mm would read as a measured turn); the note says where it was lost.
+      const bool ok = row["simulated"].get<bool>() && row["path"].size() >= 2;
       rows.push_back({row["object"].get<std::string>(),
                       io::fmt("%.0f mm, %.0f g", row["diameter_mm"].get<double>(),
                               row["mass_g"].get<double>()),

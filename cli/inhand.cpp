@@ -13,6 +13,7 @@
 #include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/io/input_error.hpp"
+#include "model/io/text_format.hpp"
 #include "model/io/version.hpp"
 
 namespace {
@@ -49,7 +50,10 @@ nlohmann::ordered_json result_json(const InHandCliOptions& o, const cli::HandInp
   j["mass_g"] = o.mass_g;
   j["steps_requested"] = o.steps;
   j["completed"] = r.completed;
-  if (!r.completed) j["lost_reason"] = r.lost_reason;
+  if (!r.completed) {
+    j["lost_reason"] = r.lost_reason;
+    j["lost_past_palm_fraction"] = r.lost_past_palm_fraction;
+  }
   j["snaps"] = r.snaps;
   j["rotation_deg"] = r.rotation_rad * kRadToDeg;
   j["translation_mm"] = r.translation_norm_m * 1e3;
@@ -166,10 +170,13 @@ void run(const InHandCliOptions& o) {
         slip.c_str(), s.thumb_command_rad * kRadToDeg, s.thumb_sensed_force_n, s.residual_n);
     out << buf;
   }
-  std::snprintf(buf, sizeof buf, "\nfinal rotation %.2f deg, translation %.2f mm%s\n",
-                r.rotation_rad * kRadToDeg, r.translation_norm_m * 1e3,
-                r.completed ? "" : (" (grasp lost: " + r.lost_reason + ")").c_str());
-  out << buf;
+  out << io::fmt("\nfinal rotation %.2f deg, translation %.2f mm", r.rotation_rad * kRadToDeg,
+                 r.translation_norm_m * 1e3);
+  if (!r.completed)
+    out << io::fmt(" at palm fraction %.2f (grasp lost past %.3f: ", r.steps.back().palm_fraction,
+                   r.lost_past_palm_fraction)
+        << r.lost_reason << ")";
+  out << "\n";
   cli::emit(out.str(), o.out);
 }
 

@@ -257,14 +257,18 @@ bool Simulator::pd_period() {
   return move_thumb_to(thumb_.u + du);
 }
 
+double Simulator::palm_fraction() const {
+  return table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad
+                                                : 0;
+}
+
 InHandStep Simulator::record(int step) const {
   InHandStep st;
   const StateView<const double> x = path_.state();
   const Instant& s = path_.s;
   st.step = step;
   st.palm_servo_rad = palm_servo_;
-  st.palm_fraction =
-      table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad : 0;
+  st.palm_fraction = palm_fraction();
   st.center_m = x.center_vector();
   st.thumb_frame_rad = s.phi[0];
   st.index_frame_rad = s.phi[1];
@@ -338,6 +342,9 @@ InHandOutcome Simulator::run() {
   }
   result_.completed = ok;
   result_.lost_reason = ok ? "" : path_.lost;
+  // A failed continuation restores its last equilibrium, palm row included (EquilibriumPath::
+  // continuation): the palm's state now is where the grasp was last held.
+  result_.lost_past_palm_fraction = ok ? 0 : palm_fraction();
   if (!result_.steps.empty()) {
     result_.rotation_rad = result_.steps.back().rotation_rad;
     result_.translation_m = result_.steps.back().translation_m;

@@ -40,6 +40,7 @@ class Simulator {
   }
   void apply_thumb_command() { thumb_.apply(fingers_[0], path_.s, path_.state()); }
   InHandStep record(int step) const;
+  double palm_fraction() const;  // palm servo angle / full travel, now
 
   const Hand& hand_;
   InHandObject obj_;

@@ -98,11 +98,12 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
       row.max_residual_n = r.max_residual_n;
       row.steps = r.steps;
       if (!r.completed && !r.steps.empty()) {
-        // Say how far the palm got: the figures are those of the last equilibrium.
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "grasp held to palm fraction %.2f, lost before %.2f: ",
-                      r.steps.back().palm_fraction,
-                      std::min(1.0, r.steps.back().palm_fraction + 1.0 / options.steps));
+        // Say how far the palm got: the figures are those of the last step held; the grasp was
+        // last in equilibrium a little further (between steps).
+        char buf[128];
+        std::snprintf(buf, sizeof buf,
+                      "grasp held to palm fraction %.2f (the figures), lost past %.3f: ",
+                      r.steps.back().palm_fraction, r.lost_past_palm_fraction);
         row.note = buf + r.lost_reason;
       } else {
         row.note = r.lost_reason;

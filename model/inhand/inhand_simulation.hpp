@@ -192,6 +192,9 @@ struct InHandResult {
   double translation_norm_m = 0;
   bool completed = true;  // false when the grasp was lost (a contact opened or no equilibrium)
   std::string lost_reason;
+  // Palm fraction of the last equilibrium before the loss, at the continuation's resolution (a
+  // loss between recorded steps: e.g. 0.137 when steps.back() is at 0.10); 0 when completed.
+  double lost_past_palm_fraction = 0;
   double max_residual_n = 0;  // over every solve
   int solves = 0;
   int snaps = 0;  // equilibria reached past a limit point of the path (overdamped relaxation)

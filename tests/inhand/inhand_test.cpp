@@ -322,6 +322,13 @@ TEST(InHand, OpeningThePalmRotatesTheObjectAboutZ) {
   const ih::InHandResult r = ih::simulate_inhand(h, {0.075, 0.024});
   ASSERT_GE(r.steps.size(), 2u) << r.lost_reason;
   EXPECT_GT(std::abs(r.steps[1].rotation_rad), 1.0 * M_PI / 180) << r.steps[1].rotation_rad;
+  // A loss is placed between the last step held and the next (10 steps over the travel).
+  if (r.completed) {
+    EXPECT_EQ(r.lost_past_palm_fraction, 0.0);
+  } else {
+    EXPECT_GE(r.lost_past_palm_fraction, r.steps.back().palm_fraction);
+    EXPECT_LT(r.lost_past_palm_fraction, r.steps.back().palm_fraction + 0.1 + 1e-9);
+  }
   // The run is deterministic (no random draw anywhere).
   const ih::InHandResult again = ih::simulate_inhand(h, {0.075, 0.024});
   ASSERT_EQ(again.steps.size(), r.steps.size());
@@ -460,6 +467,10 @@ TEST(InHand, CliJsonAndBadInput) {
   r = run_cli("inhand --diameter-mm 65 --mass-g 11 --json --hand " + kTripod + " --out " + file);
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string j = slurp(file);
+  // A lost grasp says how far past its last step it was last held.
+  EXPECT_EQ(j.find("\"completed\": false") != std::string::npos,
+            j.find("\"lost_past_palm_fraction\"") != std::string::npos)
+      << j;
   for (const char* k :
        {"\"rotation_deg\"", "\"translation_mm\"", "\"steps\"", "\"palm_fraction\"",
         "\"contact_forces_n\"", "\"thumb_command\"", "\"residual_n\"", "\"diameter_mm\"",

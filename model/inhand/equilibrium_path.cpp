@@ -112,6 +112,7 @@ void EquilibriumPath::update_sliding_anchors() {
 // anchors updated after each, until the state stops moving; then an equilibrium solve.
 bool EquilibriumPath::relax() {
   const StateVector start = x;
+  const Eigen::Matrix3d orientation_start = s.orientation;
   for (int it = 0; it < 400; ++it) {
     if (out_of_budget()) return false;
     const StateVector prev = x;
@@ -136,8 +137,25 @@ bool EquilibriumPath::relax() {
     if (move < 1e-9) break;
   }
   const bool ok = solve();
-  if (ok) ++snaps;
-  return ok;
+  if (!ok) return false;
+  ++snaps;
+  if (lifted) {  // a held sphere that the snap carried or spun too far is lost (InHandOptions)
+    const StateView<const double> then(start.data());
+    const double moved = (state().center_vector() - then.center_vector()).norm();
+    const Eigen::Matrix3d turn = s.orientation * orientation_start.transpose();
+    const double angle = std::acos(std::clamp(0.5 * (turn.trace() - 1), -1.0, 1.0));
+    if (moved > opt_.snap_slip_limit_m || angle > opt_.snap_turn_limit_deg * kDeg) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "the sphere slipped in a snap (moved %.1f mm, turned %.1f deg; %.0f mm and "
+                    "%.0f deg allowed) (",
+                    moved * 1e3, angle / kDeg, opt_.snap_slip_limit_m * 1e3,
+                    opt_.snap_turn_limit_deg);
+      lost = buf + base_motion(start) + ")";
+      return false;
+    }
+  }
+  return true;
 }
 
 // How the compliant bases moved since `from` (a snap's report): "base angles thumb -7.8 deg ->

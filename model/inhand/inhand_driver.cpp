@@ -331,12 +331,19 @@ InHandOutcome Simulator::run() {
     st.rotation_rad = twist_about_z(path_.s.orientation * r0.transpose());
     return st;
   };
+  auto point = [&] {
+    InHandStep st;
+    st = finish(st);
+    return InHandPathPoint{palm_fraction(), st.rotation_rad, st.translation_norm_m};
+  };
   result_.steps.push_back(finish(record(0)));
+  result_.path.push_back(point());
   for (int n = 1; ok && n <= opt_.steps; ++n) {
     path_.sliding.fill(false);
     for (int sub = 1; ok && sub <= opt_.substeps; ++sub) {
       ok = move_palm_to((n - 1) * opt_.substeps + sub);
       for (int k = 0; ok && k < opt_.pd_periods; ++k) ok = pd_period();
+      if (ok) result_.path.push_back(point());
     }
     if (ok) result_.steps.push_back(finish(record(n)));
   }

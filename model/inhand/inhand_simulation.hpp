@@ -141,6 +141,13 @@ struct InHandOptions {
   // took ≈ 15 thousand), 0.8–3.6 thousand for the palm steps (≈ 1.3 ms each); the budget bounds a
   // run near 80 s.
   long solve_budget = 40000;
+  // [E] A snap of the held sphere (EquilibriumPath::relax) that moves its centre further than
+  // this, or turns it by more, has lost control of it even if three pads touch it afterwards:
+  // the bounds of Table II's "held but visibly moved" (15 mm, 30°; studies/benchmark/README.md),
+  // beyond which the benchmark scores a shaken object as lost. Without them a snap on the
+  // built-in hand spun the 65 mm sphere 122° and carried it 28 mm within one palm sub-step.
+  double snap_slip_limit_m = 0.015;
+  double snap_turn_limit_deg = 30;
 };
 
 struct InHandFingerState {
@@ -177,6 +184,14 @@ struct InHandStep {
   double max_cone_ratio = 0;  // max ‖F_t‖ / (μ F_n) over the contacts
 };
 
+// The sphere's motion at every palm sub-step the grasp held (InHandOptions::substeps per step),
+// from lift-off: where a grasp lost between recorded steps still has figures to compare.
+struct InHandPathPoint {
+  double palm_fraction = 0;
+  double rotation_rad = 0;
+  double translation_norm_m = 0;
+};
+
 struct InHandGrasp {
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();     // at first touch
   std::array<std::array<double, 6>, kInHandFingers> q{};  // [φ, β, θ…] per finger
@@ -186,8 +201,9 @@ struct InHandGrasp {
 struct InHandResult {
   InHandObject object;
   InHandGrasp grasp;
-  std::vector<InHandStep> steps;  // step 0 (after lift-off, palm adducted) … step N
-  double rotation_rad = 0;        // final
+  std::vector<InHandStep> steps;      // step 0 (after lift-off, palm adducted) … step N
+  std::vector<InHandPathPoint> path;  // lift-off, then every sub-step held
+  double rotation_rad = 0;            // final
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
   double translation_norm_m = 0;
   bool completed = true;  // false when the grasp was lost (a contact opened or no equilibrium)
@@ -273,8 +289,9 @@ struct InHandTableRow {
   double rotation_rad = 0;
   double translation_m = 0;  // ‖Δ centre‖ at the last step
   double max_residual_n = 0;
-  std::string note;               // without a grasp: NoGrasp::message()
-  std::vector<InHandStep> steps;  // the simulated steps (empty without a grasp)
+  std::string note;                   // without a grasp: NoGrasp::message()
+  std::vector<InHandStep> steps;      // the simulated steps (empty without a grasp)
+  std::vector<InHandPathPoint> path;  // InHandResult::path
 };
 // The objects run side by side on `threads` threads (0: every core); the rows do not depend on it.
 std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {},

@@ -51,17 +51,21 @@ Json simulate(const StudyContext& ctx) {
                   {"from_fan_axis_mm", c.from_fan_axis_m * 1e3},
                   {"object_from_fan_axis_mm", a.center_m.head<2>().norm() * 1e3}};
     }
-    Json path = Json::array();  // the palm steps the grasp held, for the trend at a common step
-    for (const auto& st : r.steps)
-      path.push_back({{"palm_fraction", st.palm_fraction},
-                      {"rotation_deg", st.rotation_rad * kRadToDeg},
-                      {"translation_mm", st.translation_norm_m * 1e3}});
+    // Every palm sub-step the grasp held, for the trend at a common point: a grasp lost between
+    // recorded steps still has figures there (on the built-in hand the 65 mm sphere is held to
+    // 9.8 % of the travel, short of the first step at 10 %).
+    Json path = Json::array();
+    for (const auto& pt : r.path)
+      path.push_back({{"palm_fraction", pt.palm_fraction},
+                      {"rotation_deg", pt.rotation_rad * kRadToDeg},
+                      {"translation_mm", pt.translation_norm_m * 1e3}});
     j.push_back(
         {{"object", r.name},
          {"diameter_mm", r.object.diameter_m * 1e3},
          {"mass_g", r.object.mass_kg * 1e3},
          {"simulated", r.simulated},
          {"completed", r.completed},
+         {"steps_held", r.steps.empty() ? 0 : static_cast<int>(r.steps.size()) - 1},
          {"rotation_deg", r.rotation_rad * kRadToDeg},
          {"translation_mm", r.translation_m * 1e3},
          {"max_residual_n", r.max_residual_n},
@@ -131,8 +135,8 @@ void render_trend(const Json& j, ReportDocument& doc, Json& results) {
     render_mechanism(j, doc);
     return;
   }
-  // Not every run reached the end: the trend among the grasped objects at the furthest palm step
-  // all of them held, which is as far as their figures are comparable.
+  // Not every run reached the end: the trend among the grasped objects at the furthest palm
+  // sub-step all of them held, which is as far as their figures are comparable.
   std::vector<const Json*> held;
   for (const auto& r : j)
     if (r["simulated"].get<bool>() && r.contains("path") && r["path"].size() >= 2)
@@ -161,8 +165,8 @@ void render_trend(const Json& j, ReportDocument& doc, Json& results) {
     }
     const double fraction = (*held[0])["path"][common]["palm_fraction"].get<double>();
     text += io::fmt(
-        " Among the %d grasped objects, at palm fraction %.2f (the furthest step all of them "
-        "held): ",
+        " Among the %d grasped objects, at palm fraction %.3f (the furthest palm sub-step all of "
+        "them held): ",
         static_cast<int>(held.size()), fraction);
     text += figures + ". Rotation falls with size — **" + (falls ? "holds" : "does not hold") +
             "**; translation grows — **" + (grows ? "holds" : "does not hold") + "** (" +
@@ -187,7 +191,7 @@ class InHand : public Section {
     Step s;
     s.cache_name = "inhand";
     s.label = "in-hand rotation";
-    s.key = ctx.key({"inhand", "10"});
+    s.key = ctx.key({"inhand", "10", "substep-path"});
     s.files_present = [&ctx](const Json& j) { return !any_simulated(j) || ctx.has_file(kPng); };
     s.compute = [&ctx] { return simulate(ctx); };
     return {s};
@@ -211,7 +215,7 @@ class InHand : public Section {
     for (const auto& row : j) {
       // A grasp lost within the first palm step has no figure to set beside the paper's (its
       // 0° / 0 mm would read as a measured turn); the note says where it was lost.
-      const bool ok = row["simulated"].get<bool>() && row["path"].size() >= 2;
+      const bool ok = row["simulated"].get<bool>() && row["steps_held"].get<int>() >= 1;
       rows.push_back({row["object"].get<std::string>(),
                       io::fmt("%.0f mm, %.0f g", row["diameter_mm"].get<double>(),
                               row["mass_g"].get<double>()),

@@ -420,6 +420,44 @@ TEST(InHand, BuiltInHandHoldsTheTable3SpheresInATripod) {
   EXPECT_GE(stepped, 2);
 }
 
+// A snap that carries the held sphere further than InHandOptions::snap_slip_limit_m or turns it
+// by more than snap_turn_limit_deg loses the grasp, and the reason gives both figures. On the
+// built-in hand the 65 mm sphere snaps early in the travel: with the limits at their defaults the
+// run ends there, naming figures beyond them; with the limits lifted the same run goes on past
+// that point and its sub-step path shows the jump the limits refused (more than 15 mm or 30°
+// between consecutive sub-steps).
+TEST(InHand, ASnapThatCarriesTheSphereAwayLosesTheGrasp) {
+  const Hand h = foldhand::model::default_hand();
+  ih::InHandOptions opt;
+  opt.steps = 2;  // the snap lies within the first 10 % of the travel
+  opt.palm_travel_fraction = 0.2;
+  const ih::InHandResult strict = ih::simulate_inhand(h, {0.065, 0.011}, opt);
+  ASSERT_FALSE(strict.completed);
+  const std::string& why = strict.lost_reason;
+  const size_t at = why.find("the sphere slipped in a snap (moved ");
+  ASSERT_NE(at, std::string::npos) << why;
+  double moved_mm = 0, turned_deg = 0;
+  ASSERT_EQ(std::sscanf(why.c_str() + at, "the sphere slipped in a snap (moved %lf mm, turned %lf",
+                        &moved_mm, &turned_deg),
+            2)
+      << why;
+  EXPECT_TRUE(moved_mm > 15 || turned_deg > 30) << why;
+  opt.snap_slip_limit_m = 1;
+  opt.snap_turn_limit_deg = 360;
+  const ih::InHandResult lax = ih::simulate_inhand(h, {0.065, 0.011}, opt);
+  EXPECT_EQ(lax.lost_reason.find("slipped"), std::string::npos) << lax.lost_reason;
+  const double strict_end = strict.path.back().palm_fraction;
+  ASSERT_GT(lax.path.back().palm_fraction, strict_end);
+  bool jump = false;
+  for (size_t k = 1; k < lax.path.size(); ++k) {
+    const auto &a = lax.path[k - 1], &b = lax.path[k];
+    if (a.palm_fraction < strict_end - 1e-12) continue;
+    jump = jump || std::abs(b.translation_norm_m - a.translation_norm_m) > 0.015 ||
+           std::abs(b.rotation_rad - a.rotation_rad) > 30 * M_PI / 180;
+  }
+  EXPECT_TRUE(jump);
+}
+
 // The sweep's in-hand metrics (optimize/objective/design_metrics.hpp) are the simulation's own
 // figures in the labelled units: travel = the palm fraction the grasp held to, rotation in
 // degrees, translation in mm; no grasp (the thumb along the fingers) is travel 0 and no rotation.

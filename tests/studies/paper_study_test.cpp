@@ -96,7 +96,7 @@ TEST(PaperStudy, InHandSectionPlotsTheSimulatedSpheres) {
   const auto j = nlohmann::json::parse(slurp(d / "results.json"));
   ASSERT_EQ(j["inhand"].size(), 3u);
   EXPECT_TRUE(j["inhand"][0]["simulated"].get<bool>());  // the 65 mm sphere is grasped
-  // Not every run reaches the end here, so the trend is judged at the furthest step every
+  // Not every run reaches the end here, so the trend is judged at the furthest sub-step every
   // grasped object held: recomputed from the rows' own paths (the second route), and the turn
   // centre is reported for each grasped row.
   std::vector<nlohmann::json> held;
@@ -120,7 +120,8 @@ TEST(PaperStudy, InHandSectionPlotsTheSimulatedSpheres) {
   }
   EXPECT_EQ(trend["rotation_falls_with_size"].get<bool>(), falls);
   EXPECT_EQ(trend["translation_grows_with_size"].get<bool>(), grows);
-  EXPECT_NE(slurp(d / "report.md").find("the furthest step all of them held"), std::string::npos);
+  EXPECT_NE(slurp(d / "report.md").find("the furthest palm sub-step all of them held"),
+            std::string::npos);
   fs::remove(d / "inhand.png");
   const CliRun b = run_cli(cmd);
   ASSERT_EQ(b.status, 0) << b.out;

@@ -142,8 +142,9 @@ void run(const InHandCliOptions& o) {
                          r.lost_reason + ")");
   // The plot first: if gnuplot fails, the command fails before any output is written.
   if (!o.plot.empty())
-    ih::plot_inhand({{ih::inhand_series_label(obj, r.steps, r.completed), r.steps}}, o.plot,
-                    "In-hand rotation, " + h.name);
+    ih::plot_inhand(
+        {{ih::inhand_series_label(obj, r.completed, r.lost_past_palm_fraction), r.steps, r.path}},
+        o.plot, "In-hand rotation, " + h.name);
 
   if (o.json) {
     cli::emit(result_json(o, in, opt, r).dump(2) + "\n", o.out);

@@ -16,14 +16,14 @@ constexpr const char* kColours[] = {"#0077bb", "#cc3311", "#009988",
 constexpr const char* kFingers[kInHandFingers] = {"thumb", "index", "middle"};
 }  // namespace
 
-std::string inhand_series_label(const InHandObject& object, const std::vector<InHandStep>& steps,
-                                bool completed) {
+std::string inhand_series_label(const InHandObject& object, bool completed,
+                                double lost_past_palm_fraction) {
   // Shortest round-trip numbers: 65 and 65.5 mm must not print alike.
   std::string s = io::number_text(object.diameter_m * 1e3) + " mm, " +
                   io::number_text(object.mass_kg * 1e3) + " g";
   char buf[96];
-  if (!completed && !steps.empty()) {
-    std::snprintf(buf, sizeof buf, " (lost after palm %.2f)", steps.back().palm_fraction);
+  if (!completed) {
+    std::snprintf(buf, sizeof buf, " (lost past palm %.3f)", lost_past_palm_fraction);
     s += buf;
   }
   return s;
@@ -35,6 +35,7 @@ void plot_inhand(const std::vector<InHandPlotSeries>& series, const std::string&
   // β thumb/index/middle [deg].
   std::vector<io::GnuplotData> data;
   std::vector<std::pair<std::string, std::string>> used;  // file, label
+  std::vector<std::string> motion;  // the file the rotation and translation panels read
   for (const auto& s : series) {
     if (s.steps.empty()) continue;
     std::ostringstream d;
@@ -46,9 +47,19 @@ void plot_inhand(const std::vector<InHandPlotSeries>& series, const std::string&
       for (const auto& f : st.fingers) d << ' ' << f.base_angle_rad * kRadToDeg;
       d << '\n';
     }
-    const std::string name = "s" + std::to_string(data.size()) + ".dat";
+    const std::string name = "s" + std::to_string(used.size()) + ".dat";
     data.push_back({name, d.str()});
     used.push_back({name, s.label});
+    motion.push_back(name);
+    if (!s.path.empty()) {  // same columns 1–3: palm fraction, rotation, translation
+      std::ostringstream p;
+      p.precision(10);
+      for (const InHandPathPoint& pt : s.path)
+        p << pt.palm_fraction << ' ' << pt.rotation_rad * kRadToDeg << ' '
+          << pt.translation_norm_m * 1e3 << '\n';
+      motion.back() = "p" + std::to_string(used.size() - 1) + ".dat";
+      data.push_back({motion.back(), p.str()});
+    }
   }
   if (data.empty()) throw std::invalid_argument("plot_inhand: no run has a step to plot");
   auto colour = [](size_t k) { return std::string(kColours[k % std::size(kColours)]); };
@@ -57,9 +68,9 @@ void plot_inhand(const std::vector<InHandPlotSeries>& series, const std::string&
   auto per_run = [&](int column) {
     std::string p = "plot ";
     for (size_t k = 0; k < used.size(); ++k)
-      p += (k ? ", " : "") + io::gnuplot_quote(used[k].first) +
-           " using 1:" + std::to_string(column) + " with linespoints lw 2 pt 7 lc rgb '" +
-           colour(k) + "' title " + io::gnuplot_quote(used[k].second);
+      p += (k ? ", " : "") + io::gnuplot_quote(motion[k]) + " using 1:" + std::to_string(column) +
+           " with linespoints lw 2 pt 7 ps 0.6 lc rgb '" + colour(k) + "' title " +
+           io::gnuplot_quote(used[k].second);
     return p + "\n";
   };
   // The fingers' dash patterns are named once, with the first run; the colours name the

@@ -10,13 +10,17 @@
 namespace foldhand::model::inhand {
 
 struct InHandPlotSeries {
-  std::string label;  // e.g. "65 mm, 11 g (lost after palm 0.2)"
+  std::string label;  // e.g. "65 mm, 11 g (lost past palm 0.038)"
   std::vector<InHandStep> steps;
+  // Every sub-step held (InHandResult::path): drawn in the rotation and translation panels when
+  // given, so a grasp lost between recorded steps still shows its motion.
+  std::vector<InHandPathPoint> path;
 };
 
-// The label of a run for a legend: the sphere, and where the grasp was lost if it was.
-std::string inhand_series_label(const InHandObject& object, const std::vector<InHandStep>& steps,
-                                bool completed);
+// The label of a run for a legend: the sphere, and where the grasp was last held if it was lost
+// (InHandResult::lost_past_palm_fraction).
+std::string inhand_series_label(const InHandObject& object, bool completed,
+                                double lost_past_palm_fraction);
 
 // Writes a 2 × 2 PNG (io::render_png: atomic, throws std::runtime_error naming the file when
 // gnuplot fails). Series without steps are left out; none at all throws std::invalid_argument.

@@ -98,6 +98,7 @@ std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions&
       row.max_residual_n = r.max_residual_n;
       row.steps = r.steps;
       row.path = r.path;
+      row.lost_past_palm_fraction = r.lost_past_palm_fraction;
       if (!r.completed && !r.steps.empty()) {
         // Say how far the palm got: the figures are those of the last step held; the grasp was
         // last in equilibrium a little further (between steps).

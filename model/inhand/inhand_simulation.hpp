@@ -289,9 +289,10 @@ struct InHandTableRow {
   double rotation_rad = 0;
   double translation_m = 0;  // ‖Δ centre‖ at the last step
   double max_residual_n = 0;
-  std::string note;                   // without a grasp: NoGrasp::message()
-  std::vector<InHandStep> steps;      // the simulated steps (empty without a grasp)
-  std::vector<InHandPathPoint> path;  // InHandResult::path
+  std::string note;                    // without a grasp: NoGrasp::message()
+  std::vector<InHandStep> steps;       // the simulated steps (empty without a grasp)
+  std::vector<InHandPathPoint> path;   // InHandResult::path
+  double lost_past_palm_fraction = 0;  // InHandResult's
 };
 // The objects run side by side on `threads` threads (0: every core); the rows do not depend on it.
 std::vector<InHandTableRow> inhand_table3(const Hand& hand, const InHandOptions& options = {},

@@ -33,7 +33,8 @@ Json simulate(const StudyContext& ctx) {
   for (const auto& r : table3)
     if (r.simulated)
       series.push_back(
-          {model::inhand::inhand_series_label(r.object, r.steps, r.completed), r.steps});
+          {model::inhand::inhand_series_label(r.object, r.completed, r.lost_past_palm_fraction),
+           r.steps, r.path});
   if (!series.empty())
     model::inhand::plot_inhand(series, ctx.file(kPng),
                                "In-hand rotation of the Table III spheres, " + hand.name);

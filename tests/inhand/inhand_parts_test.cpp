@@ -18,6 +18,7 @@
 #include "model/hand/hand_yaml.hpp"
 #include "model/inhand/contact_law.hpp"
 #include "model/inhand/grasp_search.hpp"
+#include "model/inhand/inhand_plot.hpp"
 #include "model/inhand/inhand_simulation.hpp"
 #include "model/inhand/state_view.hpp"
 #include "model/statics/dorsal_spring.hpp"
@@ -310,4 +311,12 @@ TEST(InHandParts, WidestMarginPairFindsTheNarrowBalance) {
   // A degenerate tripod (two contacts at one point) leaves the friction undetermined: refused.
   t[2] = t[1], u[2] = u[1];
   EXPECT_FALSE(ih::widest_margin_pair(t, u, o, f_set, mu, lo, hi, pair));
+}
+
+// The plot legend names the sphere by its shortest round-trip numbers and, for a lost grasp, the
+// palm fraction it was last held at (InHandResult::lost_past_palm_fraction).
+TEST(InHandParts, SeriesLabelSaysWhereTheGraspWasLastHeld) {
+  EXPECT_EQ(ih::inhand_series_label({0.065, 0.011}, true, 0.0), "65 mm, 11 g");
+  EXPECT_EQ(ih::inhand_series_label({0.0655, 0.011}, false, 0.0381),
+            "65.5 mm, 11 g (lost past palm 0.038)");
 }

@@ -1,6 +1,7 @@
 // One in-hand rotation run (Sec. III.C) with the 65 mm / 11 g object: grasp search, stage G and
-// the palm steps (until the grasp is lost) on the tripod-thumb example hand, and the grasp
-// search alone, to its reported failure, on the built-in hand (model/inhand/README.md).
+// the palm steps (until the grasp is lost) on the tripod-thumb example hand and on the built-in
+// hand (which grasps it since version 0.5; before, the search alone ran to its reported failure).
+// model/inhand/README.md.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -258,6 +258,8 @@ bool Simulator::pd_period() {
 }
 
 double Simulator::palm_fraction() const {
+  // The fold table is built only once a grasp exists (build_table): before it the palm is adducted.
+  if (table_.rows.empty()) return 0;
   return table_.rows.back().servo_angle_rad > 0 ? palm_servo_ / table_.rows.back().servo_angle_rad
                                                 : 0;
 }

@@ -8,15 +8,15 @@
 #include <vector>
 
 namespace foldhand::model::grasp {
-namespace {
 
-// Orthonormal tangent basis of a unit normal.
 void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
   const Eigen::Vector3d a =
       std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   e1 = n.cross(a).normalized();
   e2 = n.cross(e1);
 }
+
+namespace {
 
 // The balance A t = w in the tangential forces t = (t_1 in its contact's basis, t_2, …): rows are
 // the object's force, its torque / L, and each base joint's torque / L; w collects the base

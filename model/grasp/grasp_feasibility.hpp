@@ -50,6 +50,10 @@ struct Feasibility {
   std::vector<Eigen::Vector3d> tangential_n;  // t_n
 };
 
+// Orthonormal tangent basis (e1, e2) of a unit normal n, the one the balance's tangential forces
+// are expressed in: e1 = n × (x̂, or ŷ when n is within 26° of x̂) normalised, e2 = n × e1.
+void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2);
+
 Feasibility wrench_balance(const std::vector<LoadedContact>& contacts,
                            const std::vector<BaseJoint>& bases, const Eigen::Vector3d& center,
                            const FeasibilityOptions& options);

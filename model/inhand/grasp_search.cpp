@@ -244,9 +244,8 @@ bool widest_margin_pair(const std::array<Eigen::Vector3d, kF>& t,
   Eigen::Matrix<double, 6, 3> N;
   for (int k = 0; k < kF; ++k) {
     const Eigen::Vector3d r = t[k] - o;
-    const Eigen::Vector3d a =
-        std::abs(u[k].x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d e1 = u[k].cross(a).normalized(), e2 = u[k].cross(e1);
+    Eigen::Vector3d e1, e2;
+    grasp::tangent_basis(u[k], e1, e2);
     A.col(2 * k) << e1, r.cross(e1) / L;
     A.col(2 * k + 1) << e2, r.cross(e2) / L;
     N.col(k) << u[k], r.cross(u[k]) / L;

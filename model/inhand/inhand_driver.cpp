@@ -326,17 +326,17 @@ InHandOutcome Simulator::run() {
   path_.budget.set(opt_.solve_budget, "while the palm opened");
   const Eigen::Vector3d p0 = path_.state().center_vector();
   const Eigen::Matrix3d r0 = path_.s.orientation;
-  auto finish = [&](InHandStep st) {
-    const Eigen::Vector3d p = path_.state().center_vector();
-    st.translation_m = p - p0;
-    st.translation_norm_m = st.translation_m.norm();
-    st.rotation_rad = twist_about_z(path_.s.orientation * r0.transpose());
-    return st;
-  };
+  // The sphere's motion since lift-off, now: a path point every sub-step, a full record a step.
   auto point = [&] {
-    InHandStep st;
-    st = finish(st);
-    return InHandPathPoint{palm_fraction(), st.rotation_rad, st.translation_norm_m};
+    return InHandPathPoint{palm_fraction(), twist_about_z(path_.s.orientation * r0.transpose()),
+                           (path_.state().center_vector() - p0).norm()};
+  };
+  auto finish = [&](InHandStep st) {
+    const InHandPathPoint now = point();
+    st.translation_m = path_.state().center_vector() - p0;
+    st.translation_norm_m = now.translation_norm_m;
+    st.rotation_rad = now.rotation_rad;
+    return st;
   };
   result_.steps.push_back(finish(record(0)));
   result_.path.push_back(point());
